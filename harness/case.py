@@ -1,0 +1,662 @@
+"""Case files (`cases/*.toml`): the contract every engine reads.
+
+`load_case(path)` parses and validates a case and resolves it (planet preset
+expanded, defaults filled in) into an immutable `Case`; any problem raises
+`CaseError` naming the file, the field and what is wrong.  The schema is
+documented field by field in docs/cases.md; the tables below are its source.
+Field names carry their unit (`alt_gd_ft`, `p_deg_s`); values are converted
+to ft, s, rad only where the engines need them (`Initial.*_rad`).
+"""
+
+from __future__ import annotations
+
+import bisect
+import json
+import math
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from harness import planet as planet_mod
+from harness.planet import Planet
+from harness.units import RAD_PER_DEG
+
+ENGINES = ("afrc", "reference", "jsbsim", "flightpath")
+GRAVITY_MODELS = ("point", "J2", "J4", "J8")
+DEFAULT_GRAVITY = {"wgs84": "J8", "jsbsim": "J2", "nesc": "J2"}
+AFRC_METHODS = ("tp_rk2", "rk2", "rk4")
+# JSBSim 1.3 FGPropagate integrator enum (docs/jsbsim.md), by value.
+JSBSIM_INTEGRATORS = (
+    "none",
+    "rect-euler",
+    "trapezoidal",
+    "ab2",
+    "ab3",
+    "ab4",
+    "buss1",
+    "buss2",
+    "local-linearization",
+    "ab5",
+)
+# Buss1, Buss2 and local linearisation exist only for the attitude
+# (position/rotational) integrator; elsewhere JSBSim's run() raises.
+JSBSIM_ATTITUDE_ONLY = ("buss1", "buss2", "local-linearization")
+# JSBSim's own defaults, FGPropagate constructor: 1, 3, 1, 4.
+JSBSIM_DEFAULT_INTEGRATORS = {
+    "rate_rotational": "rect-euler",
+    "rate_translational": "ab2",
+    "position_rotational": "rect-euler",
+    "position_translational": "ab3",
+}
+METRICS = ("max", "final", "rms")
+
+_NAME_RE = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
+_WORD_RE = re.compile(r"^[a-z0-9][a-z0-9_-]*$")
+_PROPERTY_RE = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_\-/\[\].]*$")
+_QUANTITY_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+# Unit suffixes recognised when a field is given with the wrong unit.
+_UNIT_SUFFIXES = (
+    "_fps_per_ft", "_deg_s", "_rad_s", "_ft3_s2", "_m3_s2", "_km3_s2", "_fps", "_mps",
+    "_kts", "_ft", "_m", "_km", "_nmi", "_mi", "_in", "_deg", "_rad", "_s", "_ms", "_min", "_hr",
+)
+
+
+class CaseError(ValueError):
+    """A case file that cannot be used, with the file and the field."""
+
+    def __init__(self, path, field_name: str | None, message: str):
+        self.path = str(path)
+        self.field = field_name
+        self.message = message
+        where = f"{self.path}: {field_name}: " if field_name else f"{self.path}: "
+        super().__init__(where + message)
+
+
+# --------------------------------------------------------------------------
+# Field specifications
+
+
+_REQUIRED = object()
+
+
+@dataclass(frozen=True)
+class _Num:
+    """A real number (TOML integer or float) in [lo, hi] (open ends with lo_open/hi_open)."""
+
+    default: object = _REQUIRED
+    lo: float | None = None
+    hi: float | None = None
+    lo_open: bool = False
+    hi_open: bool = False
+
+    def check(self, value, where):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            where.fail(f"expected a number, got {_show(value)}")
+        value = float(value)
+        if not math.isfinite(value):
+            where.fail(f"{value} is not finite")
+        lo_bad = self.lo is not None and (value <= self.lo if self.lo_open else value < self.lo)
+        hi_bad = self.hi is not None and (value >= self.hi if self.hi_open else value > self.hi)
+        if lo_bad or hi_bad:
+            lo = "-inf" if self.lo is None else _num(self.lo)
+            hi = "inf" if self.hi is None else _num(self.hi)
+            where.fail(f"{_num(value)} is outside {'(' if self.lo_open else '['}{lo}, {hi}{')' if self.hi_open else ']'}")
+        return value
+
+
+@dataclass(frozen=True)
+class _Text:
+    default: object = _REQUIRED
+    choices: tuple[str, ...] | None = None
+    pattern: re.Pattern | None = None
+
+    def check(self, value, where):
+        if not isinstance(value, str):
+            where.fail(f"expected a string, got {_show(value)}")
+        if self.choices is not None and value not in self.choices:
+            where.fail(f"{value!r} is not one of {', '.join(repr(c) for c in self.choices)}")
+        if self.pattern is not None and not self.pattern.match(value):
+            where.fail(f"{value!r} is not a valid name (letters, digits, '_', '-', '.')")
+        if self.choices is None and not value.strip():
+            where.fail("must not be empty")
+        return value
+
+
+@dataclass(frozen=True)
+class _List:
+    item: object
+    default: object = _REQUIRED
+    min_len: int = 0
+    max_len: int | None = None
+    unique: bool = False
+
+    def check(self, value, where):
+        if not isinstance(value, list):
+            where.fail(f"expected a list, got {_show(value)}")
+        if len(value) < self.min_len:
+            where.fail(f"needs at least {self.min_len} entr{'y' if self.min_len == 1 else 'ies'}")
+        if self.max_len is not None and len(value) > self.max_len:
+            where.fail(f"takes at most {self.max_len} entries, got {len(value)}")
+        items = tuple(self.item.check(v, where.index(i)) for i, v in enumerate(value))
+        if self.unique and len(set(items)) != len(items):
+            where.fail("lists an entry twice")
+        return items
+
+
+def _show(value) -> str:
+    return f"{type(value).__name__} {value!r}"
+
+
+def _num(value: float) -> str:
+    return f"{value:g}"
+
+
+@dataclass(frozen=True)
+class _Where:
+    path: str
+    name: str
+
+    def fail(self, message):
+        raise CaseError(self.path, self.name, message)
+
+    def index(self, i):
+        return _Where(self.path, f"{self.name}[{i}]")
+
+    def child(self, key):
+        return _Where(self.path, f"{self.name}.{key}" if self.name else key)
+
+
+def _strip_unit(name: str) -> str:
+    for suffix in _UNIT_SUFFIXES:
+        if name.endswith(suffix):
+            return name[: -len(suffix)]
+    return name
+
+
+def _fields(table, where: _Where, spec: dict) -> dict:
+    """Validate `table` against `spec` (name -> field spec): no unknown
+    fields, every required one present, defaults filled in."""
+    if not isinstance(table, dict):
+        where.fail(f"expected a table, got {_show(table)}")
+    for key in table:
+        if key not in spec:
+            same_quantity = [k for k in spec if _strip_unit(k) == _strip_unit(key) and k != key]
+            if same_quantity:
+                where.child(key).fail(f"wrong unit: this quantity is given as {where.child(same_quantity[0]).name}")
+            where.child(key).fail(f"unknown field (known: {', '.join(spec)})")
+    out = {}
+    for key, fspec in spec.items():
+        if key in table:
+            out[key] = fspec.check(table[key], where.child(key))
+        elif fspec.default is _REQUIRED:
+            where.child(key).fail("missing (required)")
+        else:
+            out[key] = fspec.default
+    return out
+
+
+# --------------------------------------------------------------------------
+# The resolved case
+
+
+@dataclass(frozen=True)
+class Initial:
+    """Initial state.  Position geodetic; attitude 3-2-1 relative to geodetic
+    NED; velocity relative to the Earth, in NED or body axes; body rates in
+    body axes relative to the ECI or the ECEF frame."""
+
+    lat_gd_deg: float
+    lon_deg: float
+    alt_gd_ft: float
+    roll_deg: float
+    pitch_deg: float
+    yaw_deg: float
+    velocity_frame: str  # "ned" or "body"
+    velocity_fps: tuple[float, float, float]  # (v_north, v_east, v_down) or (u, v, w)
+    rates_deg_s: tuple[float, float, float]  # (p, q, r)
+    rates_frame: str  # "eci" or "ecef"
+
+    @property
+    def lat_gd_rad(self) -> float:
+        return self.lat_gd_deg * RAD_PER_DEG
+
+    @property
+    def lon_rad(self) -> float:
+        return self.lon_deg * RAD_PER_DEG
+
+    @property
+    def euler_ned_rad(self) -> tuple[float, float, float]:
+        """(phi, theta, psi) relative to geodetic NED, rad."""
+        return (self.roll_deg * RAD_PER_DEG, self.pitch_deg * RAD_PER_DEG, self.yaw_deg * RAD_PER_DEG)
+
+    @property
+    def rates_rad_s(self) -> tuple[float, float, float]:
+        return tuple(w * RAD_PER_DEG for w in self.rates_deg_s)
+
+
+@dataclass(frozen=True)
+class Wind:
+    """Wind (air mass velocity relative to the Earth) in geodetic NED, ft/s:
+    steady_fps + shear_fps_per_ft * alt_gd_ft."""
+
+    steady_fps: tuple[float, float, float]
+    shear_fps_per_ft: tuple[float, float, float]
+
+    def ned_fps(self, alt_gd_ft: float) -> tuple[float, float, float]:
+        return tuple(s + k * alt_gd_ft for s, k in zip(self.steady_fps, self.shear_fps_per_ft))
+
+
+@dataclass(frozen=True)
+class InputSchedule:
+    """An open-loop schedule of one property: breakpoints (time, value),
+    interpolated linearly or held (step) between them, held beyond them."""
+
+    property: str
+    time_s: tuple[float, ...]
+    value: tuple[float, ...]
+    interpolation: str  # "linear" or "step"
+
+    def at(self, t_s: float) -> float:
+        times, values = self.time_s, self.value
+        if t_s <= times[0]:
+            return values[0]
+        if t_s >= times[-1]:
+            return values[-1]
+        k = bisect.bisect_right(times, t_s) - 1  # last breakpoint at or before t
+        if self.interpolation == "step":
+            return values[k]
+        frac = (t_s - times[k]) / (times[k + 1] - times[k])
+        return values[k] + frac * (values[k + 1] - values[k])
+
+
+@dataclass(frozen=True)
+class Integrators:
+    afrc_method: str
+    jsbsim: dict  # the four JSBSim integrator properties -> name
+    reference_rtol: float
+    reference_atol_ft: float
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    name: str
+    pair: tuple[str, str]
+    quantity: str
+    metric: str
+    limit: float
+    reason: str
+
+
+@dataclass(frozen=True)
+class Case:
+    path: Path
+    root: Path  # the project folder holding aircraft/
+    name: str
+    title: str
+    verifies: tuple[str, ...]
+    vehicle: str
+    duration_s: float
+    dt_s: float
+    output_dt_s: float
+    engines: tuple[str, ...]
+    planet: Planet
+    gravity: str
+    initial: Initial
+    wind: Wind
+    inputs: tuple[InputSchedule, ...]
+    integrators: Integrators
+    tolerances: tuple[Tolerance, ...] = field(default=())
+
+    @property
+    def vehicle_xml(self) -> Path:
+        return self.root / "aircraft" / self.vehicle / f"{self.vehicle}.xml"
+
+    @property
+    def n_steps(self) -> int:
+        return round(self.duration_s / self.dt_s)
+
+
+# --------------------------------------------------------------------------
+# Sections
+
+_CASE_SPEC = {
+    "name": _Text(pattern=_NAME_RE),
+    "title": _Text(),
+    "verifies": _List(_Text(pattern=_WORD_RE), min_len=1, unique=True),
+    "vehicle": _Text(),
+    "duration_s": _Num(lo=0.0, lo_open=True),
+    "dt_s": _Num(lo=0.0, lo_open=True, hi=1.0),
+    "output_dt_s": _Num(lo=0.0, lo_open=True),
+    "engines": _List(_Text(choices=ENGINES), min_len=1, unique=True),
+}
+
+_PLANET_SPEC = {
+    "preset": _Text(choices=planet_mod.PRESET_NAMES),
+    "gravity": _Text(default=None, choices=GRAVITY_MODELS),
+    "semimajor_ft": _Num(default=None, lo=0.0, lo_open=True),
+    "semiminor_ft": _Num(default=None, lo=0.0, lo_open=True),
+    "gm_ft3_s2": _Num(default=None, lo=0.0, lo_open=True),
+    "rotation_rad_s": _Num(default=None, lo=0.0, hi=1e-2),
+    "j": _List(_Num(lo=-1e-1, hi=1e-1), default=None, min_len=1, max_len=planet_mod.N_ZONAL),
+    "dj2": _Num(default=None, lo=-1e-3, hi=1e-3),
+}
+
+_VEL_NED = ("v_north_fps", "v_east_fps", "v_down_fps")
+_VEL_BODY = ("u_fps", "v_fps", "w_fps")
+_RATES = ("p_deg_s", "q_deg_s", "r_deg_s")
+_SPEED_LIMIT_FPS = 1.0e5  # beyond escape speed (36,700 ft/s): a typo, not a case
+
+_INITIAL_SPEC = {
+    "lat_gd_deg": _Num(lo=-90.0, hi=90.0),
+    "lon_deg": _Num(lo=-360.0, hi=360.0),
+    "alt_gd_ft": _Num(lo=-1.0e6, hi=1.0e9),
+    "roll_deg": _Num(default=0.0, lo=-180.0, hi=180.0),
+    "pitch_deg": _Num(default=0.0, lo=-90.0, hi=90.0),
+    "yaw_deg": _Num(default=0.0, lo=-360.0, hi=360.0),
+    **{k: _Num(default=None, lo=-_SPEED_LIMIT_FPS, hi=_SPEED_LIMIT_FPS) for k in _VEL_NED + _VEL_BODY},
+    **{k: _Num(default=0.0, lo=-3600.0, hi=3600.0) for k in _RATES},
+    "rates_frame": _Text(choices=("eci", "ecef")),
+}
+
+_WIND_COMPONENTS = ("north", "east", "down")
+_WIND_SPEC = {
+    **{f"{c}_fps": _Num(default=0.0, lo=-1000.0, hi=1000.0) for c in _WIND_COMPONENTS},
+    **{f"shear_{c}_fps_per_ft": _Num(default=0.0, lo=-1.0, hi=1.0) for c in _WIND_COMPONENTS},
+}
+
+_INPUT_SPEC = {
+    "property": _Text(pattern=_PROPERTY_RE),
+    "time_s": _List(_Num(lo=0.0), min_len=1),
+    "value": _List(_Num(), min_len=1),
+    "interpolation": _Text(default="linear", choices=("linear", "step")),
+}
+
+_AFRC_SPEC = {"method": _Text(default="tp_rk2", choices=AFRC_METHODS)}
+_JSBSIM_SPEC = {k: _Text(default=v, choices=JSBSIM_INTEGRATORS) for k, v in JSBSIM_DEFAULT_INTEGRATORS.items()}
+_REFERENCE_SPEC = {
+    "rtol": _Num(default=1e-12, lo=0.0, lo_open=True, hi=1e-3),
+    "atol_ft": _Num(default=1e-9, lo=0.0, lo_open=True, hi=1.0),
+}
+
+_TOLERANCE_SPEC = {
+    "pair": _Text(),
+    "quantity": _Text(pattern=_QUANTITY_RE),
+    "metric": _Text(default="max", choices=METRICS),
+    "limit": _Num(lo=0.0),
+    "reason": _Text(),
+}
+
+_TOP_SECTIONS = ("case", "planet", "initial", "wind", "inputs", "integrator", "tolerances")
+
+
+def _resolve_planet(raw: dict, where: _Where) -> tuple[Planet, str]:
+    fields = _fields(raw, where, _PLANET_SPEC)
+    base = planet_mod.preset(fields["preset"])
+    changes = {k: fields[k] for k in ("semimajor_ft", "semiminor_ft", "gm_ft3_s2", "rotation_rad_s", "dj2") if fields[k] is not None}
+    if fields["j"] is not None:
+        changes["j"] = tuple(fields["j"]) + (0.0,) * (planet_mod.N_ZONAL - len(fields["j"]))
+    planet = base.replace(**changes) if changes else base
+    if planet.semiminor_ft > planet.semimajor_ft:
+        where.child("semiminor_ft").fail(
+            f"{_num(planet.semiminor_ft)} ft exceeds the semimajor axis {_num(planet.semimajor_ft)} ft (an oblate planet has b <= a)"
+        )
+    gravity = fields["gravity"] or DEFAULT_GRAVITY[base.name]
+    return planet, gravity
+
+
+def _resolve_initial(raw: dict, where: _Where) -> Initial:
+    fields = _fields(raw, where, _INITIAL_SPEC)
+    ned = [k for k in _VEL_NED if fields[k] is not None]
+    body = [k for k in _VEL_BODY if fields[k] is not None]
+    if ned and body:
+        where.child(body[0]).fail(f"give the velocity either in NED ({', '.join(_VEL_NED)}) or in body axes ({', '.join(_VEL_BODY)}), not both")
+    keys = _VEL_BODY if body else _VEL_NED
+    return Initial(
+        lat_gd_deg=fields["lat_gd_deg"],
+        lon_deg=fields["lon_deg"],
+        alt_gd_ft=fields["alt_gd_ft"],
+        roll_deg=fields["roll_deg"],
+        pitch_deg=fields["pitch_deg"],
+        yaw_deg=fields["yaw_deg"],
+        velocity_frame="body" if body else "ned",
+        velocity_fps=tuple(fields[k] if fields[k] is not None else 0.0 for k in keys),
+        rates_deg_s=tuple(fields[k] for k in _RATES),
+        rates_frame=fields["rates_frame"],
+    )
+
+
+def _resolve_inputs(raw, where: _Where, duration_s: float) -> tuple[InputSchedule, ...]:
+    if not isinstance(raw, list):
+        where.fail("expected an array of tables ([[inputs]])")
+    schedules = []
+    for i, table in enumerate(raw):
+        w = where.index(i)
+        fields = _fields(table, w, _INPUT_SPEC)
+        times, values = fields["time_s"], fields["value"]
+        if len(times) != len(values):
+            w.child("value").fail(f"has {len(values)} entries but time_s has {len(times)}")
+        if any(b <= a for a, b in zip(times, times[1:])):
+            w.child("time_s").fail("breakpoints must increase strictly")
+        if times[0] > duration_s:
+            w.child("time_s").fail(f"first breakpoint {_num(times[0])} s is after the end of the case ({_num(duration_s)} s)")
+        if any(s.property == fields["property"] for s in schedules):
+            w.child("property").fail(f"{fields['property']!r} already has a schedule")
+        schedules.append(InputSchedule(fields["property"], times, values, fields["interpolation"]))
+    return tuple(schedules)
+
+
+def _resolve_integrators(raw, where: _Where) -> Integrators:
+    if not isinstance(raw, dict):
+        where.fail(f"expected a table, got {_show(raw)}")
+    for key in raw:
+        if key not in ("afrc", "jsbsim", "reference"):
+            where.child(key).fail("unknown engine (known: afrc, jsbsim, reference)")
+    afrc = _fields(raw.get("afrc", {}), where.child("afrc"), _AFRC_SPEC)
+    jsb_where = where.child("jsbsim")
+    jsbsim = _fields(raw.get("jsbsim", {}), jsb_where, _JSBSIM_SPEC)
+    for key, name in jsbsim.items():
+        if name in JSBSIM_ATTITUDE_ONLY and key != "position_rotational":
+            jsb_where.child(key).fail(f"{name!r} is only available for position_rotational (the attitude integrator)")
+    reference = _fields(raw.get("reference", {}), where.child("reference"), _REFERENCE_SPEC)
+    return Integrators(afrc["method"], jsbsim, reference["rtol"], reference["atol_ft"])
+
+
+def _resolve_tolerances(raw, where: _Where, engines: tuple[str, ...]) -> tuple[Tolerance, ...]:
+    if not isinstance(raw, dict):
+        where.fail(f"expected a table of named tolerances, got {_show(raw)}")
+    out = []
+    for name, table in raw.items():
+        w = where.child(name)
+        if not _NAME_RE.match(name):
+            w.fail("tolerance names use letters, digits, '_', '-', '.'")
+        fields = _fields(table, w, _TOLERANCE_SPEC)
+        pair = tuple(fields["pair"].split("-"))
+        if len(pair) != 2 or pair[0] == pair[1] or any(e not in engines for e in pair):
+            w.child("pair").fail(f"{fields['pair']!r} must name two different engines of this case, as 'afrc-jsbsim' (engines: {', '.join(engines)})")
+        out.append(Tolerance(name, pair, fields["quantity"], fields["metric"], fields["limit"], fields["reason"]))
+    return tuple(out)
+
+
+def find_root(case_path: Path) -> Path:
+    """The project folder: the nearest folder above the case file that holds
+    an `aircraft/` folder."""
+    for folder in case_path.resolve().parents:
+        if (folder / "aircraft").is_dir():
+            return folder
+    raise CaseError(case_path, "case.vehicle", "no aircraft/ folder in any folder above the case file")
+
+
+def _resolve_vehicle(name: str, case_path: Path, root: Path | None, where: _Where) -> tuple[str, Path]:
+    if not _NAME_RE.match(name) or name in (".", ".."):
+        where.fail(f"{name!r} must be the name of a folder directly under aircraft/ (no path separators, no '..')")
+    root = root if root is not None else find_root(case_path)
+    aircraft = (root / "aircraft").resolve()
+    xml = (aircraft / name / f"{name}.xml").resolve()
+    if aircraft not in xml.parents:
+        where.fail(f"{name!r} leads outside {aircraft} (through a link)")
+    if not xml.is_file():
+        where.fail(f"no aircraft file {xml}")
+    return name, root
+
+
+def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
+    """Validate and resolve the TOML `text` of the case file at `path`."""
+    try:
+        raw = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(path, None, f"not valid TOML: {exc}") from None
+    top = _Where(str(path), "")
+    for key in raw:
+        if key not in _TOP_SECTIONS:
+            top.child(key).fail(f"unknown section (known: {', '.join(_TOP_SECTIONS)})")
+    for key in ("case", "planet", "initial"):
+        if key not in raw:
+            top.child(key).fail("missing section (required)")
+    meta = _fields(raw["case"], top.child("case"), _CASE_SPEC)
+    where_case = top.child("case")
+    dt, out_dt, duration = meta["dt_s"], meta["output_dt_s"], meta["duration_s"]
+    ratio = out_dt / dt
+    if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
+        where_case.child("output_dt_s").fail(f"{_num(out_dt)} s must be a whole multiple of dt_s = {_num(dt)} s")
+    steps = duration / dt
+    if abs(steps - round(steps)) > 1e-9 * steps:
+        where_case.child("duration_s").fail(f"{_num(duration)} s must be a whole number of steps dt_s = {_num(dt)} s")
+    planet, gravity = _resolve_planet(raw["planet"], top.child("planet"))
+    initial = _resolve_initial(raw["initial"], top.child("initial"))
+    wind_fields = _fields(raw.get("wind", {}), top.child("wind"), _WIND_SPEC)
+    wind = Wind(
+        tuple(wind_fields[f"{c}_fps"] for c in _WIND_COMPONENTS),
+        tuple(wind_fields[f"shear_{c}_fps_per_ft"] for c in _WIND_COMPONENTS),
+    )
+    inputs = _resolve_inputs(raw.get("inputs", []), top.child("inputs"), duration)
+    integrators = _resolve_integrators(raw.get("integrator", {}), top.child("integrator"))
+    tolerances = _resolve_tolerances(raw.get("tolerances", {}), top.child("tolerances"), meta["engines"])
+    vehicle, root = _resolve_vehicle(meta["vehicle"], Path(path), root, where_case.child("vehicle"))
+    return Case(
+        path=Path(path),
+        root=root,
+        name=meta["name"],
+        title=meta["title"],
+        verifies=meta["verifies"],
+        vehicle=vehicle,
+        duration_s=duration,
+        dt_s=dt,
+        output_dt_s=out_dt,
+        engines=meta["engines"],
+        planet=planet,
+        gravity=gravity,
+        initial=initial,
+        wind=wind,
+        inputs=inputs,
+        integrators=integrators,
+        tolerances=tolerances,
+    )
+
+
+def load_case(path, root: Path | None = None) -> Case:
+    """Read, validate and resolve the case file at `path`."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise CaseError(path, None, f"cannot read: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise CaseError(path, None, "not UTF-8 text") from None
+    return parse_case(text, path, root)
+
+
+# --------------------------------------------------------------------------
+# The resolved case as TOML
+
+
+def _toml_value(value) -> str:
+    if isinstance(value, str):
+        return json.dumps(value)  # a JSON string literal is a TOML basic string
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)  # shortest repr round-trips exactly
+    if isinstance(value, (tuple, list)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    raise TypeError(f"no TOML form for {value!r}")
+
+
+def _toml_table(header: str, rows: list[tuple[str, object, str]]) -> list[str]:
+    lines = [f"[{header}]" if not header.startswith("[") else header]
+    width = max(len(k) for k, _, _ in rows)
+    for key, value, note in rows:
+        line = f"{key:<{width}} = {_toml_value(value)}"
+        lines.append(f"{line:<44} # {note}" if note else line)
+    return lines + [""]
+
+
+def render_case(case: Case) -> str:
+    """The fully resolved case as TOML: presets expanded, every default
+    filled in, units in the names (and in comments where a name has none).
+    Reading it back gives the same case."""
+    p = case.planet
+    ini = case.initial
+    n_out = round(case.duration_s / case.output_dt_s) + 1
+    vel_keys = _VEL_BODY if ini.velocity_frame == "body" else _VEL_NED
+    lines = [f"# {case.path} resolved; project root {case.root}", ""]
+    lines += _toml_table("case", [
+        ("name", case.name, ""),
+        ("title", case.title, ""),
+        ("verifies", case.verifies, ""),
+        ("vehicle", case.vehicle, f"{case.vehicle_xml.relative_to(case.root)}"),
+        ("duration_s", case.duration_s, f"{case.n_steps} steps"),
+        ("dt_s", case.dt_s, "fixed integration step"),
+        ("output_dt_s", case.output_dt_s, f"{n_out} output times"),
+        ("engines", case.engines, ""),
+    ])
+    lines += _toml_table("planet", [
+        ("preset", p.name, "overrides applied below"),
+        ("gravity", case.gravity, ""),
+        ("semimajor_ft", p.semimajor_ft, ""),
+        ("semiminor_ft", p.semiminor_ft, f"flattening 1/{1 / p.flattening:.9f}" if p.flattening else "round planet"),
+        ("gm_ft3_s2", p.gm_ft3_s2, ""),
+        ("rotation_rad_s", p.rotation_rad_s, ""),
+        ("j", p.j, "J2..J8, dimensionless"),
+        ("dj2", p.dj2, "added to J2 (TP eq. 96)"),
+    ])
+    lines += _toml_table("initial", [
+        ("lat_gd_deg", ini.lat_gd_deg, "geodetic"),
+        ("lon_deg", ini.lon_deg, ""),
+        ("alt_gd_ft", ini.alt_gd_ft, "above the ellipsoid, along its normal"),
+        ("roll_deg", ini.roll_deg, "3-2-1 Euler angles relative to geodetic NED"),
+        ("pitch_deg", ini.pitch_deg, ""),
+        ("yaw_deg", ini.yaw_deg, ""),
+        *((k, v, "relative to the Earth" if i == 0 else "") for i, (k, v) in enumerate(zip(vel_keys, ini.velocity_fps))),
+        *((k, v, "body axes" if i == 0 else "") for i, (k, v) in enumerate(zip(_RATES, ini.rates_deg_s))),
+        ("rates_frame", ini.rates_frame, "the body rates are relative to this frame"),
+    ])
+    lines += _toml_table("wind", [
+        *((f"{c}_fps", v, "geodetic NED, air mass relative to the Earth" if i == 0 else "") for i, (c, v) in enumerate(zip(_WIND_COMPONENTS, case.wind.steady_fps))),
+        *((f"shear_{c}_fps_per_ft", v, "times alt_gd_ft, added" if i == 0 else "") for i, (c, v) in enumerate(zip(_WIND_COMPONENTS, case.wind.shear_fps_per_ft))),
+    ])
+    for s in case.inputs:
+        lines += _toml_table("[[inputs]]", [
+            ("property", s.property, ""),
+            ("time_s", s.time_s, ""),
+            ("value", s.value, ""),
+            ("interpolation", s.interpolation, ""),
+        ])
+    ints = case.integrators
+    lines += _toml_table("integrator.afrc", [("method", ints.afrc_method, "")])
+    lines += _toml_table("integrator.jsbsim", [
+        (k, v, "JSBSim default" if JSBSIM_DEFAULT_INTEGRATORS[k] == v else "") for k, v in ints.jsbsim.items()
+    ])
+    lines += _toml_table("integrator.reference", [
+        ("rtol", ints.reference_rtol, "scipy DOP853"),
+        ("atol_ft", ints.reference_atol_ft, ""),
+    ])
+    for t in case.tolerances:
+        lines += _toml_table(f"tolerances.{t.name}", [
+            ("pair", "-".join(t.pair), ""),
+            ("quantity", t.quantity, ""),
+            ("metric", t.metric, ""),
+            ("limit", t.limit, ""),
+            ("reason", t.reason, ""),
+        ])
+    return "\n".join(lines).rstrip() + "\n"
