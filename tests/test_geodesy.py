@@ -72,12 +72,14 @@ def test_oracle_recovers_the_exact_forward_conversion():
 
 
 def test_tp_quartic_reaches_the_oracle_everywhere():
-    # The exact method: 1e-6 ft and 1e-12 rad, over the whole grid including
-    # the poles, the equator and the centre of the planet.
+    # The exact method must reach 1e-6 ft and 1e-12 rad over the whole grid,
+    # the poles, the equator and the centre of the planet included.  It does
+    # better: measured 3.8e-14 rad and 7.5e-9 ft, i.e. round-off (one ulp of
+    # a 2e7 ft coordinate is 3.7e-9 ft).  Bounds: 1e-13 rad and 8 ulp.
     for pts, lat_o, h_o in [(OUTSIDE, OUTSIDE_LAT, OUTSIDE_ALT), (CENTRE, CENTRE_LAT, CENTRE_ALT)]:
         lat, _, h = geodesy.ecef_to_geodetic(pts, WGS84, "tp")
-        assert np.max(np.abs(lat - lat_o)) < 1e-12
-        assert np.max(np.abs(h - h_o)) < 1e-6
+        assert np.max(np.abs(lat - lat_o)) < 1e-13
+        assert np.max(np.abs(h - h_o)) < 8 * np.spacing(A_FT)
 
 
 def test_tp_root_is_the_smallest_real_root_of_eq48():
@@ -109,10 +111,12 @@ def test_tp_root_is_the_smallest_real_root_of_eq48():
 @pytest.mark.parametrize(
     "band_ft, lat_bound_rad, alt_bound_ft",
     [
-        # Fukushima's single Halley step: its measured error grows with height.
-        (1e5, 1e-12, 1e-8),
-        (1e6, 2e-10, 1e-8),
-        (1e7, 6e-9, 1e-8),
+        # Fukushima's single Halley step: its error grows with height.
+        # Measured (tests/accuracy_report.py): 2.2e-16, 2.1e-14, 5.2e-12 rad;
+        # heights 4.2e-9 ft everywhere (1 ulp of the radius).
+        (1e5, 1e-15, 1e-8),
+        (1e6, 1e-13, 1e-8),
+        (1e7, 1e-11, 1e-8),
     ],
 )
 def test_fukushima_accuracy_by_height(band_ft, lat_bound_rad, alt_bound_ft):
