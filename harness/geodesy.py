@@ -22,6 +22,8 @@ height |w| - a.  At the exact centre: latitude 0, height -a (as JSBSim).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from harness.planet import Planet
@@ -69,11 +71,11 @@ def geocentric(r_ecef_ft):
     return np.sqrt(w * w + z * z), np.arctan2(z, w), np.arctan2(y, x)
 
 
-def tp_geodetic(r_ft, lat_gc_rad, planet: Planet):
-    """TP section 5.2 from the TP's own states R and lambda: returns
-    (lat_gd_rad, alt_gd_ft, lat_gc_pierce_rad), the geodetic latitude, the
-    height above the ellipsoid along its normal, and the geocentric latitude
-    of the piercing point (eq. (53)).
+def tp_geodetic_scalar(r_ft: float, lat_gc_rad: float, semimajor_ft: float, semiminor_ft: float) -> tuple[float, float, float]:
+    """TP section 5.2 for one position given by the TP's own states R and
+    lambda: returns (lat_gd_rad, alt_gd_ft, lat_gc_pierce_rad), the geodetic
+    latitude, the height above the ellipsoid along its normal, and the
+    geocentric latitude of the piercing point (eq. (53)).
 
     Eqs. (34)-(39) scale by R; the root alpha_g of eq. (48) (eq. (49)) is
     found as u = b_g^2 - alpha_g > 0 by Newton's method on the constraint
@@ -84,47 +86,50 @@ def tp_geodetic(r_ft, lat_gc_rad, planet: Planet):
     Newton started where F >= 0 converges to it monotonically.  Working in u
     rather than alpha keeps the digits that alpha = b_g^2 - u would lose near
     the centre of the planet, where a_g, b_g grow without bound.
+    Plain floats and math: the AFRC kernel's form.
     """
-    r = np.asarray(r_ft, dtype=float)
-    lam = np.asarray(lat_gc_rad, dtype=float)
-    r, lam = np.broadcast_arrays(r, lam)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        a_g = planet.semimajor_ft / r  # eq. (34)
-        b_g = planet.semiminor_ft / r  # eq. (35)
-        w0 = np.cos(lam)  # eq. (38)
-        z0 = np.sin(lam)  # eq. (39)
-        a2, b2 = a_g * a_g, b_g * b_g
-        gap = a2 - b2  # a_g^2 - b_g^2 >= 0
-        wa2 = (w0 * a_g) ** 2
-        zb2 = (z0 * b_g) ** 2
-        # Start where one term of F equals 1, so F >= 0: left of the root.
-        u = np.maximum(np.abs(z0) * b_g, np.abs(w0) * a_g - gap)
-        for _ in range(_NEWTON_MAX_ITER):
-            d = gap + u
-            f = wa2 / d**2 + zb2 / u**2 - 1.0
-            df = -2.0 * wa2 / d**3 - 2.0 * zb2 / u**3
-            step = f / df
-            u = u - step
-            if np.all(np.abs(step) <= 4e-16 * np.abs(u)):
-                break
-        w_pierce = r * w0 * a2 / (gap + u)  # eq. (50)
-        z_pierce = r * z0 * b2 / u  # eq. (51)
-        w_g, z_g = r * w0, r * z0  # eqs. (36), (37)
-        alpha_g = b2 - u
-        # eq. (52); footnote 7: alpha_g < 0 above the ellipsoid.
-        alt = -np.sign(alpha_g) * np.hypot(w_pierce - w_g, z_pierce - z_g)
-        lat_gc_pierce = np.arctan2(z_pierce, w_pierce)  # eq. (53)
-        lat_gd = np.arctan2(a2 * z_pierce, b2 * w_pierce)  # eq. (57)
-    # On the equatorial plane F has no positive root inside the evolute; the
-    # equatorial normal is taken there (module docstring), and at the centre.
-    on_plane = z0 == 0.0
-    if np.any(on_plane) or np.any(r == 0.0):
-        plane_alt = r * np.abs(w0) - planet.semimajor_ft
-        lat_gd = np.where(on_plane | (r == 0.0), 0.0, lat_gd)
-        lat_gc_pierce = np.where(on_plane | (r == 0.0), 0.0, lat_gc_pierce)
-        alt = np.where(on_plane, plane_alt, alt)
-        alt = np.where(r == 0.0, -planet.semimajor_ft, alt)
+    if r_ft == 0.0:
+        return 0.0, -semimajor_ft, 0.0  # the centre (module docstring)
+    w0 = math.cos(lat_gc_rad)  # eq. (38)
+    z0 = math.sin(lat_gc_rad)  # eq. (39)
+    if z0 == 0.0:
+        # On the equatorial plane F has no positive root inside the evolute;
+        # the equatorial normal is taken there (module docstring).
+        return 0.0, r_ft * abs(w0) - semimajor_ft, 0.0
+    a_g = semimajor_ft / r_ft  # eq. (34)
+    b_g = semiminor_ft / r_ft  # eq. (35)
+    a2, b2 = a_g * a_g, b_g * b_g
+    gap = a2 - b2  # a_g^2 - b_g^2 >= 0
+    wa2 = (w0 * a_g) ** 2
+    zb2 = (z0 * b_g) ** 2
+    # Start where one term of F equals 1, so F >= 0: left of the root.
+    u = max(abs(z0) * b_g, abs(w0) * a_g - gap)
+    for _ in range(_NEWTON_MAX_ITER):
+        d = gap + u
+        f = wa2 / (d * d) + zb2 / (u * u) - 1.0
+        df = -2.0 * wa2 / (d * d * d) - 2.0 * zb2 / (u * u * u)
+        step = f / df
+        u -= step
+        if abs(step) <= 4e-16 * u:
+            break
+    w_pierce = r_ft * w0 * a2 / (gap + u)  # eq. (50)
+    z_pierce = r_ft * z0 * b2 / u  # eq. (51)
+    w_g, z_g = r_ft * w0, r_ft * z0  # eqs. (36), (37)
+    alpha_g = b2 - u
+    # eq. (52); footnote 7: alpha_g < 0 above the ellipsoid.
+    alt = -math.copysign(1.0, alpha_g) * math.hypot(w_pierce - w_g, z_pierce - z_g)
+    lat_gc_pierce = math.atan2(z_pierce, w_pierce)  # eq. (53)
+    lat_gd = math.atan2(a2 * z_pierce, b2 * w_pierce)  # eq. (57)
     return lat_gd, alt, lat_gc_pierce
+
+
+_tp_geodetic_vec = np.vectorize(tp_geodetic_scalar, otypes=[float, float, float])
+
+
+def tp_geodetic(r_ft, lat_gc_rad, planet: Planet):
+    """`tp_geodetic_scalar` over arrays of R and lambda."""
+    lat_gd, alt, lat_gc_pierce = _tp_geodetic_vec(r_ft, lat_gc_rad, planet.semimajor_ft, planet.semiminor_ft)
+    return (lat_gd, alt, lat_gc_pierce) if np.ndim(lat_gd) else (float(lat_gd), float(alt), float(lat_gc_pierce))
 
 
 def _fukushima_jsbsim(r_ecef_ft, planet: Planet):

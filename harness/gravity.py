@@ -26,8 +26,9 @@ All three agree once each is read with its own sign and axis.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from numpy.polynomial import polynomial as npoly
 
 from harness.planet import Planet
 
@@ -63,6 +64,40 @@ def _check_model(model: str) -> None:
         raise ValueError(f"unknown gravity model {model!r}; expected one of {', '.join(MODELS)}")
 
 
+def _horner(coeffs, s):
+    """Polynomial with ascending coefficients at s (float or array)."""
+    total = 0.0
+    for c in reversed(coeffs):
+        total = total * s + c
+    return total
+
+
+def tp_brackets(s, rho, zonal):
+    """The brackets of TP eqs. (96) and (98) at s = Z/R, rho = R_e/R:
+    (1 + sum_n k_n J_n rho^n p_n(s),  s + sum_n k_n' J_n rho^n p_n'(s)),
+    with zonal = (J2 + dJ2, J3, ...).  Plain arithmetic, so it serves floats
+    (the AFRC kernel) and arrays alike."""
+    sum_xy = 1.0
+    sum_z = s
+    rho_n = rho
+    for n, jn in enumerate(zonal, start=2):
+        rho_n = rho_n * rho
+        k_xy, c_xy = _TP_EQ96_XY[n]
+        k_z, c_z = _TP_EQ98_Z[n]
+        sum_xy = sum_xy + k_xy * jn * rho_n * _horner(c_xy, s)
+        sum_z = sum_z + k_z * jn * rho_n * _horner(c_z, s)
+    return sum_xy, sum_z
+
+
+def zonal_for(planet: Planet, model: str) -> tuple[float, ...]:
+    """(J2 + dJ2, J3, ... J_degree) of a gravity model; () for "point"."""
+    _check_model(model)
+    if model == "jsbsim":
+        raise ValueError("the JSBSim replica has its own formula; it has no TP zonal series")
+    degree = _DEGREE[model]
+    return planet.zonal(degree) if degree >= 2 else ()
+
+
 def gravity_ecef(r_ecef_ft, planet: Planet, model: str):
     """Gravitational acceleration in ECEF, ft/s^2, at ECEF position(s) (..., 3).
 
@@ -77,23 +112,28 @@ def gravity_ecef(r_ecef_ft, planet: Planet, model: str):
     x, y, z = r[..., 0], r[..., 1], r[..., 2]
     r_ft = np.sqrt(x * x + y * y + z * z)
     s = z / r_ft  # Z/R, TP eq. (101)
-    rho = planet.semimajor_ft / r_ft
     mu_r2 = planet.gm_ft3_s2 / (r_ft * r_ft)
-    sum_xy = np.ones_like(r_ft)
-    sum_z = s.copy()
-    degree = _DEGREE[model]
-    if degree >= 2:
-        js = planet.zonal(degree)
-        for n in range(2, degree + 1):
-            jn_rho_n = js[n - 2] * rho**n
-            k_xy, c_xy = _TP_EQ96_XY[n]
-            k_z, c_z = _TP_EQ98_Z[n]
-            sum_xy = sum_xy + k_xy * jn_rho_n * npoly.polyval(s, c_xy)
-            sum_z = sum_z + k_z * jn_rho_n * npoly.polyval(s, c_z)
+    sum_xy, sum_z = tp_brackets(s, planet.semimajor_ft / r_ft, zonal_for(planet, model))
     # eq. (97) reads dphi/dY = dphi/dX * Y/X, which divides by zero on the
     # X = 0 meridian; the common factor -(mu/R^2) sum_xy / R is used instead.
     g_xy = -mu_r2 * sum_xy / r_ft
-    return np.stack([g_xy * x, g_xy * y, -mu_r2 * sum_z], axis=-1)
+    return np.stack(np.broadcast_arrays(g_xy * x, g_xy * y, -mu_r2 * sum_z), axis=-1)
+
+
+def gravity_lv_scalar(r_ft: float, lat_gc_rad: float, gm_ft3_s2: float, semimajor_ft: float, zonal) -> tuple[float, float]:
+    """(north, down) gravitational acceleration in the geocentric lv-frame,
+    ft/s^2, for one position given by R and the geocentric latitude: TP eqs.
+    (96)-(101) substituted into (108) and (110) (east is 0, eq. (109)).
+    With X/R = cos(lam) cos(theta), Y/R = cos(lam) sin(theta), Z/R = sin(lam),
+    the meridian component of eqs. (108)/(110) is -(mu/R^2) cos(lam) sum_xy.
+    Plain floats and math: the AFRC kernel's form."""
+    s = math.sin(lat_gc_rad)
+    c = math.cos(lat_gc_rad)
+    sum_xy, sum_z = tp_brackets(s, semimajor_ft / r_ft, zonal)
+    mu_r2 = gm_ft3_s2 / (r_ft * r_ft)
+    north = mu_r2 * (c * s * sum_xy - c * sum_z)  # eq. (108)
+    down = mu_r2 * (c * c * sum_xy + s * sum_z)  # eq. (110)
+    return north, down
 
 
 def gravity_ecef_jsbsim(r_ecef_ft, planet: Planet):
@@ -218,7 +258,7 @@ def gravity_miele(r_ft, lat_gc_rad, planet: Planet, model: str):
         js = planet.zonal(degree)
         for n in range(2, degree + 1):
             ratio = js[n - 2] * (planet.semimajor_ft / r_ft) ** n
-            g_bracket = g_bracket + ratio * npoly.polyval(s, _MIELE_G[n])
-            f_bracket = f_bracket + ratio * c * npoly.polyval(s, _MIELE_F_OVER_COS[n])
+            g_bracket = g_bracket + ratio * _horner(_MIELE_G[n], s)
+            f_bracket = f_bracket + ratio * c * _horner(_MIELE_F_OVER_COS[n], s)
     mu_r2 = planet.gm_ft3_s2 / r_ft**2
     return mu_r2 * g_bracket, mu_r2 * f_bracket

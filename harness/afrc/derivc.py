@@ -1,0 +1,190 @@
+"""DERIVC: the derivative of the AFRC state, NASA/TP-2016-218956 sections 4-11.
+
+A pure kernel on floats: the state is the flat array of harness.afrc.state,
+the constants a `Params`, and the forces come from a callable the engine
+supplies (the vehicle model), which sees the air data of eqs. (1)-(26).
+
+TP typos met here (each pinned by tests/test_afrc.py):
+* eq. (167) divides by (I_yy I_zz - I_xy^2); the inverse of the 2x2 matrix
+  of eq. (166) has determinant I_yy I_zz - I_yz^2, as eq. (168) has it.
+* eq. (174) writes the Earth-rate direction as i_e; it is the polar axis
+  k_e, whose lv components are eq. (175) (cos lambda, 0, -sin lambda).
+* eq. (176) writes v_lv for the unit vector i_lv.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable, NamedTuple
+
+from harness.atmosphere import us1976
+from harness.geodesy import tp_geodetic_scalar
+from harness.gravity import gravity_lv_scalar
+
+
+class AirData(NamedTuple):
+    """What the vehicle's force model is given (JSBSim property names in
+    brackets: the vehicle reader maps them)."""
+
+    t_s: float  # [simulation/sim-time-sec]
+    qbar_psf: float  # [aero/qbar-psf], eq. (23)
+    alpha_rad: float  # [aero/alpha-rad], eq. (19)
+    beta_rad: float  # [aero/beta-rad], eq. (199)
+    vt_fps: float  # [velocities/vt-fps], eq. (18)
+    mach: float  # [velocities/mach], eq. (22)
+    p_aero_rad_s: float  # [velocities/p-aero-rad_sec]: body rate relative to the air mass
+    q_aero_rad_s: float  # [velocities/q-aero-rad_sec]
+    r_aero_rad_s: float  # [velocities/r-aero-rad_sec]
+    rho_slug_ft3: float  # [atmosphere/rho-slugs_ft3]
+    h_ft: float  # [position/h-sl-ft]: the TP's h of eq. (8)
+    temperature_R: float  # [atmosphere/T-R]
+    pressure_psf: float  # [atmosphere/P-psf]
+    sound_fps: float  # [atmosphere/a-fps]
+
+
+ForceModel = Callable[[AirData], tuple]  # -> (Fx, Fy, Fz lbf, L, M, N ft lbf), body axes, about the CG
+
+
+class Params(NamedTuple):
+    """Constants of one run.  Inertia as TP eq. (156): the tensor is
+    [[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]]."""
+
+    semimajor_ft: float  # R_earth
+    semiminor_ft: float  # R_p
+    gm_ft3_s2: float  # mu
+    omega_rad_s: float  # Omega_earth
+    zonal: tuple  # (J2 + dJ2, J3, ...) of the gravity model; () for point mass
+    mass_slug: float
+    ixx: float
+    iyy: float
+    izz: float
+    ixy: float
+    ixz: float
+    iyz: float
+    wind_ned_fps: tuple  # steady wind, geodetic NED
+    wind_shear_ned_per_s: tuple  # d(wind)/d(alt_gd), (ft/s)/ft
+    force_model: ForceModel
+
+
+def dcm_lv2b(e0, e1, e2, e3):
+    """[D], lv -> body, from the quaternion.  TP eq. (60)."""
+    return (
+        (e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3, 2 * (e1 * e2 + e0 * e3), 2 * (e1 * e3 - e0 * e2)),
+        (2 * (e1 * e2 - e0 * e3), e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3, 2 * (e2 * e3 + e0 * e1)),
+        (2 * (e1 * e3 + e0 * e2), 2 * (e2 * e3 - e0 * e1), e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3),
+    )
+
+
+def _mul(D, v):
+    return (D[0][0] * v[0] + D[0][1] * v[1] + D[0][2] * v[2], D[1][0] * v[0] + D[1][1] * v[1] + D[1][2] * v[2], D[2][0] * v[0] + D[2][1] * v[1] + D[2][2] * v[2])
+
+
+def _mul_t(D, v):
+    """[D]^-1 v = [D]^T v for the orthonormal [D] (eq. (29))."""
+    return (D[0][0] * v[0] + D[1][0] * v[1] + D[2][0] * v[2], D[0][1] * v[0] + D[1][1] * v[1] + D[2][1] * v[2], D[0][2] * v[0] + D[1][2] * v[1] + D[2][2] * v[2])
+
+
+def wind_lv(lat_gc: float, r_ft: float, p: Params) -> tuple[float, float, float]:
+    """The case's wind (geodetic NED, with its shear in geodetic height) in
+    the lv-frame (X_w, Y_w, Z_w of eqs. (13)-(15)).  The two frames differ
+    by a rotation about east by (lat_gd - lat_gc); the TP takes them as one.
+    Zero wind costs nothing."""
+    wn, we, wd = p.wind_ned_fps
+    sn, se, sd = p.wind_shear_ned_per_s
+    if wn == we == wd == sn == se == sd == 0.0:
+        return 0.0, 0.0, 0.0
+    lat_gd, alt_gd, _ = tp_geodetic_scalar(r_ft, lat_gc, p.semimajor_ft, p.semiminor_ft)
+    wn, we, wd = wn + sn * alt_gd, we + se * alt_gd, wd + sd * alt_gd
+    delta = lat_gd - lat_gc
+    c, s = math.cos(delta), math.sin(delta)
+    # lv = R_y(delta) ned (harness.rotations.T_ned2lv)
+    return c * wn - s * wd, we, s * wn + c * wd
+
+
+def derivc(x, p: Params, outputs: dict | None = None):
+    """xdot = f(x) for the state of harness.afrc.state.  If `outputs` is a
+    dict, the derived parameters of the evaluation are stored in it."""
+    t, pb, qb, rb, ruh, psih, wh, e0, e1, e2, e3, dr, lam, _theta = x
+
+    # -- Airmass parameters, TP section 5.1 ------------------------------
+    r_ft = p.semimajor_ft + dr  # eq. (7)
+    cos_lam, sin_lam = math.cos(lam), math.sin(lam)
+    ratio2 = (p.semiminor_ft / p.semimajor_ft) ** 2
+    r_local = p.semiminor_ft / math.sqrt(1.0 - (1.0 - ratio2) * cos_lam * cos_lam)  # eq. (6)
+    h_ft = r_ft - r_local  # eq. (8)
+    u_h = ruh / r_ft  # eq. (9)
+    cos_psih, sin_psih = math.cos(psih), math.sin(psih)
+    u_lv = u_h * cos_psih  # eq. (10)
+    v_lv = u_h * sin_psih  # eq. (11)
+    w_lv = wh  # eq. (12)
+    xw, yw, zw = wind_lv(lam, r_ft, p)
+    # eqs. (13)-(15): the atmosphere rotates with the Earth
+    v_lv_ra = (u_lv - xw, v_lv - yw - r_ft * cos_lam * p.omega_rad_s, w_lv - zw)
+    D = dcm_lv2b(e0, e1, e2, e3)
+    ub, vb, wb = _mul(D, v_lv_ra)  # eqs. (16)-(17), no gusts
+    uw2 = ub * ub + wb * wb
+    vt = math.sqrt(uw2 + vb * vb)  # eq. (18)
+    alpha = math.atan2(wb, ub) if uw2 > 0.0 else 0.0  # eq. (19)
+    beta = math.atan2(vb, math.sqrt(uw2)) if vt > 0.0 else 0.0  # eq. (199), the atan2 form of eq. (20)
+    temperature, pressure, rho, sound = us1976(h_ft)
+    mach = vt / sound  # eq. (22)
+    qbar = 0.5 * rho * vt * vt  # eq. (23)
+    # Body rate relative to the air mass (which turns with the Earth): the
+    # inertial rate less the Earth rate, whose lv components are eq. (175).
+    we_b = _mul(D, (p.omega_rad_s * cos_lam, 0.0, -p.omega_rad_s * sin_lam))
+    air = AirData(t, qbar, alpha, beta, vt, mach, pb - we_b[0], qb - we_b[1], rb - we_b[2], rho, h_ft, temperature, pressure, sound)
+
+    # -- Forces and moments, eqs. (27)-(31) ------------------------------
+    fx, fy, fz, mx, my, mz = p.force_model(air)
+    m = p.mass_slug
+    a_b = (fx / m, fy / m, fz / m)  # eq. (28)
+    g_north, g_down = gravity_lv_scalar(r_ft, lam, p.gm_ft3_s2, p.semimajor_ft, p.zonal)
+    a_lv_f = _mul_t(D, a_b)
+    a_lv = (a_lv_f[0] + g_north, a_lv_f[1], a_lv_f[2] + g_down)  # eq. (29)
+    a_xh = cos_psih * a_lv[0] + sin_psih * a_lv[1]  # eq. (30)
+    a_yh = -sin_psih * a_lv[0] + cos_psih * a_lv[1]
+    a_zh = a_lv[2]
+
+    # -- Translational equations, section 8 -------------------------------
+    d_ruh = r_ft * a_xh  # eq. (134)
+    d_psih = v_lv * math.tan(lam) / r_ft + a_yh / u_h  # eq. (135)
+    d_wh = a_zh - u_h * u_h / r_ft  # eq. (136)
+    d_lam = u_lv / r_ft  # eq. (137)
+    d_theta = v_lv / (r_ft * cos_lam) - p.omega_rad_s  # eq. (138)
+    d_dr = -w_lv  # eq. (143)
+
+    # -- Rotational equations, section 10 --------------------------------
+    ixx, iyy, izz, ixy, ixz, iyz = p.ixx, p.iyy, p.izz, p.ixy, p.ixz, p.iyz
+    hx = ixx * pb - ixy * qb - ixz * rb  # eq. (159): H = I w
+    hy = -ixy * pb + iyy * qb - iyz * rb
+    hz = -ixz * pb - iyz * qb + izz * rb
+    t1 = mx - qb * hz + rb * hy  # eq. (160)
+    t2 = my + pb * hz - rb * hx
+    t3 = mz - pb * hy + qb * hx
+    det = ixx * iyy * izz - ixx * iyz * iyz - ixy * ixy * izz - 2 * ixy * ixz * iyz - ixz * ixz * iyy  # eq. (162)
+    d_p = ((iyy * izz - iyz * iyz) * t1 + (ixy * izz + ixz * iyz) * t2 + (ixy * iyz + ixz * iyy) * t3) / det  # eq. (165)
+    d_q = (d_p * (ixy * izz + ixz * iyz) + t2 * izz + t3 * iyz) / (iyy * izz - iyz * iyz)  # eq. (168)
+    d_r = (t3 + ixz * d_p + iyz * d_q) / izz  # eq. (169)
+
+    # -- lv-frame orientation, section 10.2 ------------------------------
+    w_lv_b = _mul(D, (v_lv / r_ft, -u_lv / r_ft, -v_lv * math.tan(lam) / r_ft))  # eqs. (176)-(177)
+    p_lv, q_lv, r_lv = pb - w_lv_b[0], qb - w_lv_b[1], rb - w_lv_b[2]  # eq. (178)
+    d_e0 = 0.5 * (-e1 * p_lv - e2 * q_lv - e3 * r_lv)  # eq. (64)
+    d_e1 = 0.5 * (e0 * p_lv - e3 * q_lv + e2 * r_lv)
+    d_e2 = 0.5 * (e3 * p_lv + e0 * q_lv - e1 * r_lv)
+    d_e3 = 0.5 * (-e2 * p_lv + e1 * q_lv + e0 * r_lv)
+
+    if outputs is not None:
+        outputs.update(
+            air=air,
+            r_ft=r_ft,
+            r_local_ft=r_local,
+            u_h_fps=u_h,
+            v_lv_fps=(u_lv, v_lv, w_lv),
+            g_lv_ftps2=(g_north, 0.0, g_down),
+            force_body_lbf=(fx, fy, fz),
+            moment_body_ftlbf=(mx, my, mz),
+            rates_lv_rad_s=(p_lv, q_lv, r_lv),
+            accel_h_ftps2=(a_xh, a_yh, a_zh),
+        )
+    return [1.0, d_p, d_q, d_r, d_ruh, d_psih, d_wh, d_e0, d_e1, d_e2, d_e3, d_dr, d_lam, d_theta]

@@ -1,0 +1,117 @@
+"""The reference (truth) engine: the same vehicle, planet, gravity,
+atmosphere and force model as the AFRC engine, in a formulation that shares
+none of its equations of motion: ECI Cartesian position and velocity, the
+ECI->body quaternion and the inertial body rates, integrated by scipy's
+DOP853 at a tight tolerance.
+
+  y[0:3]   r_eci_ft    position, ECI (= ECEF at t = 0)
+  y[3:6]   v_eci_fps   inertial velocity, ECI axes
+  y[6:10]  q_eci2b     body attitude relative to ECI, scalar first
+  y[10:13] w_ib_b      body rate relative to ECI, body axes, rad/s
+
+Equations: r' = v; v' = T_b2eci F/m + T_ecef2eci g_ecef(r_ecef) (Newton in
+an inertial frame); q' = 1/2 q (x) [0, w] (rotations.quat_rates); the Euler
+equation I w' = M - w x I w solved with numpy.linalg.solve.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from harness import geodesy, gravity, rotations
+from harness.afrc.derivc import AirData, ForceModel
+from harness.atmosphere import us1976
+from harness.planet import Planet
+
+
+class ReferenceModel:
+    """Right-hand side of the ECI equations for one case."""
+
+    def __init__(self, planet: Planet, gravity_model: str, mass_slug: float, inertia_slug_ft2, force_model: ForceModel, wind_ned_fps=(0.0, 0.0, 0.0), wind_shear_ned_per_s=(0.0, 0.0, 0.0)):
+        self.planet = planet
+        self.gravity_model = gravity_model
+        self.mass = mass_slug
+        self.J = np.asarray(inertia_slug_ft2, dtype=float)
+        self.force_model = force_model
+        self.wind = np.asarray(wind_ned_fps, dtype=float)
+        self.shear = np.asarray(wind_shear_ned_per_s, dtype=float)
+        self.omega_eci = np.array([0.0, 0.0, planet.rotation_rad_s])
+
+    def evaluate(self, t: float, y: np.ndarray) -> dict:
+        """Everything at (t, y): the derivative and the physical state."""
+        r_eci, v_eci, q, w = y[0:3], y[3:6], y[6:10], y[10:13]
+        q = q / np.linalg.norm(q)
+        earth_angle = self.planet.rotation_rad_s * t
+        T_eci2ecef = rotations.T_eci2ecef(earth_angle)
+        T_eci2b = rotations.dcm_from_quat(q)
+        T_ecef2b = T_eci2b @ T_eci2ecef.T
+        r_ecef = T_eci2ecef @ r_eci
+        v_rel_ecef = T_eci2ecef @ (v_eci - np.cross(self.omega_eci, r_eci))
+        r_ft, lat_gc, lon = (float(v) for v in geodesy.geocentric(r_ecef))
+        h_ft = r_ft - float(geodesy.local_radius(lat_gc, self.planet))
+        wind_ecef = np.zeros(3)
+        if self.wind.any() or self.shear.any():
+            lat_gd, alt_gd, _ = geodesy.tp_geodetic_scalar(r_ft, lat_gc, self.planet.semimajor_ft, self.planet.semiminor_ft)
+            wind_ecef = rotations.T_ecef2ned(lat_gd, lon).T @ (self.wind + self.shear * alt_gd)
+        u, v, wz = T_ecef2b @ (v_rel_ecef - wind_ecef)
+        uw2 = u * u + wz * wz
+        vt = math.sqrt(uw2 + v * v)
+        temperature, pressure, rho, sound = us1976(h_ft)
+        w_aero = w - T_eci2b @ self.omega_eci  # the air mass turns with the Earth
+        air = AirData(
+            t, 0.5 * rho * vt * vt, math.atan2(wz, u) if uw2 > 0.0 else 0.0, math.atan2(v, math.sqrt(uw2)) if vt > 0.0 else 0.0,
+            vt, vt / sound, w_aero[0], w_aero[1], w_aero[2], rho, h_ft, temperature, pressure, sound,
+        )
+        fx, fy, fz, mx, my, mz = self.force_model(air)
+        g_ecef = gravity.gravity_ecef(r_ecef, self.planet, self.gravity_model)
+        a_eci = T_eci2b.T @ (np.array([fx, fy, fz]) / self.mass) + T_eci2ecef.T @ g_ecef
+        w_dot = np.linalg.solve(self.J, np.array([mx, my, mz]) - np.cross(w, self.J @ w))
+        ydot = np.concatenate([v_eci, a_eci, rotations.quat_rates(q, w), w_dot])
+        return {
+            "ydot": ydot,
+            "t_s": t,
+            "r_ecef_ft": r_ecef,
+            "v_eci_fps": v_eci.copy(),
+            "v_ecef_rel_fps": v_rel_ecef,
+            "T_ecef2b": T_ecef2b,
+            "w_ib_b_rad_s": w.copy(),
+            "g_ecef_ftps2": g_ecef,
+            "earth_angle_rad": earth_angle,
+            "air": air,
+            "force_body_lbf": (fx, fy, fz),
+            "moment_body_ftlbf": (mx, my, mz),
+        }
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        return self.evaluate(t, y)["ydot"]
+
+
+def initial_state(r_ecef_ft, v_ecef_rel_fps, T_ecef2b, w_ib_b_rad_s, planet: Planet) -> np.ndarray:
+    """y at t = 0, where ECI and ECEF coincide: v_eci = v_rel + omega x r."""
+    r = np.asarray(r_ecef_ft, dtype=float)
+    v = np.asarray(v_ecef_rel_fps, dtype=float) + np.cross([0.0, 0.0, planet.rotation_rad_s], r)
+    q = rotations.quat_from_dcm(np.asarray(T_ecef2b, dtype=float))
+    return np.concatenate([r, v, q, np.asarray(w_ib_b_rad_s, dtype=float)])
+
+
+def integrate(model: ReferenceModel, y0: np.ndarray, times_s, rtol: float, atol_ft: float, breaks_s=()):
+    """The states at `times_s`: DOP853 restarted at every output time and at
+    every input breakpoint (`breaks_s`), so that step inputs fall on a step
+    boundary and no output is interpolated.  Absolute tolerances scale from
+    atol_ft: velocities atol_ft/s, attitude and rates atol_ft / 2e7 (a ft at
+    the Earth's radius)."""
+    atol = np.concatenate([np.full(3, atol_ft), np.full(3, atol_ft), np.full(4, atol_ft / 2.0e7), np.full(3, atol_ft / 2.0e7)])
+    stops = sorted(set(float(t) for t in times_s) | set(float(b) for b in breaks_s if times_s[0] < b < times_s[-1]))
+    states = {float(times_s[0]): y0.copy()}
+    y = y0.copy()
+    for t0, t1 in zip(stops, stops[1:]):
+        sol = solve_ivp(model.rhs, (t0, t1), y, method="DOP853", rtol=rtol, atol=atol)
+        if not sol.success:
+            raise RuntimeError(f"reference integration failed between {t0} and {t1} s: {sol.message}")
+        y = sol.y[:, -1].copy()
+        y[6:10] /= np.linalg.norm(y[6:10])
+        states[t1] = y.copy()
+    return [states[float(t)] for t in times_s]

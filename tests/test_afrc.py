@@ -1,0 +1,266 @@
+"""The AFRC kernel (harness.afrc) against independent references: analytic
+Kepler orbits, the ECI reference engine (a formulation that shares none of
+its equations of motion), conservation laws, and numpy's linear algebra for
+the rotational equations."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from harness import gravity, planet, reference, rotations, trajectory
+from harness.afrc import conversions, derivc, integrator, state as S
+
+WGS84 = planet.preset("wgs84")
+ROUND = WGS84.replace(semiminor_ft=WGS84.semimajor_ft, rotation_rad_s=0.0)
+
+
+def no_forces(air):
+    return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+def params(pl, zonal=(), inertia=(1.0, 2.0, 3.0, 0.0, 0.0, 0.0), mass=1.0, force_model=no_forces):
+    return derivc.Params(pl.semimajor_ft, pl.semiminor_ft, pl.gm_ft3_s2, pl.rotation_rad_s, tuple(zonal), mass, *inertia, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), force_model)
+
+
+def inertia_matrix(ixx, iyy, izz, ixy, ixz, iyz):
+    return np.array([[ixx, -ixy, -ixz], [-ixy, iyy, -iyz], [-ixz, -iyz, izz]])  # TP eq. (156)
+
+
+def fly(x0, p, dt, n, method):
+    integ = integrator.Integrator(p, dt, method)
+    x = x0.copy()
+    for _ in range(n):
+        x = integ.step(x)
+    return x, integ
+
+
+def test_kernel_imports_nothing_but_numbers():
+    code = (
+        "import sys, harness.afrc.derivc, harness.afrc.integrator, harness.afrc.conversions, harness.afrc.state\n"
+        "bad = [m for m in ('pandas', 'tomllib', 'xml', 'xml.etree', 'rerun', 'jsbsim', 'harness.case', 'harness.vehicle') if m in sys.modules]\n"
+        "print(','.join(bad))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
+    assert out == "", f"the AFRC kernel imports {out}"
+
+
+# -- circular Kepler orbit ----------------------------------------------------
+
+R0_FT = ROUND.semimajor_ft + 1.0e6
+V_CIRC = math.sqrt(ROUND.gm_ft3_s2 / R0_FT)
+PERIOD_S = 2 * math.pi * math.sqrt(R0_FT**3 / ROUND.gm_ft3_s2)
+INCLINATION = math.radians(51.6)
+
+
+def kepler_start(p):
+    # Over the equator at lon 0, 1e6 ft up, heading 51.6 deg from north.
+    v_ned = (V_CIRC * math.cos(INCLINATION), V_CIRC * math.sin(INCLINATION), 0.0)
+    return conversions.initial_state(0.0, 0.0, 1.0e6, (0.0, 0.0, 0.0), "ned", v_ned, "eci", (0.0, 0.0, 0.0), ROUND, p)
+
+
+def analytic_position(t):
+    # r(t) = R (cos nt e1 + sin nt e2): e1 toward lon 0, e2 along the start velocity
+    e1 = np.array([1.0, 0.0, 0.0])
+    e2 = np.array([0.0, math.sin(INCLINATION), math.cos(INCLINATION)])
+    n = 2 * math.pi / PERIOD_S
+    return R0_FT * (math.cos(n * t) * e1 + math.sin(n * t) * e2)
+
+
+def test_kepler_orbit_second_order_convergence_of_the_tp_integrator():
+    # The TP's modified RK2 over one orbit (point gravity, no atmosphere):
+    # the error against the analytic orbit must fall 4x when dt halves.
+    # Measured: 122.7, 30.7, 7.67 ft at 2719, 5437, 10874 steps.
+    p = params(ROUND)
+    x0 = kepler_start(p)
+    errors = []
+    for n in (2719, 5437, 10874):
+        x, integ = fly(x0, p, PERIOD_S / n, n, "tp_rk2")
+        assert integ.evaluations == n + 1  # one DERIVC call a step, plus the seed
+        r = conversions.physical_state(x, p)["r_ecef_ft"]
+        errors.append(np.linalg.norm(r - analytic_position(PERIOD_S)))
+    assert 3.8 < errors[0] / errors[1] < 4.2 and 3.8 < errors[1] / errors[2] < 4.2
+    assert errors[1] < 40.0  # ft after 26 million ft of flight at dt = 1 s
+
+
+def test_kepler_orbit_rk4_and_reference_close_the_orbit():
+    # RK4 at dt = 1 s: (n dt)^4 R ~ 3e-5 ft per radian; measured 2e-6 ft.
+    # The reference (DOP853, rtol 1e-12): measured 6e-5 ft.
+    p = params(ROUND)
+    x0 = kepler_start(p)
+    n = 5437
+    x, _ = fly(x0, p, PERIOD_S / n, n, "rk4")
+    assert np.linalg.norm(conversions.physical_state(x, p)["r_ecef_ft"] - analytic_position(PERIOD_S)) < 1e-4
+    ps0 = conversions.physical_state(x0, p)
+    model = reference.ReferenceModel(ROUND, "point", 1.0, np.diag([1.0, 2.0, 3.0]), no_forces)
+    y0 = reference.initial_state(ps0["r_ecef_ft"], ps0["v_ecef_rel_fps"], ps0["T_ecef2b"], ps0["w_ib_b_rad_s"], ROUND)
+    times = [0.0, PERIOD_S / 4, PERIOD_S / 2, PERIOD_S]
+    for t, y in zip(times, reference.integrate(model, y0, times, 1e-12, 1e-9)):
+        assert np.linalg.norm(y[0:3] - analytic_position(t)) < 1e-3  # ft
+        assert abs(np.linalg.norm(y[3:6]) - V_CIRC) < 1e-9 * V_CIRC
+
+
+def test_j8_orbit_afrc_against_the_reference():
+    # The full TP gravity (J2..J8 with dJ2) on the rotating ellipsoid, one
+    # orbit, AFRC RK4 at dt = 1 s vs the ECI reference: the equations agree
+    # to the integrators' error (measured 6.2e-5 ft over 2.6e7 ft flown).
+    p = params(WGS84, zonal=gravity.zonal_for(WGS84, "J8"))
+    v_ned = (V_CIRC * math.cos(INCLINATION), V_CIRC * math.sin(INCLINATION) - (WGS84.semimajor_ft + 1e6) * WGS84.rotation_rad_s, 0.0)
+    x0 = conversions.initial_state(0.0, 0.0, 1.0e6, (0.0, 0.0, 0.0), "ned", v_ned, "eci", (0.0, 0.0, 0.0), WGS84, p)
+    ps0 = conversions.physical_state(x0, p)
+    model = reference.ReferenceModel(WGS84, "J8", 1.0, np.diag([1.0, 2.0, 3.0]), no_forces)
+    y0 = reference.initial_state(ps0["r_ecef_ft"], ps0["v_ecef_rel_fps"], ps0["T_ecef2b"], ps0["w_ib_b_rad_s"], WGS84)
+    n = 5400
+    x, _ = fly(x0, p, 1.0, n, "rk4")
+    (y,) = reference.integrate(model, y0, [0.0, float(n)], 1e-12, 1e-9)[1:]
+    ps = conversions.physical_state(x, p)
+    T_eci2ecef = rotations.T_eci2ecef(WGS84.rotation_rad_s * n)
+    assert np.linalg.norm(ps["r_ecef_ft"] - T_eci2ecef @ y[0:3]) < 2e-4
+    # the attitude (held fixed in ECI by zero inertial rates) rides along
+    # with the turning lv-frame in the AFRC states: it must stay put in ECI
+    q_eci2b = rotations.quat_from_dcm(ps["T_ecef2b"] @ T_eci2ecef)
+    assert rotations.attitude_error_rad(q_eci2b, y[6:10]) < 1e-10
+    r_afrc = ps["r_ecef_ft"]
+    # and J8 matters: the point-mass orbit ends miles away
+    assert np.linalg.norm(r_afrc - rotations.T_eci2ecef(WGS84.rotation_rad_s * n) @ analytic_position(n)) > 1e4
+
+
+# -- torque-free asymmetric body (NESC case 2 style) ---------------------------
+
+BRICK = (0.00189422, 0.006211019, 0.007194665, 0.0, 0.0, 0.0)
+
+
+def test_torque_free_body_reference_conserves_momentum_and_energy():
+    # Inertial angular momentum T_b2eci J w and kinetic energy w.J w / 2 of a
+    # free body are constant; DOP853 at rtol 1e-12 holds both to 1e-10.
+    J = inertia_matrix(*BRICK)
+    model = reference.ReferenceModel(ROUND, "point", 0.155404754, J, no_forces)
+    w0 = np.radians([10.0, 20.0, 30.0])
+    y0 = np.concatenate([[R0_FT, 0, 0], [0, V_CIRC, 0], [1.0, 0, 0, 0], w0])
+    times = list(np.linspace(0.0, 30.0, 7))
+    h0, e0 = J @ w0, 0.5 * w0 @ J @ w0
+    for y in reference.integrate(model, y0, times, 1e-12, 1e-9):
+        w = y[10:13]
+        h = rotations.dcm_from_quat(y[6:10]).T @ (J @ w)
+        assert np.linalg.norm(h - h0) < 1e-10 * np.linalg.norm(h0)
+        assert abs(0.5 * w @ J @ w - e0) < 1e-10 * e0
+
+
+@pytest.mark.parametrize("method, dt, bound_rad", [("rk4", 0.01, 1e-10), ("tp_rk2", 0.001, 2e-6)])
+def test_torque_free_body_afrc_attitude_matches_the_reference(method, dt, bound_rad):
+    # 30 s of tumbling at 10, 20, 30 deg/s in orbit (no aerodynamics): the
+    # AFRC attitude (lv-relative quaternion, rotated to ECI) against the
+    # reference.  Measured: RK4 at 0.01 s 2.5e-11 rad; TP RK2 at 0.001 s
+    # 7.5e-7 rad (3.0e-6 at 0.002 s: second order again).
+    p = params(ROUND, inertia=BRICK, mass=0.155404754)
+    v_ned = (0.0, V_CIRC, 0.0)
+    x0 = conversions.initial_state(0.3, 0.2, 1.0e6, (0.1, 0.2, 0.3), "ned", v_ned, "eci", tuple(np.radians([10.0, 20.0, 30.0])), ROUND, p)
+    ps0 = conversions.physical_state(x0, p)
+    model = reference.ReferenceModel(ROUND, "point", 0.155404754, inertia_matrix(*BRICK), no_forces)
+    y0 = reference.initial_state(ps0["r_ecef_ft"], ps0["v_ecef_rel_fps"], ps0["T_ecef2b"], ps0["w_ib_b_rad_s"], ROUND)
+    (y,) = reference.integrate(model, y0, [0.0, 30.0], 1e-12, 1e-9)[1:]
+    x, _ = fly(x0, p, dt, round(30.0 / dt), method)
+    T_ecef2b = conversions.physical_state(x, p)["T_ecef2b"]
+    q_afrc = rotations.quat_from_dcm(T_ecef2b)  # ECI = ECEF on a non-rotating planet
+    assert rotations.attitude_error_rad(q_afrc, y[6:10]) < bound_rad
+    assert np.max(np.abs(x[S.RATES] - y[10:13])) < bound_rad
+
+
+def test_rotational_equations_against_linear_algebra():
+    # Eqs. (159)-(169) with products of inertia against numpy's solve of
+    # I w' = M - w x I w.  With eq. (167)'s denominator (I_yy I_zz - I_xy^2)
+    # q' would be off: the TP typo this pins.
+    inertia = (3.0, 5.0, 7.0, 0.4, -0.9, 0.6)
+    moment = (1.5, -2.0, 0.7)
+    p = params(ROUND, inertia=inertia, force_model=lambda air: (0.0, 0.0, 0.0) + moment)
+    x = kepler_start(p)
+    x[S.RATES] = (0.3, -0.2, 0.5)
+    xdot = derivc.derivc(x.tolist(), p)
+    J = inertia_matrix(*inertia)
+    w = x[S.RATES]
+    expected = np.linalg.solve(J, np.array(moment) - np.cross(w, J @ w))
+    np.testing.assert_allclose(xdot[S.P : S.R + 1], expected, rtol=1e-13)
+    ixx, iyy, izz, ixy, ixz, iyz = inertia
+    t2 = J[1] @ expected  # T_2 of eq. (160), rebuilt
+    t3 = J[2] @ expected
+    q_eq167 = (expected[0] * (ixy * izz + ixz * iyz) + t2 * izz + t3 * iyz) / (iyy * izz - ixy**2)
+    assert abs(q_eq167 - expected[1]) > 1e-3
+
+
+def test_kernel_gravity_form_matches_the_vectorised_tp_gravity():
+    # gravity_lv_scalar (eqs. (108), (110) with (99)-(101)) against
+    # gravity_ecef rotated by eq. (103): two code paths, one set of equations.
+    for lat_gc in np.radians([-89.0, -45.0, 0.0, 20.0, 70.0]):
+        for r_ft in (WGS84.semimajor_ft, 1.5 * WGS84.semimajor_ft):
+            r_ecef = r_ft * np.array([math.cos(lat_gc) * math.cos(0.7), math.cos(lat_gc) * math.sin(0.7), math.sin(lat_gc)])
+            g_lv = rotations.T_ecef2lv(lat_gc, 0.7) @ gravity.gravity_ecef(r_ecef, WGS84, "J8")
+            north, down = gravity.gravity_lv_scalar(r_ft, lat_gc, WGS84.gm_ft3_s2, WGS84.semimajor_ft, gravity.zonal_for(WGS84, "J8"))
+            assert abs(north - g_lv[0]) < 1e-14 * abs(down) and abs(down - g_lv[2]) < 1e-14 * abs(down)
+
+
+# -- initial conditions ----------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "lat, lon, alt, euler_deg, frame, vel, rates_frame, rates_deg",
+    [
+        (35.0, -117.9, 30000.0, (10.0, -5.0, 250.0), "ned", (300.0, -40.0, 12.0), "ecef", (1.0, -2.0, 3.0)),
+        (-60.0, 170.0, 1.0e5, (-170.0, 80.0, 10.0), "body", (3000.0, 20.0, -50.0), "eci", (10.0, 20.0, 30.0)),
+        (0.0, 0.0, 0.0, (0.0, 0.0, 90.0), "ned", (0.0, 1000.0, -1000.0), "ecef", (0.0, 0.0, 0.0)),
+        (89.0, 45.0, 400000.0, (0.0, -89.0, 0.0), "ned", (0.0, 0.0, 0.0), "eci", (0.0, 0.0, 0.0)),
+    ],
+)
+def test_initial_state_round_trip(lat, lon, alt, euler_deg, frame, vel, rates_frame, rates_deg):
+    # Case quantities -> TP states -> the trajectory columns: exact to
+    # 1e-9 ft, 1e-9 ft/s and 1e-12 rad.
+    p = params(WGS84, zonal=gravity.zonal_for(WGS84, "J2"))
+    euler = tuple(math.radians(a) for a in euler_deg)
+    x0 = conversions.initial_state(math.radians(lat), math.radians(lon), alt, euler, frame, vel, rates_frame, tuple(math.radians(w) for w in rates_deg), WGS84, p)
+    ps = conversions.physical_state(x0, p)
+    out = trajectory.row(ps["t_s"], ps["r_ecef_ft"], ps["v_eci_fps"], ps["v_ecef_rel_fps"], ps["T_ecef2b"], ps["w_ib_b_rad_s"], ps["g_ecef_ftps2"], ps["earth_angle_rad"], ps["air"], (0, 0, 0), (0, 0, 0), WGS84)
+    assert abs(math.radians(out["latitude_deg"] - lat)) < 1e-12
+    assert abs(math.radians(out["longitude_deg"] - lon)) < 1e-12
+    assert abs(out["altitudeMsl_ft"] - alt) < 1e-8  # 2 ulp of the radius
+    T_ned2b = rotations.dcm_from_euler(*euler)
+    q_case = rotations.quat_from_dcm(T_ned2b)
+    q_out = rotations.quat_from_euler(*(math.radians(out[f"eulerAngle_deg_{a}"]) for a in ("Roll", "Pitch", "Yaw")))
+    assert rotations.attitude_error_rad(q_case, q_out) < 1e-12
+    v_ned = np.array([out[f"feVelocity_ft_s_{a}"] for a in "XYZ"])
+    expected_v = T_ned2b.T @ np.array(vel) if frame == "body" else np.array(vel)
+    assert np.max(np.abs(v_ned - expected_v)) < 1e-9 * max(1.0, np.abs(expected_v).max())
+    w_out = np.radians([out[f"bodyAngularRateWrtEi_deg_s_{a}"] for a in ("Roll", "Pitch", "Yaw")])
+    w_case = np.radians(rates_deg)
+    if rates_frame == "ecef":
+        T_ecef2b = T_ned2b @ rotations.T_ecef2ned(math.radians(lat), math.radians(lon))
+        w_case = w_case + T_ecef2b @ np.array([0.0, 0.0, WGS84.rotation_rad_s])
+    assert np.max(np.abs(w_out - w_case)) < 1e-12
+
+
+# -- range limits, TP section 14 ---------------------------------------------------
+
+
+def test_range_limits():
+    x = np.zeros(S.N_STATES)
+    x[S.RUH], x[S.PSIH] = -5.0, 3.0
+    x[S.QUAT] = (2.0, 0.0, 0.0, 0.0)
+    x[S.LON] = math.radians(181.0)
+    integrator.apply_range_limits(x)
+    assert x[S.RUH] == 5.0 and x[S.PSIH] == pytest.approx(3.0 + math.pi - 2 * math.pi)
+    assert x[S.LON] == pytest.approx(math.radians(-179.0)) and np.linalg.norm(x[S.QUAT]) == 1.0
+    x[S.LAT] = math.radians(89.95)
+    with pytest.raises(integrator.LatitudeLimitError, match="89.9 deg"):
+        integrator.apply_range_limits(x)
+    x[S.LAT], x[S.LON], x[S.PSIH] = math.radians(90.5), 0.0, 0.0
+    with pytest.warns(RuntimeWarning, match="89.9 deg"):
+        integrator.apply_range_limits(x, latitude_guard="warn")
+    # over the pole: reflected latitude, longitude and heading turned by pi
+    assert x[S.LAT] == pytest.approx(math.radians(89.5)) and x[S.LON] == pytest.approx(-math.pi) and x[S.PSIH] == pytest.approx(-math.pi)
+
+
+def test_unknown_integrator():
+    with pytest.raises(ValueError, match="unknown AFRC integrator"):
+        integrator.Integrator(params(ROUND), 0.01, "euler")
