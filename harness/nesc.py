@@ -191,3 +191,54 @@ def spread(case: int, column: str, sims=None):
         d = stack - stack[0]
         stack = stack - 360.0 * (d > 180.0) + 360.0 * (d < -180.0)  # others untouched
     return t, stack.min(axis=0), stack.max(axis=0), np.median(stack, axis=0)
+
+
+#: The quantities an engine's trajectory is held against (issue: altitude,
+#: latitude, longitude, velocity, Euler angles, body rates).
+COMPARED = (
+    "altitudeMsl_ft",
+    "latitude_deg",
+    "longitude_deg",
+    "feVelocity_ft_s_X",
+    "feVelocity_ft_s_Y",
+    "feVelocity_ft_s_Z",
+    "eulerAngle_deg_Yaw",
+    "eulerAngle_deg_Pitch",
+    "eulerAngle_deg_Roll",
+    "bodyAngularRateWrtEi_deg_s_Roll",
+    "bodyAngularRateWrtEi_deg_s_Pitch",
+    "bodyAngularRateWrtEi_deg_s_Yaw",
+)
+
+
+def _difference(column: str, a, b):
+    d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+    if column.startswith("eulerAngle_deg_"):
+        d = (d + 180.0) % 360.0 - 180.0  # Euler angles wrap
+    return d
+
+
+def compare(trajectory, case: int, sims=(4, 5, 6), quantities=COMPARED) -> list[dict]:
+    """An engine's trajectory (a mapping of column -> array on the 0.1 s
+    grid, e.g. a DataFrame) against the SIMs of `case`: per quantity, the
+    worst |difference| from the SIMs' median over the run, the SIMs' own
+    spread (worst max - min), and the worst |difference| from each SIM.
+    Quantities no chosen SIM logged are left out."""
+    rows = []
+    for q in quantities:
+        chosen = tuple(s for s in sims if s in _sims(case) and q in columns(case, s))
+        if not chosen:
+            continue
+        mine = np.asarray(trajectory[q], dtype=float)
+        if len(mine) != N_TIMES:
+            raise ValueError(f"the trajectory has {len(mine)} rows; NESC case {case} has {N_TIMES} (0 to 30 s every 0.1 s)")
+        _, lo, hi, median = spread(case, q, chosen)
+        rows.append(
+            {
+                "quantity": q,
+                "vs_median": float(np.max(np.abs(_difference(q, mine, median)))),
+                "spread": float(np.max(hi - lo)),
+                "vs_sim": {s: float(np.max(np.abs(_difference(q, mine, load(case, s)[q])))) for s in chosen},
+            }
+        )
+    return rows

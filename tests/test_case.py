@@ -169,7 +169,7 @@ def test_malformed_case_exits_2_with_one_line(scratch, text, field, words):
     "old, new, field, words",
     [
         ("v_down_fps = 0.0", "v_down_fps = 0.0\nu_fps = 1.0", "initial.u_fps", "not both"),
-        ("output_dt_s = 0.1", "output_dt_s = 0.015", "case.output_dt_s", "whole multiple"),
+        ("output_dt_s = 0.1", "output_dt_s = 0.0015", "case.output_dt_s", "whole multiple"),
         ('\nrates_frame = "eci"', "\n", "initial.rates_frame", "missing"),
         ('preset = "nesc"', 'preset = "mars"', "planet.preset", "not one of"),
         ('gravity = "J2"', 'gravity = "J2"\nsemiminor_ft = 3e7', "planet.semiminor_ft", "exceeds the semimajor"),
@@ -177,7 +177,7 @@ def test_malformed_case_exits_2_with_one_line(scratch, text, field, words):
         ('engines = ["afrc", "reference", "jsbsim"]', 'engines = ["afrc", "x-plane"]', "case.engines[1]", "not one of"),
         ('engines = ["afrc", "reference", "jsbsim"]', "engines = []", "case.engines", "at least 1"),
         ("duration_s = 30.0", 'duration_s = "30"', "case.duration_s", "expected a number"),
-        ("duration_s = 30.0", "duration_s = 30.005", "case.duration_s", "whole number of steps"),
+        ("duration_s = 30.0", "duration_s = 30.0005", "case.duration_s", "whole number of steps"),
         ("[case]", "[cases]\n[case]", "cases", "unknown section"),
         ("lon_deg = 0.0", "lon_deg = nan", "initial.lon_deg", "not finite"),
     ],

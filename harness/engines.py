@@ -1,0 +1,114 @@
+"""The Python engines, each turning a case into a trajectory (a DataFrame
+with the columns of harness.trajectory): `afrc` (NASA/TP-2016-218956, the
+kernel in harness.afrc) and `reference` (ECI truth, harness.reference)."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pandas as pd
+
+from harness import gravity, reference, trajectory
+from harness.afrc import conversions, derivc, integrator, state as S
+from harness.case import Case
+from harness.flight import ForceModel, initial_physical, output_steps, output_times
+from harness.vehicle import Vehicle
+
+TP_STATE_COLUMNS = ("tp_t", "tp_p", "tp_q", "tp_r", "tp_RUh", "tp_psih", "tp_Wh", "tp_e0", "tp_e1", "tp_e2", "tp_e3", "tp_dR", "tp_lambda", "tp_theta")
+
+
+def afrc_params(case: Case, vehicle: Vehicle, force_model) -> derivc.Params:
+    pl = case.planet
+    J = vehicle.inertia_slug_ft2  # [[Ixx, -Ixy, -Ixz], ...], TP eq. (156)
+    return derivc.Params(
+        pl.semimajor_ft, pl.semiminor_ft, pl.gm_ft3_s2, pl.rotation_rad_s, gravity.zonal_for(pl, case.gravity),
+        vehicle.mass_slug, J[0, 0], J[1, 1], J[2, 2], -J[0, 1], -J[0, 2], -J[1, 2],
+        case.wind.steady_fps, case.wind.shear_fps_per_ft, force_model,
+    )
+
+
+def _row(case, forces, ps):
+    F_aero, M_aero = forces.aero(ps["air"])
+    return trajectory.row(
+        ps["t_s"], ps["r_ecef_ft"], ps["v_eci_fps"], ps["v_ecef_rel_fps"], ps["T_ecef2b"], ps["w_ib_b_rad_s"],
+        ps["g_ecef_ftps2"], ps["earth_angle_rad"], ps["air"], F_aero, M_aero, case.planet,
+    )
+
+
+class Timing:
+    """Wall time of the integration alone (outputs excluded)."""
+
+    def __init__(self):
+        self.seconds = 0.0
+        self.steps = 0
+        self.evaluations = 0
+
+    @property
+    def us_per_step(self) -> float:
+        return 1e6 * self.seconds / self.steps if self.steps else float("nan")
+
+
+def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None) -> pd.DataFrame:
+    forces = ForceModel(case, vehicle)
+    p = afrc_params(case, vehicle, forces)
+    ini = case.initial
+    x = conversions.initial_state(
+        ini.lat_gd_rad, ini.lon_rad, ini.alt_gd_ft, ini.euler_ned_rad, ini.velocity_frame, ini.velocity_fps,
+        ini.rates_frame, ini.rates_rad_s, case.planet, p,
+    )
+    integ = integrator.Integrator(p, case.dt_s, case.integrators.afrc_method)
+    every = output_steps(case)
+    rows, states = [], []
+
+    def record(x):
+        rows.append(_row(case, forces, conversions.physical_state(x, p)))
+        states.append(x.copy())
+
+    record(x)
+    timing = timing or Timing()
+    for _ in range(len(output_times(case)) - 1):
+        t0 = time.perf_counter()
+        for _ in range(every):
+            x = integ.step(x)
+        timing.seconds += time.perf_counter() - t0
+        timing.steps += every
+        record(x)
+    timing.evaluations = integ.evaluations
+    frame = pd.DataFrame(rows)
+    frame["time"] = output_times(case)
+    tp = pd.DataFrame(np.array(states), columns=list(TP_STATE_COLUMNS))
+    return pd.concat([frame, tp], axis=1)
+
+
+def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None) -> pd.DataFrame:
+    forces = ForceModel(case, vehicle)
+    model = reference.ReferenceModel(case.planet, case.gravity, vehicle.mass_slug, vehicle.inertia_slug_ft2, forces, case.wind.steady_fps, case.wind.shear_fps_per_ft)
+    start = initial_physical(case)
+    y0 = reference.initial_state(start["r_ecef_ft"], start["v_ecef_rel_fps"], start["T_ecef2b"], start["w_ib_b_rad_s"], case.planet)
+    times = output_times(case)
+    breaks = sorted({t for s in case.inputs for t in s.time_s})
+    counting = _Counting(model)
+    t0 = time.perf_counter()
+    ys = reference.integrate(counting, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft, breaks)
+    timing = timing or Timing()
+    timing.seconds += time.perf_counter() - t0
+    timing.steps += round(case.duration_s / case.dt_s)
+    timing.evaluations = counting.calls
+    rows = [_row(case, forces, model.evaluate(float(t), y)) for t, y in zip(times, ys)]
+    return pd.DataFrame(rows)
+
+
+class _Counting:
+    """Counts right-hand-side evaluations of a ReferenceModel."""
+
+    def __init__(self, model):
+        self.model = model
+        self.calls = 0
+
+    def rhs(self, t, y):
+        self.calls += 1
+        return self.model.rhs(t, y)
+
+
+ENGINES = {"afrc": run_afrc, "reference": run_reference}

@@ -1,0 +1,92 @@
+"""What every Python engine shares for one case: the vehicle's force model
+fed with the engine's air data and the case's open-loop inputs, the initial
+state in common frames, and the output times."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from harness import geodesy, rotations
+from harness.afrc.derivc import AirData
+from harness.case import Case
+from harness.vehicle import Vehicle, VehicleError
+
+# The JSBSim properties an engine supplies to a vehicle file, from its air
+# data: exactly harness.vehicle.ENGINE_PROPERTIES (a test holds them equal).
+AIR_PROPERTIES = {
+    "simulation/sim-time-sec": lambda a: a.t_s,
+    "aero/qbar-psf": lambda a: a.qbar_psf,
+    "aero/alpha-rad": lambda a: a.alpha_rad,
+    "aero/beta-rad": lambda a: a.beta_rad,
+    "velocities/vt-fps": lambda a: a.vt_fps,
+    "velocities/mach": lambda a: a.mach,
+    "velocities/p-aero-rad_sec": lambda a: a.p_aero_rad_s,
+    "velocities/q-aero-rad_sec": lambda a: a.q_aero_rad_s,
+    "velocities/r-aero-rad_sec": lambda a: a.r_aero_rad_s,
+    "atmosphere/rho-slugs_ft3": lambda a: a.rho_slug_ft3,
+    "atmosphere/T-R": lambda a: a.temperature_R,
+    "atmosphere/P-psf": lambda a: a.pressure_psf,
+    "atmosphere/a-fps": lambda a: a.sound_fps,
+    "position/h-sl-ft": lambda a: a.h_ft,
+}
+
+
+class ForceModel:
+    """The vehicle file as a function of the air data and time: every
+    property the file reads comes from the air data or from a case input."""
+
+    def __init__(self, case: Case, vehicle: Vehicle):
+        scheduled = {s.property: s for s in case.inputs}
+        self.vehicle = vehicle
+        self.air = []
+        self.schedules = [(s.property, s.at) for s in case.inputs]
+        for name in vehicle.input_properties:
+            if name in scheduled:
+                continue
+            if name in AIR_PROPERTIES:
+                self.air.append((name, AIR_PROPERTIES[name]))
+            elif name not in vehicle.declared_properties:
+                raise VehicleError(vehicle.path, f"reads property {name!r}, which neither the engines (air data) nor the case's [[inputs]] supply")
+
+    def properties(self, air: AirData) -> dict:
+        props = {name: get(air) for name, get in self.air}
+        for name, at in self.schedules:
+            props[name] = at(air.t_s)
+        return props
+
+    def __call__(self, air: AirData):
+        F, M = self.vehicle.forces_moments(self.properties(air))
+        return (float(F[0]), float(F[1]), float(F[2]), float(M[0]), float(M[1]), float(M[2]))
+
+    def aero(self, air: AirData):
+        """The aerodynamic part alone, for the trajectory columns."""
+        loads = self.vehicle.loads(self.properties(air))
+        return loads.F_aero_body_lbf, loads.M_aero_body_ftlbf
+
+
+def initial_physical(case: Case) -> dict:
+    """The case's initial state in common frames, straight from the case
+    (independent of the AFRC initialisation): ECEF position, Earth-relative
+    velocity (ECEF axes), ECEF->body matrix, body rate relative to ECI."""
+    ini, planet = case.initial, case.planet
+    r_ecef = geodesy.geodetic_to_ecef(ini.lat_gd_rad, ini.lon_rad, ini.alt_gd_ft, planet)
+    T_ecef2ned = rotations.T_ecef2ned(ini.lat_gd_rad, ini.lon_rad)
+    T_ned2b = rotations.dcm_from_euler(*ini.euler_ned_rad)
+    T_ecef2b = T_ned2b @ T_ecef2ned
+    v = np.array(ini.velocity_fps)
+    v_ecef = T_ecef2b.T @ v if ini.velocity_frame == "body" else T_ecef2ned.T @ v
+    w = np.array(ini.rates_rad_s)
+    if ini.rates_frame == "ecef":
+        w = w + T_ecef2b @ np.array([0.0, 0.0, planet.rotation_rad_s])
+    return {"r_ecef_ft": r_ecef, "v_ecef_rel_fps": v_ecef, "T_ecef2b": T_ecef2b, "w_ib_b_rad_s": w}
+
+
+def output_steps(case: Case) -> int:
+    """Integration steps between two output times."""
+    return round(case.output_dt_s / case.dt_s)
+
+
+def output_times(case: Case) -> np.ndarray:
+    n = round(case.duration_s / case.output_dt_s)
+    return np.arange(n + 1) * case.output_dt_s
+

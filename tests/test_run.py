@@ -1,0 +1,90 @@
+"""`harness run` and `harness bench`: the trajectory contract on disk."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from harness import flight, trajectory, vehicle
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def run_cli(*args, cwd=ROOT):
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    return subprocess.run([sys.executable, "-m", "harness", *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=600)
+
+
+def test_run_writes_the_trajectories(tmp_path):
+    proc = run_cli("run", "cases/nesc_atmos_06.toml", "--engines", "afrc,reference", "--out", str(tmp_path))
+    assert proc.returncode == 0, proc.stderr
+    frames = {e: pd.read_parquet(tmp_path / f"{e}.parquet") for e in ("afrc", "reference")}
+    for name, frame in frames.items():
+        assert len(frame) == 301
+        np.testing.assert_allclose(frame["time"], np.arange(301) * 0.1, atol=1e-12)
+        for col in ("gePosition_ft_X", "eiPosition_ft_Z", "feVelocity_ft_s_Z", "altitudeMsl_ft", "latitude_deg", "longitude_deg",
+                    "localGravity_ft_s2", "eulerAngle_deg_Yaw", "eulerAngleLv_deg_Pitch", "bodyAngularRateWrtEi_deg_s_Roll",
+                    "airDensity_slug_ft3", "speedOfSound_ft_s", "mach", "dynamicPressure_lbf_ft2", "aero_bodyForce_lbf_X",
+                    "aero_bodyMoment_ftlbf_N", "latitudeGeocentric_deg", "radius_ft", "quatEcefToBody_0", "gravityEcef_ft_s2_Z"):
+            assert col in frame.columns, (name, col)
+            assert frame[col].notna().all()
+        assert (tmp_path / f"{name}.parquet").stat().st_mode & 0o044  # readable like any file
+    assert "tp_RUh" in frames["afrc"].columns and "tp_RUh" not in frames["reference"].columns
+    assert set(frames["reference"].columns) <= set(frames["afrc"].columns)
+    # the drop: both end 13,715 ft lower, within 1e-5 ft of each other
+    assert frames["afrc"]["altitudeMsl_ft"].iloc[-1] == pytest.approx(16284.447, abs=1e-3)
+    assert abs(frames["afrc"]["altitudeMsl_ft"].iloc[-1] - frames["reference"]["altitudeMsl_ft"].iloc[-1]) < 1e-5
+    assert list(tmp_path.glob(".*tmp")) == []
+
+
+def test_run_bad_case_exits_2(tmp_path):
+    bad = tmp_path / "cases" / "bad.toml"
+    bad.parent.mkdir()
+    (tmp_path / "aircraft").symlink_to(ROOT / "aircraft")
+    bad.write_text((ROOT / "cases" / "nesc_atmos_06.toml").read_text().replace("lat_gd_deg = 0.0", "lat_gd_deg = 91.0"))
+    proc = run_cli("run", str(bad), "--out", str(tmp_path / "out"))
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
+    assert "initial.lat_gd_deg" in proc.stderr
+    proc = run_cli("run", "cases/nesc_atmos_06.toml", "--engines", "afrc,warp", "--out", str(tmp_path / "out"))
+    assert proc.returncode == 2 and "warp" in proc.stderr
+
+
+def test_engine_failure_is_reported_and_the_others_run(tmp_path):
+    # 89.95 deg: beyond the TP's 89.9 deg limit (footnote 16) after one step.
+    polar = tmp_path / "cases" / "polar.toml"
+    polar.parent.mkdir()
+    (tmp_path / "aircraft").symlink_to(ROOT / "aircraft")
+    text = (ROOT / "cases" / "nesc_atmos_06.toml").read_text().replace("lat_gd_deg = 0.0", "lat_gd_deg = 89.95").replace("duration_s = 30.0", "duration_s = 0.2")
+    polar.write_text(text)
+    proc = run_cli("run", str(polar), "--engines", "afrc,reference", "--out", str(tmp_path / "out"))
+    assert proc.returncode == 1
+    assert "afrc ... FAILED: LatitudeLimitError" in proc.stdout and "89.9 deg" in proc.stdout
+    assert not (tmp_path / "out" / "afrc.parquet").exists()
+    assert (tmp_path / "out" / "reference.parquet").exists()
+
+
+def test_bench_json():
+    proc = run_cli("bench", "cases/nesc_atmos_06.toml", "--engines", "afrc", "--repeat", "1", "--json")
+    assert proc.returncode == 0, proc.stderr
+    result = json.loads(proc.stdout)
+    assert result["case"] == "nesc_atmos_06" and result["steps"] == 30000
+    assert result["engines"]["afrc"]["evaluations"] == 30001  # one DERIVC call a step, plus the seed
+    assert 0.0 < result["engines"]["afrc"]["us_per_step"] < 1e4
+
+
+def test_atomic_write_leaves_nothing_on_failure(tmp_path):
+    frame = pd.DataFrame({"time": [0.0], "bad": [object()]})  # pyarrow cannot write an object
+    with pytest.raises(Exception):
+        trajectory.write_parquet(frame, tmp_path / "x.parquet")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_engines_supply_exactly_the_properties_the_vehicle_reader_expects():
+    assert set(flight.AIR_PROPERTIES) == set(vehicle.ENGINE_PROPERTIES)
