@@ -15,7 +15,12 @@ from harness.case import Case
 from harness.flight import ForceModel, initial_physical, output_steps, output_times
 from harness.vehicle import Vehicle
 
-TP_STATE_COLUMNS = ("tp_t", "tp_p", "tp_q", "tp_r", "tp_RUh", "tp_psih", "tp_Wh", "tp_e0", "tp_e1", "tp_e2", "tp_e3", "tp_dR", "tp_lambda", "tp_theta")
+# The TP's states (harness.afrc.state, its units), then h-dot (eqs. (182),
+# (184)) and the Euler-angle rates relative to the lv-frame (eqs. (179)-(181)).
+TP_COLUMNS = (
+    "tp_t", "tp_p", "tp_q", "tp_r", "tp_RUh", "tp_psih", "tp_Wh", "tp_e0", "tp_e1", "tp_e2", "tp_e3", "tp_dR", "tp_lambda", "tp_theta",
+    "tp_hdot_ft_s", "tp_phidot_rad_s", "tp_thetadot_rad_s", "tp_psidot_rad_s",
+)
 
 
 def afrc_params(case: Case, vehicle: Vehicle, force_model) -> derivc.Params:
@@ -62,8 +67,9 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None) -> pd.D
     rows, states = [], []
 
     def record(x):
-        rows.append(_row(case, forces, conversions.physical_state(x, p)))
-        states.append(x.copy())
+        ps = conversions.physical_state(x, p)
+        rows.append(_row(case, forces, ps))
+        states.append([*x, ps["h_dot_fps"], *ps["euler_rates_lv_rad_s"]])
 
     record(x)
     timing = timing or Timing()
@@ -77,7 +83,7 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None) -> pd.D
     timing.evaluations = integ.evaluations
     frame = pd.DataFrame(rows)
     frame["time"] = output_times(case)
-    tp = pd.DataFrame(np.array(states), columns=list(TP_STATE_COLUMNS))
+    tp = pd.DataFrame(np.array(states), columns=list(TP_COLUMNS))
     return pd.concat([frame, tp], axis=1)
 
 

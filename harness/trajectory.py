@@ -28,8 +28,11 @@ Columns (unit in the name; frames stated):
   trueAirspeed_ft_s, mach, dynamicPressure_lbf_ft2, alpha_deg, beta_deg
   aero_bodyForce_lbf_X/Y/Z              aerodynamic force, body axes
   aero_bodyMoment_ftlbf_L/M/N           aerodynamic moment about the CG, body axes
-An engine may add columns of its own with a prefix (the AFRC engine: `tp_*`,
-its states).
+An engine may add columns of its own with a prefix.  The AFRC engine adds
+  tp_t, tp_p, tp_q, tp_r, tp_RUh, tp_psih, tp_Wh, tp_e0..tp_e3, tp_dR,
+  tp_lambda, tp_theta                   its states, units of harness.afrc.state
+  tp_hdot_ft_s                          rate of the radial height h (TP eqs. (182), (184))
+  tp_phidot/thetadot/psidot_rad_s       Euler-angle rates relative to the lv-frame (eqs. (179)-(181))
 """
 
 from __future__ import annotations

@@ -224,7 +224,9 @@ def test_initial_state_round_trip(lat, lon, alt, euler_deg, frame, vel, rates_fr
     out = trajectory.row(ps["t_s"], ps["r_ecef_ft"], ps["v_eci_fps"], ps["v_ecef_rel_fps"], ps["T_ecef2b"], ps["w_ib_b_rad_s"], ps["g_ecef_ftps2"], ps["earth_angle_rad"], ps["air"], (0, 0, 0), (0, 0, 0), WGS84)
     assert abs(math.radians(out["latitude_deg"] - lat)) < 1e-12
     assert abs(math.radians(out["longitude_deg"] - lon)) < 1e-12
-    assert abs(out["altitudeMsl_ft"] - alt) < 1e-8  # 2 ulp of the radius
+    # 1e-9 ft is below what a double holds at the Earth radius: the TP forms
+    # R = R_earth + dR (spacing 3.7e-9 ft).  Measured worst 9.4e-9 ft (2.5 ulp).
+    assert abs(out["altitudeMsl_ft"] - alt) < 1e-8
     T_ned2b = rotations.dcm_from_euler(*euler)
     q_case = rotations.quat_from_dcm(T_ned2b)
     q_out = rotations.quat_from_euler(*(math.radians(out[f"eulerAngle_deg_{a}"]) for a in ("Roll", "Pitch", "Yaw")))
@@ -264,3 +266,32 @@ def test_range_limits():
 def test_unknown_integrator():
     with pytest.raises(ValueError, match="unknown AFRC integrator"):
         integrator.Integrator(params(ROUND), 0.01, "euler")
+
+
+def test_derived_rates_against_finite_differences_of_the_trajectory(root):
+    # h-dot (eqs. (182), (184)) and the lv Euler-angle rates (eqs. (179)-(181))
+    # against a five-point central difference of the flown h and Euler
+    # angles, output every 10 ms for 1 s of NESC cases 9 (climbing
+    # cannonball) and 2 (tumbling brick).  The stencil's truncation (h^4/30
+    # f^(5)) is negligible; its noise is the quantisation of h, formed from
+    # R ~ 2.09e7 ft (3.7e-9 ft): 1.5 x 3.7e-9 / 0.01 = 6e-7 ft/s.  Bounds:
+    # 2e-6 ft/s and 1e-9 rad/s.  Flown with RK4: the slope of a TP-RK2
+    # solution departs from f(x) by its own error rate, ~ (w dt)^2 w = 2e-8
+    # rad/s for the brick, which would hide the equations under test.
+    import dataclasses
+
+    from harness import engines
+    from harness.case import load_case
+    from harness.vehicle import load_vehicle
+
+    checks = [(9, "altitudeRadial_ft", "tp_hdot_ft_s", 2e-6), (2, "eulerAngleLv_deg_Pitch", "tp_thetadot_rad_s", 1e-9), (2, "eulerAngleLv_deg_Roll", "tp_phidot_rad_s", 1e-9), (2, "eulerAngleLv_deg_Yaw", "tp_psidot_rad_s", 1e-9)]
+    for number, column, rate, bound in checks:
+        case = load_case(root / "cases" / f"nesc_atmos_{number:02d}.toml")
+        case = dataclasses.replace(case, duration_s=1.0, output_dt_s=0.01, integrators=dataclasses.replace(case.integrators, afrc_method="rk4"))
+        frame = engines.run_afrc(case, load_vehicle(case.root, case.vehicle))
+        f = frame[column].to_numpy()
+        if column.startswith("euler"):
+            f = np.unwrap(np.radians(f))
+        h = case.output_dt_s
+        five_point = (-f[4:] + 8 * f[3:-1] - 8 * f[1:-3] + f[:-4]) / (12 * h)
+        assert np.max(np.abs(five_point - frame[rate].to_numpy()[2:-2])) < bound, column

@@ -85,4 +85,18 @@ def physical_state(x: np.ndarray, p: Params) -> dict:
         "air": out["air"],
         "force_body_lbf": out["force_body_lbf"],
         "moment_body_ftlbf": out["moment_body_ftlbf"],
+        "h_dot_fps": out["h_dot_fps"],
+        "euler_rates_lv_rad_s": euler_rates(x[S.QUAT], out["rates_lv_rad_s"]),
     }
+
+
+def euler_rates(q_lv2b, rates_lv_rad_s):
+    """(phi-dot, theta-dot, psi-dot) of the Euler angles relative to the lv-frame
+    from the body rates relative to it.  TP eqs. (179)-(181); singular at
+    theta = +-90 deg."""
+    phi, theta, _ = rotations.euler_from_quat(q_lv2b)
+    p_lv, q_lv, r_lv = rates_lv_rad_s
+    theta_dot = q_lv * math.cos(phi) - r_lv * math.sin(phi)  # eq. (179)
+    psi_dot = (r_lv * math.cos(phi) + q_lv * math.sin(phi)) / math.cos(theta)  # eq. (180)
+    phi_dot = p_lv + psi_dot * math.sin(theta)  # eq. (181)
+    return phi_dot, theta_dot, psi_dot

@@ -175,7 +175,12 @@ def derivc(x, p: Params, outputs: dict | None = None):
     d_e3 = 0.5 * (-e2 * p_lv + e1 * q_lv + e0 * r_lv)
 
     if outputs is not None:
+        e2 = 1.0 - ratio2
+        # eq. (184) (eq. (183) simplified): the local radius changes as the
+        # vehicle moves in latitude; eq. (182): h-dot = R-dot - R_local-dot.
+        r_local_dot = -(r_local * u_h * cos_psih * e2 * cos_lam * sin_lam) / (r_ft * (1.0 - e2 * cos_lam * cos_lam))
         outputs.update(
+            h_dot_fps=d_dr - r_local_dot,
             air=air,
             r_ft=r_ft,
             r_local_ft=r_local,
