@@ -307,6 +307,7 @@ class Case:
     inputs: tuple[InputSchedule, ...]
     integrators: Integrators
     tolerances: tuple[Tolerance, ...] = field(default=())
+    identity: dict = field(default_factory=dict)  # quantity -> why a t = 0 difference is expected
 
     @property
     def vehicle_xml(self) -> Path:
@@ -387,7 +388,9 @@ _TOLERANCE_SPEC = {
     "reason": _Text(),
 }
 
-_TOP_SECTIONS = ("case", "planet", "initial", "wind", "inputs", "integrator", "tolerances")
+_TOP_SECTIONS = ("case", "planet", "initial", "wind", "inputs", "integrator", "tolerances", "identity")
+# harness.identity.QUANTITIES: what the t = 0 identity check compares
+IDENTITY_QUANTITIES = ("position", "velocity", "attitude", "rates", "mass", "cg", "inertia", "aero_force", "aero_moment", "external_force", "external_moment")
 
 
 def _resolve_planet(raw: dict, where: _Where) -> tuple[Planet, str]:
@@ -532,6 +535,8 @@ def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
     inputs = _resolve_inputs(raw.get("inputs", []), top.child("inputs"), duration)
     integrators = _resolve_integrators(raw.get("integrator", {}), top.child("integrator"))
     tolerances = _resolve_tolerances(raw.get("tolerances", {}), top.child("tolerances"), meta["engines"])
+    identity = _fields(raw.get("identity", {}), top.child("identity"), {q: _Text(default=None) for q in IDENTITY_QUANTITIES})
+    identity = {q: reason for q, reason in identity.items() if reason is not None}
     vehicle, root = _resolve_vehicle(meta["vehicle"], Path(path), root, where_case.child("vehicle"))
     return Case(
         path=Path(path),
@@ -551,6 +556,7 @@ def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
         inputs=inputs,
         integrators=integrators,
         tolerances=tolerances,
+        identity=identity,
     )
 
 
@@ -651,6 +657,8 @@ def render_case(case: Case) -> str:
         ("rtol", ints.reference_rtol, "scipy DOP853"),
         ("atol_ft", ints.reference_atol_ft, ""),
     ])
+    if case.identity:
+        lines += _toml_table("identity", [(q, reason, "expected t=0 difference") for q, reason in case.identity.items()])
     for t in case.tolerances:
         lines += _toml_table(f"tolerances.{t.name}", [
             ("pair", "-".join(t.pair), ""),

@@ -82,6 +82,7 @@ def _run(args) -> int:
         return EXIT_BAD_INPUT
     out = Path(args.out) if args.out else Path("out") / case.name
     status = EXIT_OK
+    frames = {}
     for name in names:
         timing = Timing()
         print(f"{case.name}: {name} ... ", end="", flush=True)
@@ -92,11 +93,22 @@ def _run(args) -> int:
             status = EXIT_RUN_FAILED
             continue
         write_parquet(frame, out / f"{name}.parquet")
+        frames[name] = frame
         last = frame.iloc[-1]
         print(
             f"{timing.seconds:.2f} s, {timing.us_per_step:.1f} us/step -> {out / (name + '.parquet')}; "
             f"t = {last['time']:g} s: alt {last['altitudeMsl_ft']:.6f} ft, lat {last['latitude_deg']:.9f} deg, lon {last['longitude_deg']:.9f} deg"
         )
+    if "afrc" in frames and "jsbsim" in frames:
+        from harness import identity
+
+        rows = identity.check(case, vehicle, frames["afrc"], frames["jsbsim"])
+        print(identity.table(rows))
+        bad = identity.failures(rows)
+        if bad:
+            worst = ", ".join(f"{r['quantity']} {r['difference']:.3g} {r['unit']} > {r['limit']:.0e}" for r in bad)
+            print(f"harness run: {case.name}: the t=0 identity check fails ({worst}): AFRC and JSBSim do not start from the same state and vehicle", file=sys.stderr)
+            status = EXIT_RUN_FAILED
     return status
 
 

@@ -1,6 +1,7 @@
-"""The Python engines, each turning a case into a trajectory (a DataFrame
-with the columns of harness.trajectory): `afrc` (NASA/TP-2016-218956, the
-kernel in harness.afrc) and `reference` (ECI truth, harness.reference)."""
+"""The engines, each turning a case into a trajectory (a DataFrame with the
+columns of harness.trajectory): `afrc` (NASA/TP-2016-218956, the kernel in
+harness.afrc), `reference` (ECI truth, harness.reference) and `jsbsim`
+(JSBSim itself, harness.engine_jsbsim)."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ import pandas as pd
 from harness import gravity, reference, trajectory
 from harness.afrc import conversions, derivc, integrator, state as S
 from harness.case import Case
+from harness.engine_jsbsim import run_jsbsim
 from harness.flight import ForceModel, initial_physical, output_steps, output_times
 from harness.vehicle import Vehicle
 
@@ -34,10 +36,11 @@ def afrc_params(case: Case, vehicle: Vehicle, force_model) -> derivc.Params:
 
 
 def _row(case, forces, ps):
-    F_aero, M_aero = forces.aero(ps["air"])
+    loads = forces.loads(ps["air"])
     return trajectory.row(
         ps["t_s"], ps["r_ecef_ft"], ps["v_eci_fps"], ps["v_ecef_rel_fps"], ps["T_ecef2b"], ps["w_ib_b_rad_s"],
-        ps["g_ecef_ftps2"], ps["earth_angle_rad"], ps["air"], F_aero, M_aero, case.planet,
+        ps["g_ecef_ftps2"], ps["earth_angle_rad"], ps["air"], loads.F_aero_body_lbf, loads.M_aero_body_ftlbf, case.planet,
+        loads.F_external_body_lbf, loads.M_external_body_ftlbf,
     )
 
 
@@ -117,4 +120,4 @@ class _Counting:
         return self.model.rhs(t, y)
 
 
-ENGINES = {"afrc": run_afrc, "reference": run_reference}
+ENGINES = {"afrc": run_afrc, "reference": run_reference, "jsbsim": run_jsbsim}

@@ -58,10 +58,10 @@ class ForceModel:
         F, M = self.vehicle.forces_moments(self.properties(air))
         return (float(F[0]), float(F[1]), float(F[2]), float(M[0]), float(M[1]), float(M[2]))
 
-    def aero(self, air: AirData):
-        """The aerodynamic part alone, for the trajectory columns."""
-        loads = self.vehicle.loads(self.properties(air))
-        return loads.F_aero_body_lbf, loads.M_aero_body_ftlbf
+    def loads(self, air: AirData):
+        """Aerodynamic and external parts apart (harness.vehicle.Loads), for
+        the trajectory columns."""
+        return self.vehicle.loads(self.properties(air))
 
 
 def initial_physical(case: Case) -> dict:

@@ -28,6 +28,8 @@ Columns (unit in the name; frames stated):
   trueAirspeed_ft_s, mach, dynamicPressure_lbf_ft2, alpha_deg, beta_deg
   aero_bodyForce_lbf_X/Y/Z              aerodynamic force, body axes
   aero_bodyMoment_ftlbf_L/M/N           aerodynamic moment about the CG, body axes
+  external_bodyForce_lbf_X/Y/Z          force of the file's <external_reactions>, body axes
+  external_bodyMoment_ftlbf_L/M/N       their moment about the CG, body axes
 An engine may add columns of its own with a prefix.  The AFRC engine adds
   tp_t, tp_p, tp_q, tp_r, tp_RUh, tp_psih, tp_Wh, tp_e0..tp_e3, tp_dR,
   tp_lambda, tp_theta                   its states, units of harness.afrc.state
@@ -61,12 +63,15 @@ def row(
     aero_force_body_lbf,
     aero_moment_body_ftlbf,
     planet: Planet,
+    external_force_body_lbf=(0.0, 0.0, 0.0),
+    external_moment_body_ftlbf=(0.0, 0.0, 0.0),
 ) -> dict:
     """The columns of one output time from an engine's physical state:
     ECEF position, inertial velocity (ECI axes), Earth-relative velocity
     (ECEF axes), ECEF->body matrix, inertial body rates, gravitation (ECEF),
-    the Earth rotation angle, the air data (harness.afrc.derivc.AirData) and
-    the aerodynamic force and moment."""
+    the Earth rotation angle, the air data (harness.afrc.derivc.AirData), the
+    aerodynamic force and moment and the external (<external_reactions>)
+    force and moment."""
     r_ecef = np.asarray(r_ecef_ft, dtype=float)
     r_ft, lat_gc, lon = (float(v) for v in geodesy.geocentric(r_ecef))
     lat_gd, alt_gd, _ = geodesy.tp_geodetic_scalar(r_ft, lat_gc, planet.semimajor_ft, planet.semiminor_ft)
@@ -118,6 +123,8 @@ def row(
     )
     out.update(zip(("aero_bodyForce_lbf_X", "aero_bodyForce_lbf_Y", "aero_bodyForce_lbf_Z"), aero_force_body_lbf))
     out.update(zip(("aero_bodyMoment_ftlbf_L", "aero_bodyMoment_ftlbf_M", "aero_bodyMoment_ftlbf_N"), aero_moment_body_ftlbf))
+    out.update(zip(("external_bodyForce_lbf_X", "external_bodyForce_lbf_Y", "external_bodyForce_lbf_Z"), external_force_body_lbf))
+    out.update(zip(("external_bodyMoment_ftlbf_L", "external_bodyMoment_ftlbf_M", "external_bodyMoment_ftlbf_N"), external_moment_body_ftlbf))
     return {k: float(v) for k, v in out.items()}
 
 

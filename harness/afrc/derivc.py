@@ -147,7 +147,10 @@ def derivc(x, p: Params, outputs: dict | None = None):
 
     # -- Translational equations, section 8 -------------------------------
     d_ruh = r_ft * a_xh  # eq. (134)
-    d_psih = v_lv * math.tan(lam) / r_ft + a_yh / u_h  # eq. (135)
+    # eq. (135).  At U_h = 0 the h-frame is undefined (TP footnote 15): with
+    # no horizontal velocity the heading has no effect, and it is held
+    # (a vertical drop over a non-rotating planet, NESC case 4).
+    d_psih = v_lv * math.tan(lam) / r_ft + a_yh / u_h if u_h != 0.0 else 0.0
     d_wh = a_zh - u_h * u_h / r_ft  # eq. (136)
     d_lam = u_lv / r_ft  # eq. (137)
     d_theta = v_lv / (r_ft * cos_lam) - p.omega_rad_s  # eq. (138)

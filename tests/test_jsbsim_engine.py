@@ -1,0 +1,133 @@
+"""The JSBSim engine: JSBSim itself flies the case from the same aircraft
+file; its initial state must be the AFRC engine's (the t = 0 identity
+check), and its trajectories are held against the NESC SIMs."""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from harness import engine_jsbsim, engines, identity, nesc
+from harness.case import load_case
+from harness.vehicle import load_vehicle
+
+ROOT = Path(__file__).resolve().parent.parent
+CASES = sorted((ROOT / "cases").glob("*.toml"))
+HIGHER_ORDER = {"rate_rotational": "ab4", "rate_translational": "ab4", "position_rotational": "buss1", "position_translational": "ab4"}
+
+
+def _short(path, seconds=0.1):
+    case = load_case(path)
+    return dataclasses.replace(case, duration_s=seconds)
+
+
+@pytest.mark.parametrize("path", CASES, ids=lambda p: p.stem)
+def test_identity_check_passes_on_every_shipped_case(path):
+    case = _short(path)
+    vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
+    rows = identity.check(case, vehicle, engines.run_afrc(case, vehicle), engine_jsbsim.run_jsbsim(case))
+    assert identity.failures(rows) == [], identity.table(rows)
+    # the inertial rates of NESC case 2 reach JSBSim through its Earth-relative
+    # ic/p|q|r-rad_sec (docs/jsbsim.md): they must arrive exact
+    assert next(r for r in rows if r["quantity"] == "rates")["difference"] < 1e-12
+
+
+def test_identity_check_fails_on_a_mismatched_vehicle(tmp_path):
+    # JSBSim flies a copy of the sphere whose mass is 2 % larger; the AFRC
+    # side reads the original: the check must fail on mass (and only on the
+    # quantities the mass changes at t = 0).
+    (tmp_path / "aircraft" / "nesc_sphere").mkdir(parents=True)
+    text = (ROOT / "aircraft" / "nesc_sphere" / "nesc_sphere.xml").read_text()
+    assert "<emptywt unit=\"LBS\"> 32.174049 </emptywt>" in text
+    (tmp_path / "aircraft" / "nesc_sphere" / "nesc_sphere.xml").write_text(text.replace("32.174049 </emptywt>", "32.81753 </emptywt>"))
+    case = _short(ROOT / "cases" / "nesc_atmos_06.toml")
+    vehicle = load_vehicle(case.root, case.vehicle)
+    rows = identity.check(case, vehicle, engines.run_afrc(case, vehicle), engine_jsbsim.run_jsbsim(dataclasses.replace(case, root=tmp_path)))
+    failed = {r["quantity"] for r in identity.failures(rows)}
+    assert "mass" in failed
+    assert abs(next(r for r in rows if r["quantity"] == "mass")["difference"] - 0.02 / 1.02) < 1e-6
+
+
+def test_a_broken_aircraft_file_is_an_error_and_the_interpreter_lives(tmp_path):
+    (tmp_path / "aircraft" / "nesc_sphere").mkdir(parents=True)
+    (tmp_path / "aircraft" / "nesc_sphere" / "nesc_sphere.xml").write_text("<fdm_config name='x'><metrics>")
+    case = dataclasses.replace(_short(ROOT / "cases" / "nesc_atmos_06.toml"), root=tmp_path)
+    with pytest.raises(engine_jsbsim.JSBSimError, match="nesc_atmos_06: JSBSim"):
+        engine_jsbsim.run_jsbsim(case)
+    # a planet JSBSim refuses: GeographicLib's exception ends the child, not us
+    bad_planet = dataclasses.replace(_short(ROOT / "cases" / "nesc_atmos_06.toml"), planet=case.planet.replace(semimajor_ft=-1.0))
+    with pytest.raises(engine_jsbsim.JSBSimError, match="Equatorial radius is not positive"):
+        engine_jsbsim.run_jsbsim(bad_planet)
+
+
+def test_harness_run_on_a_broken_aircraft_file_exits_nonzero(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    (tmp_path / "aircraft" / "nesc_sphere").mkdir(parents=True)
+    (tmp_path / "aircraft" / "nesc_sphere" / "nesc_sphere.xml").write_text("<fdm_config name='x'><metrics>")
+    (tmp_path / "cases").mkdir()
+    shutil.copy(ROOT / "cases" / "nesc_atmos_06.toml", tmp_path / "cases" / "c.toml")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.run([sys.executable, "-m", "harness", "run", str(tmp_path / "cases" / "c.toml"), "--out", str(tmp_path / "out")], capture_output=True, text=True, env=env, timeout=120)
+    assert proc.returncode == 2 and "nesc_sphere.xml" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_jsbsim_t0_air_data_omit_the_wind():
+    # The reason cases 7 and 8 give for their t = 0 aero force: JSBSim's
+    # run_ic computes the air data before the wind acts, its first step has it.
+    case = _short(ROOT / "cases" / "nesc_atmos_07.toml", 0.2)
+    j = engine_jsbsim.run_jsbsim(case)
+    a = engines.run_afrc(case, load_vehicle(case.root, case.vehicle))
+    assert j["trueAirspeed_ft_s"].iloc[0] == 0.0 and a["trueAirspeed_ft_s"].iloc[0] == pytest.approx(20.0, abs=1e-9)
+    assert abs(j["trueAirspeed_ft_s"].iloc[1] - a["trueAirspeed_ft_s"].iloc[1]) < 1e-5
+
+
+@functools.cache
+def _trajectory(number: int, higher_order: bool):
+    case = load_case(ROOT / "cases" / f"nesc_atmos_{number:02d}.toml")
+    if higher_order:
+        case = dataclasses.replace(case, integrators=dataclasses.replace(case.integrators, jsbsim=HIGHER_ORDER))
+    return engine_jsbsim.run_jsbsim(case)
+
+
+def _flown(number: int, higher_order: bool, sims=(4, 5, 6)):
+    return nesc.compare(_trajectory(number, higher_order), number, sims=sims)
+
+
+def _worst(rows, prefix):
+    return max(r["vs_median"] for r in rows if r["quantity"].startswith(prefix))
+
+
+@pytest.mark.parametrize("number", [1, 2, 3, 6, 9])
+def test_jsbsim_translation_against_the_sims(number):
+    # Altitude, latitude, longitude and velocity at the cases' dt = 0.001 s.
+    # With AB4 rates and Buss1 attitude: inside the spread of SIMs 4/5/6.
+    # With JSBSim's defaults (rect-Euler, AB2, rect-Euler, AB3): inside the
+    # spread of all the SIMs; measured just outside SIMs 4/5/6 on one
+    # quantity (case 3 vertical speed, 2.7e-7 vs 2.2e-7 ft/s).  Floors as in
+    # test_nesc_engines.py (round-off of each quantity).
+    import test_nesc_engines as t
+
+    translation = ("altitude", "latitude", "longitude", "feVelocity")
+    for higher_order, sims in [(True, (4, 5, 6)), (False, nesc.sims(number))]:
+        for r in _flown(number, higher_order, sims):
+            if r["quantity"].startswith(translation):
+                assert r["vs_median"] <= max(r["spread"], t.FLOORS[r["quantity"]]), (higher_order, r)
+
+
+def test_jsbsim_attitude_with_default_and_higher_order_integrators():
+    # NESC case 2 (tumbling brick): JSBSim's default attitude integrator is
+    # first order; measured 0.25 deg from the SIMs' median at dt = 0.001 s
+    # (2.5 deg at 0.01 s per docs/jsbsim.md), the SIMs 4/5/6 spread 0.0104.
+    # AB4 rates and Buss1 attitude: 0.0105 deg Euler, 5e-5 deg/s rates.
+    default, higher = _flown(2, False), _flown(2, True)
+    assert 0.1 < _worst(default, "eulerAngle") < 0.5
+    assert _worst(higher, "eulerAngle") < 0.011
+    assert _worst(higher, "bodyAngularRate") < 1e-4
