@@ -131,3 +131,19 @@ def test_jsbsim_attitude_with_default_and_higher_order_integrators():
     assert 0.1 < _worst(default, "eulerAngle") < 0.5
     assert _worst(higher, "eulerAngle") < 0.011
     assert _worst(higher, "bodyAngularRate") < 1e-4
+
+
+@pytest.mark.parametrize("number", [4, 5])
+def test_jsbsim_flies_the_case_planet(number):
+    # NESC cases 4 and 5: a round Earth of radius 20902254.5305 ft with 1/r^2
+    # gravity (simulation/gravity-model 0), not rotating in case 4.  Applied
+    # through load_planet, JSBSim must fly the AFRC engine's trajectory
+    # (measured 1.5e-6 / 1.8e-6 ft at 30 s); on JSBSim's default WGS-84 J2
+    # planet the drop would differ by feet (the 0.3 % larger radius alone
+    # changes gravity by 0.2 %).
+    case = load_case(ROOT / "cases" / f"nesc_atmos_{number:02d}.toml")
+    j = engine_jsbsim.run_jsbsim(case)
+    a = engines.run_afrc(case, load_vehicle(case.root, case.vehicle))
+    assert abs(j["radius_ft"].iloc[0] - (20902254.5305 + 30000.0)) < 1e-6
+    assert np.max(np.abs(j["altitudeMsl_ft"] - a["altitudeMsl_ft"])) < 1e-5
+    assert np.max(np.abs(j["localGravity_ft_s2"] - a["localGravity_ft_s2"])) < 1e-12 * 32.2
