@@ -99,6 +99,8 @@ def _run(args) -> int:
             f"{timing.seconds:.2f} s, {timing.us_per_step:.1f} us/step -> {out / (name + '.parquet')}; "
             f"t = {last['time']:g} s: alt {last['altitudeMsl_ft']:.6f} ft, lat {last['latitude_deg']:.9f} deg, lon {last['longitude_deg']:.9f} deg"
         )
+    if len(frames) >= 1:
+        status = max(status, _compare(case, frames, out))
     if "afrc" in frames and "jsbsim" in frames:
         from harness import identity
 
@@ -110,6 +112,30 @@ def _run(args) -> int:
             print(f"harness run: {case.name}: the t=0 identity check fails ({worst}): AFRC and JSBSim do not start from the same state and vehicle", file=sys.stderr)
             status = EXIT_RUN_FAILED
     return status
+
+
+# The quantities the run prints (all of them go to metrics.json).
+_SUMMARY = ("position_error_ft", "altitude_ft", "latitude_ft", "longitude_ft", "attitude_error_rad", "gravity_magnitude_ftps2")
+
+
+def _compare(case, frames: dict, out: Path) -> int:
+    from harness import compare
+    from harness.trajectory import write_json, write_parquet
+
+    pairs = compare.pairs_for(list(frames))
+    first = "afrc" if "afrc" in frames else next(iter(frames))
+    model = compare.model_differences(frames[first], case.planet)
+    write_parquet(model, out / "model_diff.parquet")
+    result = {"case": case.name, "model_engine": first, "model": compare.metrics(model), "pairs": {}}
+    if pairs:
+        differences = {f"{a}-{b}": compare.trajectory_differences(frames[a], frames[b], case.planet) for a, b in pairs}
+        write_parquet(compare.wide(differences), out / "diff.parquet")
+        result["pairs"] = {pair: compare.metrics(frame) for pair, frame in differences.items()}
+        print(f"  {'difference':<26}" + "".join(f" {pair + ' max':>22}" for pair in differences))
+        for q in _SUMMARY:
+            print(f"  {q:<26}" + "".join(f" {result['pairs'][pair][q]['max']:>22.3g}" for pair in differences))
+    write_json(result, out / "metrics.json")
+    return EXIT_OK
 
 
 def _bench(args) -> int:

@@ -94,7 +94,11 @@ def _row(fdm, case: Case) -> dict:
         _vector(fdm, "velocities/ecef-{}-fps"),
         T_ecef2b,
         np.array([fdm["velocities/pi-rad_sec"], fdm["velocities/qi-rad_sec"], fdm["velocities/ri-rad_sec"]]),
-        T_ecef2b.T @ (weight / fdm["inertia/mass-slugs"]),  # weight = m T_ecef2b g_ecef
+        # weight = m T_ecef2b g_ecef.  Inverted, not transposed: JSBSim
+        # renormalises its quaternion only once |q| drifts by 1e-10, so
+        # Tec2b is |q|^2 times a rotation and T^T would scale g by |q|^4
+        # (measured 1.3e-11 relative after 5 s of NESC case 9).
+        np.linalg.solve(T_ecef2b, weight) / fdm["inertia/mass-slugs"],
         fdm["position/epa-rad"],
         _air(fdm),
         _vector(fdm, "forces/fb{}-aero-lbs"),
@@ -169,8 +173,9 @@ def fly(case: Case) -> tuple:
     }
     rows = [_row(fdm, case)]
     every = output_steps(case)
+    times = output_times(case)
     seconds = 0.0
-    for k in range(len(output_times(case)) - 1):
+    for k in range(len(times) - 1):
         t0 = time.perf_counter()
         for j in range(every):
             _set_wind(fdm, case)
@@ -178,6 +183,11 @@ def fly(case: Case) -> tuple:
             fdm.run()
         seconds += time.perf_counter() - t0
         rows.append(_row(fdm, case))
+    for row, t in zip(rows, times):
+        # JSBSim's clock sums dt (30.00000000001368 s after 30,000 steps):
+        # report the nominal output time, keep JSBSim's own beside it
+        row["jsbsim_sim_time_s"] = row["time"]
+        row["time"] = float(t)
     info["seconds"] = seconds
     info["steps"] = every * (len(rows) - 1)
     return rows, info

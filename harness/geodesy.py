@@ -9,6 +9,9 @@ Three ways from ECEF to geodetic latitude and height above the ellipsoid:
                  step).  Not exact: see tests/test_geodesy.py for its error.
 * "series"    -- seed 001 "Conversion of geocentric radius and declination to
                  geodetic altitude and latitude", second order in flattening.
+* "bisection" -- the nearest point by bisection (Eberly 2013): slow, robust,
+                 and independent of the other three; the harness's oracle for
+                 the same-point geodesy differences (harness.compare).
 
 Inside the ellipsoid's evolute (|w| < e^2 a, |z| < (a^2 - b^2)/b, within about
 140,000 ft of the centre for the Earth) a point has several normals to the
@@ -28,7 +31,7 @@ import numpy as np
 
 from harness.planet import Planet
 
-METHODS = ("tp", "fukushima", "series")
+METHODS = ("tp", "fukushima", "series", "bisection")
 
 _NEWTON_MAX_ITER = 60
 
@@ -192,6 +195,45 @@ def _series_seed001(r_ft, lat_gc_rad, planet: Planet):
     return lat_gd, h_hat * planet.semimajor_ft
 
 
+def nearest_point_bisection(w_ft: float, z_ft: float, semimajor_ft: float, semiminor_ft: float) -> tuple[float, float]:
+    """(lat_gd_rad, alt_gd_ft) of the nearest point of the ellipse to the
+    meridian-plane point (w >= 0, z): D. Eberly, "Distance from a Point to an
+    Ellipse, an Ellipsoid, or a Hyperellipsoid" (2013), section 2.9: the
+    root of G(t) = (a w/(t + a^2))^2 + (b |z|/(t + b^2))^2 - 1 in
+    (-b^2 + b|z|, -b^2 + sqrt(a^2 w^2 + b^2 z^2)), where G decreases, by
+    bisection to the last bit.  Bisected in s = t + b^2, which keeps the
+    digits near the centre where t -> -b^2.  The foot (a^2 w/(s + a^2 - b^2),
+    b^2 |z|/s), the latitude of its normal, the signed distance."""
+    a, b = semimajor_ft, semiminor_ft
+    zabs = abs(z_ft)
+    if zabs == 0.0:
+        return 0.0, w_ft - a  # the equatorial normal (module docstring)
+    if w_ft == 0.0:
+        return math.copysign(0.5 * math.pi, z_ft), zabs - b
+    gap = a * a - b * b
+    lo = b * zabs
+    hi = math.sqrt(a * a * w_ft * w_ft + b * b * zabs * zabs)
+    while True:
+        mid = 0.5 * (lo + hi)
+        if mid <= lo or mid >= hi:
+            break
+        g = (a * w_ft / (mid + gap)) ** 2 + (b * zabs / mid) ** 2 - 1.0
+        if g > 0.0:
+            lo = mid
+        else:
+            hi = mid
+    s_root = 0.5 * (lo + hi)
+    w_foot = a * a * w_ft / (s_root + gap)
+    z_foot = b * b * zabs / s_root
+    dist = math.hypot(w_ft - w_foot, zabs - z_foot)
+    inside = (w_ft / a) ** 2 + (zabs / b) ** 2 < 1.0
+    lat = math.atan2(z_foot / (b * b), w_foot / (a * a))
+    return math.copysign(lat, z_ft), -dist if inside else dist
+
+
+_bisection_vec = np.vectorize(nearest_point_bisection, otypes=[float, float])
+
+
 def ecef_to_geodetic(r_ecef_ft, planet: Planet, method: str = "tp"):
     """(lat_gd_rad, lon_rad, alt_gd_ft) of ECEF position(s) (..., 3), ft."""
     if method not in METHODS:
@@ -201,6 +243,9 @@ def ecef_to_geodetic(r_ecef_ft, planet: Planet, method: str = "tp"):
         lat_gd, alt, _ = tp_geodetic(r_ft, lat_gc, planet)
     elif method == "fukushima":
         lat_gd, alt = _fukushima_jsbsim(r_ecef_ft, planet)
+    elif method == "bisection":
+        r = np.asarray(r_ecef_ft, dtype=float)
+        lat_gd, alt = _bisection_vec(np.hypot(r[..., 0], r[..., 1]), r[..., 2], planet.semimajor_ft, planet.semiminor_ft)
     else:
         lat_gd, alt = _series_seed001(r_ft, lat_gc, planet)
     return lat_gd, lon, alt

@@ -137,7 +137,9 @@ def gravity_lv_scalar(r_ft: float, lat_gc_rad: float, gm_ft3_s2: float, semimajo
 
 
 def gravity_ecef_jsbsim(r_ecef_ft, planet: Planet):
-    """Replica of JSBSim 1.3 FGInertial::GetGravityJ2, operation for operation
+    """Replica of JSBSim 1.3 FGInertial::GetGravityJ2, operation for operation,
+    with J2 = planet.j[0] + planet.dj2 (the J2 the JSBSim engine loads into
+    JSBSim for the planet)
     (docs/jsbsim.md: s = sin(geocentric latitude), k = 1.5 J2 (a/r)^2,
     g_xy = -GM/r^2 (1 + k (1 - 5 s^2)) xy/r, g_z = -GM/r^2 (1 + k (3 - 5 s^2)) z/r)."""
     r = np.asarray(r_ecef_ft, dtype=float)
@@ -145,7 +147,7 @@ def gravity_ecef_jsbsim(r_ecef_ft, planet: Planet):
     r_ft = np.sqrt(x * x + y * y + z * z)
     sin_lat = np.sin(np.arctan2(z, np.sqrt(x * x + y * y)))
     adivr = planet.semimajor_ft / r_ft
-    pre_common = 1.5 * planet.j[0] * adivr * adivr
+    pre_common = 1.5 * (planet.j[0] + planet.dj2) * adivr * adivr
     xy = 1.0 - 5.0 * (sin_lat * sin_lat)
     zz = 3.0 - 5.0 * (sin_lat * sin_lat)
     gm_over_r2 = planet.gm_ft3_s2 / (r_ft * r_ft)

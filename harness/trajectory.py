@@ -35,10 +35,13 @@ An engine may add columns of its own with a prefix.  The AFRC engine adds
   tp_lambda, tp_theta                   its states, units of harness.afrc.state
   tp_hdot_ft_s                          rate of the radial height h (TP eqs. (182), (184))
   tp_phidot/thetadot/psidot_rad_s       Euler-angle rates relative to the lv-frame (eqs. (179)-(181))
+The JSBSim engine adds jsbsim_sim_time_s, JSBSim's own clock (it sums dt;
+`time` is the nominal output time).
 """
 
 from __future__ import annotations
 
+import json
 import os
 import tempfile
 from pathlib import Path
@@ -79,6 +82,7 @@ def row(
     T_ecef2lv = rotations.T_ecef2lv(lat_gc, lon)
     T_ecef2b = np.asarray(T_ecef2b, dtype=float)
     q_ecef2b = rotations.quat_from_dcm(T_ecef2b)
+    q_ecef2b = q_ecef2b / np.linalg.norm(q_ecef2b)  # JSBSim's Tec2b is |q|^2 times a rotation
     phi, theta, psi = rotations.euler_from_quat(rotations.quat_from_dcm(T_ecef2b @ T_ecef2ned.T))
     phi_lv, theta_lv, psi_lv = rotations.euler_from_quat(rotations.quat_from_dcm(T_ecef2b @ T_ecef2lv.T))
     r_eci = rotations.T_eci2ecef(earth_angle_rad).T @ r_ecef
@@ -128,15 +132,15 @@ def row(
     return {k: float(v) for k, v in out.items()}
 
 
-def write_parquet(frame, path: Path) -> None:
-    """Write a DataFrame atomically: to a temporary file in the same folder,
-    then renamed over `path`, so a failure never leaves a partial file."""
+def _atomic(path: Path, write) -> None:
+    """Write through `write(tmp_path)` to a temporary file in the same folder,
+    then rename it over `path`, so a failure never leaves a partial file."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)
     try:
-        frame.to_parquet(tmp, index=False)
+        write(tmp)
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; give it a normal file's mode
@@ -144,3 +148,13 @@ def write_parquet(frame, path: Path) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def write_json(data, path: Path) -> None:
+    """JSON, atomically."""
+    _atomic(path, lambda tmp: Path(tmp).write_text(json.dumps(data, indent=1, allow_nan=True) + "\n"))
+
+
+def write_parquet(frame, path: Path) -> None:
+    """A DataFrame as parquet, atomically."""
+    _atomic(path, lambda tmp: frame.to_parquet(tmp, index=False))

@@ -265,3 +265,12 @@ def test_jsbsim_ic_trap_latitude_before_height(jsbsim_point):
     r = [fdm[f"position/ecef-{k}-ft"] for k in "xyz"]
     lat_o, _ = oracles.nearest_point_geodetic(*r, JSB.semimajor_ft, JSB.semiminor_ft)
     assert abs(float(lat_o) - math.radians(35.0)) > 1e-12
+
+
+def test_bisection_oracle_reaches_the_50_digit_oracle():
+    # The product's own oracle (for harness.compare): float64 bisection to
+    # the last bit.  Measured against the mpmath oracle: round-off.
+    for pts, lat_o, h_o in [(OUTSIDE, OUTSIDE_LAT, OUTSIDE_ALT), (CENTRE, CENTRE_LAT, CENTRE_ALT)]:
+        lat, _, h = geodesy.ecef_to_geodetic(pts, WGS84, "bisection")
+        assert np.max(np.abs(lat - lat_o)) < 1e-13
+        assert np.max(np.abs(h - h_o)) < 8 * np.spacing(A_FT)
