@@ -1,4 +1,4 @@
-"""Command line: `harness check | run | bench`.
+"""Command line: `harness check | run | bench | view`.
 
 Exit codes: 0 all good, 1 a run failed, 2 unusable input (one line on
 stderr naming the file, the field and what is wrong; never a traceback).
@@ -72,8 +72,8 @@ def _load_for_run(path: str, engines_arg: str | None):
 
 
 def _run(args) -> int:
-    from harness.engines import ENGINES, Timing
-    from harness.trajectory import write_parquet
+    from harness import identity
+    from harness.run import fly, write_outputs
 
     try:
         case, vehicle, names = _load_for_run(args.case, args.engines)
@@ -81,32 +81,34 @@ def _run(args) -> int:
         print(f"harness run: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     out = Path(args.out) if args.out else Path("out") / case.name
-    status = EXIT_OK
-    frames = {}
-    for name in names:
-        timing = Timing()
-        print(f"{case.name}: {name} ... ", end="", flush=True)
-        try:
-            frame = ENGINES[name](case, vehicle, timing)
-        except Exception as exc:  # one engine failing must not stop the others
-            print(f"FAILED: {type(exc).__name__}: {exc}")
-            status = EXIT_RUN_FAILED
-            continue
-        write_parquet(frame, out / f"{name}.parquet")
-        frames[name] = frame
-        last = frame.iloc[-1]
-        print(
-            f"{timing.seconds:.2f} s, {timing.us_per_step:.1f} us/step -> {out / (name + '.parquet')}; "
-            f"t = {last['time']:g} s: alt {last['altitudeMsl_ft']:.6f} ft, lat {last['latitude_deg']:.9f} deg, lon {last['longitude_deg']:.9f} deg"
-        )
-    if len(frames) >= 1:
-        status = max(status, _compare(case, frames, out))
-    if "afrc" in frames and "jsbsim" in frames:
-        from harness import identity
 
-        rows = identity.check(case, vehicle, frames["afrc"], frames["jsbsim"])
-        print(identity.table(rows))
-        bad = identity.failures(rows)
+    def progress(name, frame, timing, error):
+        if frame is None and error is None:
+            print(f"{case.name}: {name} ... ", end="", flush=True)
+        elif error is not None:
+            print(f"FAILED: {error}")
+        else:
+            last = frame.iloc[-1]
+            print(
+                f"{timing.seconds:.2f} s, {timing.us_per_step:.1f} us/step; t = {last['time']:g} s: alt {last['altitudeMsl_ft']:.6f} ft, "
+                f"lat {last['latitude_deg']:.9f} deg, lon {last['longitude_deg']:.9f} deg"
+            )
+
+    flown = fly(case, vehicle, names, progress)
+    status = EXIT_RUN_FAILED if flown.failures else EXIT_OK
+    try:
+        written = write_outputs(case, vehicle, flown.frames, out, recording=not args.no_recording, spawn=args.spawn)
+    except RuntimeError as exc:  # e.g. no viewer to spawn
+        print(f"harness run: {case.name}: {exc}", file=sys.stderr)
+        return EXIT_RUN_FAILED
+    print(f"{case.name}: wrote {', '.join(sorted(p.name for p in out.iterdir() if not p.name.startswith('.')))} in {out}")
+    if written.differences:
+        print(f"  {'difference':<26}" + "".join(f" {pair + ' max':>22}" for pair in written.differences))
+        for q in _SUMMARY:
+            print(f"  {q:<26}" + "".join(f" {written.metrics['pairs'][pair][q]['max']:>22.3g}" for pair in written.differences))
+    if written.identity_rows is not None:
+        print(identity.table(written.identity_rows))
+        bad = identity.failures(written.identity_rows)
         if bad:
             worst = ", ".join(f"{r['quantity']} {r['difference']:.3g} {r['unit']} > {r['limit']:.0e}" for r in bad)
             print(f"harness run: {case.name}: the t=0 identity check fails ({worst}): AFRC and JSBSim do not start from the same state and vehicle", file=sys.stderr)
@@ -118,49 +120,68 @@ def _run(args) -> int:
 _SUMMARY = ("position_error_ft", "altitude_ft", "latitude_ft", "longitude_ft", "attitude_error_rad", "gravity_magnitude_ftps2")
 
 
-def _compare(case, frames: dict, out: Path) -> int:
-    from harness import compare
-    from harness.trajectory import write_json, write_parquet
-
-    pairs = compare.pairs_for(list(frames))
-    first = "afrc" if "afrc" in frames else next(iter(frames))
-    model = compare.model_differences(frames[first], case.planet)
-    write_parquet(model, out / "model_diff.parquet")
-    result = {"case": case.name, "model_engine": first, "model": compare.metrics(model), "pairs": {}}
-    if pairs:
-        differences = {f"{a}-{b}": compare.trajectory_differences(frames[a], frames[b], case.planet) for a, b in pairs}
-        write_parquet(compare.wide(differences), out / "diff.parquet")
-        result["pairs"] = {pair: compare.metrics(frame) for pair, frame in differences.items()}
-        print(f"  {'difference':<26}" + "".join(f" {pair + ' max':>22}" for pair in differences))
-        for q in _SUMMARY:
-            print(f"  {q:<26}" + "".join(f" {result['pairs'][pair][q]['max']:>22.3g}" for pair in differences))
-    write_json(result, out / "metrics.json")
-    return EXIT_OK
-
-
 def _bench(args) -> int:
-    from harness.engines import ENGINES, Timing
+    import tempfile
+    import time
+
+    from harness.run import fly, write_outputs
 
     try:
         case, vehicle, names = _load_for_run(args.case, args.engines)
     except _BadInput as exc:
         print(f"harness bench: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    result = {"case": case.name, "dt_s": case.dt_s, "steps": case.n_steps, "engines": {}}
-    for name in names:
-        best = None
-        for _ in range(args.repeat):
-            timing = Timing()
-            ENGINES[name](case, vehicle, timing)
-            if best is None or timing.seconds < best.seconds:
-                best = timing
-        result["engines"][name] = {"us_per_step": best.us_per_step, "evaluations": best.evaluations, "seconds": best.seconds}
+    best, frames = {}, {}
+    for _ in range(args.repeat):
+        flown = fly(case, vehicle, names)
+        if flown.failures:
+            print(f"harness bench: {case.name}: {'; '.join(f'{n}: {e}' for n, e in flown.failures.items())}", file=sys.stderr)
+            return EXIT_RUN_FAILED
+        for name, timing in flown.timings.items():
+            if name not in best or timing.seconds < best[name].seconds:
+                best[name] = timing
+        frames = flown.frames
+    overhead_s = float("inf")
+    with tempfile.TemporaryDirectory() as tmp:
+        for _ in range(max(2, args.repeat)):  # the first pays the one-time imports (rerun: ~0.3 s)
+            t0 = time.perf_counter()
+            write_outputs(case, vehicle, frames, Path(tmp), recording=not args.no_recording)
+            overhead_s = min(overhead_s, time.perf_counter() - t0)
+    simulation_s = sum(t.seconds for t in best.values())
+    result = {
+        "case": case.name,
+        "dt_s": case.dt_s,
+        "steps": case.n_steps,
+        "engines": {n: {"us_per_step": t.us_per_step, "evaluations": t.evaluations, "seconds": t.seconds} for n, t in best.items()},
+        "overhead_seconds": overhead_s,
+        "overhead_fraction": overhead_s / simulation_s if simulation_s else float("nan"),
+    }
+    if "afrc" in best and "jsbsim" in best:
+        result["afrc_over_jsbsim"] = best["afrc"].us_per_step / best["jsbsim"].us_per_step
     if args.json:
         print(json.dumps(result))
     else:
         print(f"{case.name}: {case.n_steps} steps of {case.dt_s:g} s, best of {args.repeat}")
         for name, r in result["engines"].items():
             print(f"  {name:<10} {r['us_per_step']:9.1f} us/step  {r['evaluations']:7d} derivative evaluations  {r['seconds']:.3f} s")
+        if "afrc_over_jsbsim" in result:
+            print(f"  afrc / jsbsim per step: {result['afrc_over_jsbsim']:.2f}")
+        print(f"  harness overhead (compare, parquet, Rerun): {overhead_s:.3f} s = {100 * result['overhead_fraction']:.1f} % of the simulation time")
+    return EXIT_OK
+
+
+def _view(args) -> int:
+    from harness.recording import view
+
+    path = Path(args.recording)
+    if not path.is_file():
+        print(f"harness view: {path}: no such recording", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    try:
+        view(path)
+    except RuntimeError as exc:
+        print(f"harness view: {exc}", file=sys.stderr)
+        return EXIT_RUN_FAILED
     return EXIT_OK
 
 
@@ -174,13 +195,19 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("case", metavar="CASE")
     run.add_argument("--engines", help="comma-separated engines (default: the case's)")
     run.add_argument("--out", metavar="DIR", help="output folder (default: out/<case name>)")
+    run.add_argument("--spawn", action="store_true", help="also stream the recording to a Rerun viewer")
+    run.add_argument("--no-recording", action="store_true", help="skip the Rerun recording (run.rrd)")
     run.set_defaults(run=_run)
     bench = sub.add_parser("bench", help="microseconds per integration step of each engine on a case")
     bench.add_argument("case", metavar="CASE")
     bench.add_argument("--engines", help="comma-separated engines (default: the case's)")
     bench.add_argument("--repeat", type=int, default=3, help="runs per engine; the best counts (default 3)")
     bench.add_argument("--json", action="store_true", help="print one JSON object")
+    bench.add_argument("--no-recording", action="store_true", help="leave the Rerun recording out of the overhead")
     bench.set_defaults(run=_bench)
+    view = sub.add_parser("view", help="open a recording (DIR/run.rrd) in the Rerun viewer")
+    view.add_argument("recording", metavar="RRD")
+    view.set_defaults(run=_view)
     return parser
 
 

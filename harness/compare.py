@@ -52,6 +52,7 @@ import pandas as pd
 from harness import geodesy, gravity, rotations
 from harness.ground_track import downrange_crossrange
 from harness.planet import Planet
+from harness.rotations import wrap_deg
 
 GRAVITY_MODELS = ("J8", "J4", "J2", "jsbsim", "point")
 GRAVITY_PAIRS = (("J8", "J4"), ("J4", "J2"), ("J8", "J2"), ("J2", "jsbsim"), ("J2", "point"))
@@ -63,11 +64,6 @@ _TIME_TOL_S = 1e-9
 
 def _cols(frame, prefix, axes):
     return frame[[f"{prefix}{a}" for a in axes]].to_numpy(dtype=float)
-
-
-def wrap_deg(angle_deg):
-    """Into (-180, 180]."""
-    return 180.0 - (180.0 - np.asarray(angle_deg, dtype=float)) % 360.0
 
 
 def common_times(a: pd.DataFrame, b: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:

@@ -37,7 +37,7 @@ from xml.sax.saxutils import escape
 
 import numpy as np
 
-from harness import gravity, trajectory
+from harness import gravity, rotations, trajectory
 from harness.afrc.derivc import AirData
 from harness.case import JSBSIM_INTEGRATORS, Case
 from harness.flight import initial_physical, output_steps, output_times
@@ -113,7 +113,7 @@ def _row(fdm, case: Case) -> dict:
         altitudeMsl_ft=fdm["position/geod-alt-ft"],
         eulerAngle_deg_Roll=fdm["attitude/phi-deg"],
         eulerAngle_deg_Pitch=fdm["attitude/theta-deg"],
-        eulerAngle_deg_Yaw=fdm["attitude/psi-deg"],
+        eulerAngle_deg_Yaw=float(rotations.wrap_deg(fdm["attitude/psi-deg"])),  # JSBSim's is in [0, 360)
     )
     return row
 

@@ -55,6 +55,8 @@ from importlib import resources
 
 import numpy as np
 
+from harness.rotations import wrap_deg
+
 #: Columns shipped, when the SIM logged them (the comparison set).
 COLUMNS = (
     "time",
@@ -214,7 +216,7 @@ COMPARED = (
 def _difference(column: str, a, b):
     d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
     if column.startswith("eulerAngle_deg_"):
-        d = (d + 180.0) % 360.0 - 180.0  # Euler angles wrap
+        d = wrap_deg(d)  # Euler angles wrap
     return d
 
 

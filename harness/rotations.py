@@ -26,6 +26,11 @@ def _matrix(rows):
     return np.stack([np.stack([np.broadcast_to(e, shape) for e in row], axis=-1) for row in rows], axis=-2)
 
 
+def wrap_deg(angle_deg):
+    """Into (-180, 180] deg (the NESC / S-119 range of yaw and roll)."""
+    return 180.0 - (180.0 - np.asarray(angle_deg, dtype=float)) % 360.0
+
+
 def rot_x(angle_rad):
     """Frame rotation about x by angle (the phi factor of TP eq. (58))."""
     c, s = np.cos(angle_rad), np.sin(angle_rad)

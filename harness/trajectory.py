@@ -20,7 +20,7 @@ Columns (unit in the name; frames stated):
                                         (TP eq. (8) h, JSBSim h-sl-ft; drives the atmosphere)
   localGravity_ft_s2                    magnitude of the gravitation (no centrifugal term)
   gravityEcef_ft_s2_X/Y/Z               gravitation vector, ECEF axes
-  eulerAngle_deg_Yaw/Pitch/Roll         3-2-1 body attitude relative to geodetic NED; yaw in [0, 360)
+  eulerAngle_deg_Yaw/Pitch/Roll         3-2-1 body attitude relative to geodetic NED; yaw and roll in (-180, 180]
   eulerAngleLv_deg_Yaw/Pitch/Roll       the same relative to the geocentric lv-frame (the TP's)
   quatEcefToBody_0/1/2/3                q_ecef2b, scalar first, q0 >= 0
   bodyAngularRateWrtEi_deg_s_Roll/Pitch/Yaw   body rates relative to ECI, body axes
@@ -105,10 +105,10 @@ def row(
     )
     out.update(zip(("gravityEcef_ft_s2_X", "gravityEcef_ft_s2_Y", "gravityEcef_ft_s2_Z"), g))
     out.update(
-        eulerAngle_deg_Yaw=(psi * DEG_PER_RAD) % 360.0,
+        eulerAngle_deg_Yaw=float(rotations.wrap_deg(psi * DEG_PER_RAD)),
         eulerAngle_deg_Pitch=theta * DEG_PER_RAD,
         eulerAngle_deg_Roll=phi * DEG_PER_RAD,
-        eulerAngleLv_deg_Yaw=(psi_lv * DEG_PER_RAD) % 360.0,
+        eulerAngleLv_deg_Yaw=float(rotations.wrap_deg(psi_lv * DEG_PER_RAD)),
         eulerAngleLv_deg_Pitch=theta_lv * DEG_PER_RAD,
         eulerAngleLv_deg_Roll=phi_lv * DEG_PER_RAD,
     )

@@ -42,6 +42,14 @@ def test_run_writes_the_trajectories(tmp_path):
     assert frames["afrc"]["altitudeMsl_ft"].iloc[-1] == pytest.approx(16284.447, abs=1e-3)
     assert abs(frames["afrc"]["altitudeMsl_ft"].iloc[-1] - frames["reference"]["altitudeMsl_ft"].iloc[-1]) < 1e-5
     assert list(tmp_path.glob(".*tmp")) == []
+    # the comparison sinks
+    diff = pd.read_parquet(tmp_path / "diff.parquet")
+    assert "afrc-reference/position_error_ft" in diff.columns and len(diff) == 301
+    model = pd.read_parquet(tmp_path / "model_diff.parquet")
+    assert "gravity/J8-J2_ftps2" in model.columns and "geodesy/fukushima_lat_error_rad" in model.columns
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert metrics["pairs"]["afrc-reference"]["position_error_ft"]["max"] == pytest.approx(diff["afrc-reference/position_error_ft"].abs().max())
+    assert (tmp_path / "run.rrd").stat().st_size > 0
 
 
 def test_run_bad_case_exits_2(tmp_path):
@@ -75,6 +83,7 @@ def test_bench_json():
     assert proc.returncode == 0, proc.stderr
     result = json.loads(proc.stdout)
     assert result["case"] == "nesc_atmos_06" and result["steps"] == 30000
+    assert 0.0 < result["overhead_fraction"] < 10.0 and result["overhead_seconds"] > 0.0
     assert result["engines"]["afrc"]["evaluations"] == 30001  # one DERIVC call a step, plus the seed
     assert 0.0 < result["engines"]["afrc"]["us_per_step"] < 1e4
 
@@ -88,3 +97,15 @@ def test_atomic_write_leaves_nothing_on_failure(tmp_path):
 
 def test_engines_supply_exactly_the_properties_the_vehicle_reader_expects():
     assert set(flight.AIR_PROPERTIES) == set(vehicle.ENGINE_PROPERTIES)
+
+
+def test_view_without_a_display_is_a_clear_error(tmp_path):
+    missing = run_cli("view", str(tmp_path / "none.rrd"))
+    assert missing.returncode == 2 and "no such recording" in missing.stderr
+    (tmp_path / "x.rrd").write_bytes(b"")
+    env_run = subprocess.run(
+        [sys.executable, "-m", "harness", "view", str(tmp_path / "x.rrd")],
+        capture_output=True, text=True, cwd=ROOT, timeout=120,
+        env={k: v for k, v in dict(os.environ, PYTHONPATH=str(ROOT)).items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")},
+    )
+    assert env_run.returncode == 1 and "Traceback" not in env_run.stderr and env_run.stderr.strip()

@@ -1,0 +1,340 @@
+"""The Rerun recording (harness.recording), read back with rerun.chunk.RrdReader.
+
+Inputs are real engine runs (AFRC and the reference on NESC case 6, cut to
+2 s); the difference frames are made here (the compare module is not this
+test's subject).  Every number the recording carries for comparison must
+come back bit for bit, on sim_time = round(time * 1e9) ns exactly."""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+import pytest
+
+rr = pytest.importorskip("rerun")
+from rerun.chunk import RrdReader  # noqa: E402
+from scipy.spatial.transform import Rotation  # noqa: E402
+
+from harness import engines, rotations  # noqa: E402
+from harness.case import load_case  # noqa: E402
+from harness.recording import ENGINE_COLORS, view, write_recording  # noqa: E402
+from harness.vehicle import load_vehicle  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+DURATION_S = 2.0
+PROPERTIES = {
+    "case_sha256": "0" * 64,
+    "aircraft_sha256": "f" * 64,
+    "rerun_sdk_version": rr.__version__,
+    "git_revision": "1234abcd (test)",
+}
+
+
+@pytest.fixture(autouse=True)
+def strict_rerun():
+    before = rr.strict_mode()
+    rr.set_strict_mode(True)
+    yield
+    rr.set_strict_mode(before)
+
+
+def _fly(case):
+    vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
+    return {"afrc": engines.run_afrc(case, vehicle), "reference": engines.run_reference(case, vehicle)}
+
+
+@pytest.fixture(scope="module")
+def case():
+    return dataclasses.replace(load_case(ROOT / "cases" / "nesc_atmos_06.toml"), duration_s=DURATION_S)
+
+
+@pytest.fixture(scope="module")
+def trajectories(case):
+    return _fly(case)
+
+
+def _difference(a: pd.DataFrame, b: pd.DataFrame) -> pd.DataFrame:
+    """A difference frame with the compare module's kinds of names."""
+    d = pd.DataFrame({"time": a["time"].to_numpy()})
+    dr = a[[f"gePosition_ft_{k}" for k in "XYZ"]].to_numpy() - b[[f"gePosition_ft_{k}" for k in "XYZ"]].to_numpy()
+    d["position_error_ft"] = np.linalg.norm(dr, axis=1)
+    for i, k in enumerate("XYZ"):
+        d[f"position_ecef_ft_{k}"] = dr[:, i]
+    d["altitude_ft"] = a["altitudeMsl_ft"] - b["altitudeMsl_ft"]
+    for k, axis in zip("NED", "XYZ"):
+        d[f"velocity_ned_fps_{k}"] = a[f"feVelocity_ft_s_{axis}"] - b[f"feVelocity_ft_s_{axis}"]
+    q = [f"quatEcefToBody_{i}" for i in range(4)]
+    d["attitude_error_rad"] = rotations.attitude_error_rad(a[q].to_numpy(), b[q].to_numpy())
+    for k in ("Roll", "Pitch", "Yaw"):
+        d[f"euler_deg_{k}"] = a[f"eulerAngle_deg_{k}"] - b[f"eulerAngle_deg_{k}"]
+        d[f"rates_deg_s_{k}"] = a[f"bodyAngularRateWrtEi_deg_s_{k}"] - b[f"bodyAngularRateWrtEi_deg_s_{k}"]
+    for k in "XYZ":
+        d[f"gravity_ecef_ftps2_{k}"] = a[f"gravityEcef_ft_s2_{k}"] - b[f"gravityEcef_ft_s2_{k}"]
+    d["gravity_magnitude_ftps2"] = a["localGravity_ft_s2"] - b["localGravity_ft_s2"]
+    d["density_slug_ft3"] = a["airDensity_slug_ft3"] - b["airDensity_slug_ft3"]
+    d["mach"] = a["mach"] - b["mach"]
+    return d
+
+
+@pytest.fixture(scope="module")
+def differences(trajectories):
+    forward = _difference(trajectories["afrc"], trajectories["reference"])
+    # A second pair on a grid of thirds of a second (not exact in binary),
+    # so that round(time * 1e9) is a real rounding.
+    backward = -forward.drop(columns="time")
+    backward.insert(0, "time", np.arange(len(forward)) / 3.0)
+    return {"afrc-reference": forward, "reference-afrc": backward}
+
+
+@pytest.fixture(scope="module")
+def model_differences(trajectories):
+    t = trajectories["afrc"]["time"].to_numpy()
+    rng = np.random.default_rng(8)  # arbitrary float64 bits, not a physical result
+    cols = {"time": t, "gravity/J8-J2_ftps2": rng.normal(size=t.size) * 1e-3}
+    cols.update({f"gravity/J8_ecef_ftps2_{k}": rng.normal(size=t.size) for k in "XYZ"})
+    cols["geodesy/fukushima_lat_error_rad"] = rng.normal(size=t.size) * 1e-16
+    cols["frames/ned_to_lv_deg"] = rng.normal(size=t.size)
+    cols.update({f"frames/euler_lv_deg_{k}": rng.normal(size=t.size) for k in ("Roll", "Pitch", "Yaw")})
+    return pd.DataFrame(cols)
+
+
+@pytest.fixture(scope="module")
+def rrd(tmp_path_factory, case, trajectories, differences, model_differences):
+    path = tmp_path_factory.mktemp("rec") / "case.rrd"
+    rr.set_strict_mode(True)
+    write_recording(path, case, trajectories, differences, model_differences, PROPERTIES)
+    return path
+
+
+class Recording:
+    """The chunks of one .rrd, by entity: temporal data concatenated in time
+    order, static components merged."""
+
+    def __init__(self, path: Path):
+        reader = RrdReader(path)
+        self.recordings = reader.recordings()
+        self.blueprints = reader.blueprints()
+        self.temporal: dict[str, list[pa.RecordBatch]] = {}
+        self.static: dict[str, dict] = {}
+        for chunk in reader.stream():
+            batch = chunk.to_record_batch()
+            if chunk.is_static:
+                row = batch.to_pylist()[-1]
+                self.static.setdefault(chunk.entity_path, {}).update(row)
+            else:
+                self.temporal.setdefault(chunk.entity_path, []).append(batch)
+        self.blueprint_rows = [row for chunk in reader.stream(store=self.blueprints[0]) for row in chunk.to_record_batch().to_pylist()] if self.blueprints else []
+
+    @property
+    def entities(self) -> set[str]:
+        return set(self.temporal) | set(self.static)
+
+    def scalars(self, entity: str) -> tuple[np.ndarray, np.ndarray]:
+        """(sim_time int64 ns, values float64 of shape (rows, series))."""
+        table = pa.Table.from_batches(self.temporal[entity]).sort_by("sim_time")
+        t_ns = table.column("sim_time").combine_chunks().cast(pa.int64()).to_numpy()
+        lists = table.column("Scalars:scalars").combine_chunks()
+        values = lists.flatten().to_numpy(zero_copy_only=False)
+        assert values.dtype == np.float64
+        return t_ns, values.reshape(len(table), -1)
+
+    def column(self, entity: str, name: str) -> list:
+        table = pa.Table.from_batches(self.temporal[entity]).sort_by("sim_time")
+        return table.column(name).to_pylist()
+
+
+@pytest.fixture(scope="module")
+def recording(rrd) -> Recording:
+    return Recording(rrd)
+
+
+def _bits(a) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=np.float64).view(np.uint64)
+
+
+def _ns(times) -> np.ndarray:
+    return np.array([round(t * 1e9) for t in times], dtype=np.int64)
+
+
+# Independent of the module: the entity and series index of a difference column.
+_COMPONENTS = {"X": 0, "Y": 1, "Z": 2, "N": 0, "E": 1, "D": 2, "Roll": 0, "Pitch": 1, "Yaw": 2}
+
+
+def _where(column: str) -> tuple[str, int | None]:
+    m = re.fullmatch(r"(.+)_(X|Y|Z|N|E|D|Roll|Pitch|Yaw)", column)
+    return (m[1], _COMPONENTS[m[2]]) if m else (column, None)
+
+
+def test_differences_come_back_bit_for_bit(recording, differences):
+    checked = 0
+    for pair, frame in differences.items():
+        for column in frame.columns.drop("time"):
+            leaf, k = _where(column)
+            t_ns, values = recording.scalars(f"/diff/{pair}/{leaf}")
+            assert np.array_equal(t_ns, _ns(frame["time"])), (pair, column)
+            got = values[:, 0 if k is None else k]
+            assert np.array_equal(_bits(got), _bits(frame[column].to_numpy())), (pair, column)
+            checked += 1
+    assert checked == sum(len(f.columns) - 1 for f in differences.values())
+    # one entity per vector, components in X/Y/Z, N/E/D, Roll/Pitch/Yaw order
+    assert recording.scalars("/diff/afrc-reference/position_ecef_ft")[1].shape[1] == 3
+    assert recording.static["/diff/afrc-reference/velocity_ned_fps"]["SeriesLines:names"] == [
+        "afrc-reference N", "afrc-reference E", "afrc-reference D"]
+    assert recording.static["/diff/reference-afrc/euler_deg"]["SeriesLines:names"] == [
+        "reference-afrc Roll", "reference-afrc Pitch", "reference-afrc Yaw"]
+    assert recording.scalars("/diff/afrc-reference/position_error_ft")[1].shape[1] == 1
+
+
+def test_sim_time_is_exact_integer_nanoseconds(recording, differences):
+    # time = k / 3 s: 1/3 s is 333333333.33 ns, so the ns are rounded, not truncated
+    t_ns, _ = recording.scalars("/diff/reference-afrc/mach")
+    assert t_ns[1] == 333_333_333 and t_ns[2] == 666_666_667
+    assert np.array_equal(t_ns, _ns(differences["reference-afrc"]["time"]))
+
+
+def test_model_differences_grouped_and_exact(recording, model_differences):
+    t_ns, v = recording.scalars("/model/gravity/J8_ecef_ftps2")
+    assert np.array_equal(t_ns, _ns(model_differences["time"]))
+    assert np.array_equal(_bits(v), _bits(model_differences[[f"gravity/J8_ecef_ftps2_{k}" for k in "XYZ"]].to_numpy()))
+    for entity, column in [
+        ("/model/gravity/J8-J2_ftps2", "gravity/J8-J2_ftps2"),
+        ("/model/geodesy/fukushima_lat_error_rad", "geodesy/fukushima_lat_error_rad"),
+        ("/model/frames/ned_to_lv_deg", "frames/ned_to_lv_deg"),
+    ]:
+        assert np.array_equal(_bits(recording.scalars(entity)[1][:, 0]), _bits(model_differences[column].to_numpy()))
+    assert recording.scalars("/model/frames/euler_lv_deg")[1].shape[1] == 3
+
+
+def test_engine_entities(recording, trajectories):
+    for engine, frame in trajectories.items():
+        for entity, columns in [
+            ("position/gePosition_ft", [f"gePosition_ft_{k}" for k in "XYZ"]),
+            ("position/latitude_deg", ["latitude_deg"]),
+            ("position/longitude_deg", ["longitude_deg"]),
+            ("altitude/altitudeMsl_ft", ["altitudeMsl_ft"]),
+            ("velocity/feVelocity_ft_s", [f"feVelocity_ft_s_{k}" for k in "XYZ"]),
+            ("attitude/eulerAngle_deg", [f"eulerAngle_deg_{k}" for k in ("Roll", "Pitch", "Yaw")]),
+            ("attitude/quatEcefToBody", [f"quatEcefToBody_{i}" for i in range(4)]),
+            ("rates/bodyAngularRateWrtEi_deg_s", [f"bodyAngularRateWrtEi_deg_s_{k}" for k in ("Roll", "Pitch", "Yaw")]),
+            ("gravity/gravityEcef_ft_s2", [f"gravityEcef_ft_s2_{k}" for k in "XYZ"]),
+            ("gravity/localGravity_ft_s2", ["localGravity_ft_s2"]),
+            ("air/airDensity_slug_ft3", ["airDensity_slug_ft3"]),
+            ("air/mach", ["mach"]),
+            ("loads/aero_bodyMoment_ftlbf", [f"aero_bodyMoment_ftlbf_{k}" for k in "LMN"]),
+        ]:
+            t_ns, values = recording.scalars(f"/{engine}/{entity}")
+            assert np.array_equal(t_ns, _ns(frame["time"]))
+            assert np.array_equal(_bits(values), _bits(frame[columns].to_numpy())), (engine, entity)
+        # series named after the engine, in the engine's fixed colour
+        style = recording.static[f"/{engine}/air/mach"]
+        assert style["SeriesLines:names"] == [engine]
+        r, g, b = ENGINE_COLORS[engine]
+        assert style["SeriesLines:colors"] == [(r << 24) | (g << 16) | (b << 8) | 0xFF]
+    # an engine's own columns are logged too
+    assert "/afrc/other/tp_hdot_ft_s" in recording.entities
+    assert not any(e.startswith("/reference/other/tp_") for e in recording.entities)
+    # the trees and the 3D scenes
+    for prefix in ("/afrc/", "/reference/", "/diff/afrc-reference/", "/diff/reference-afrc/", "/model/gravity/", "/ecef/", "/ned/"):
+        assert any(e.startswith(prefix) for e in recording.entities), prefix
+    assert "/ecef/earth" in recording.static and "/ecef/afrc/trajectory" in recording.static
+    for engine in trajectories:
+        assert f"/ned/{engine}/vehicle" in recording.temporal
+        assert "Boxes3D:half_sizes" in recording.static[f"/ned/{engine}/vehicle"]
+
+
+def test_recording_properties(recording, case):
+    assert recording.static["/__properties"]["RecordingInfo:name"] == [case.name]
+    assert recording.static["/__properties/case"]["name"] == [case.name]
+    provenance = recording.static["/__properties/provenance"]
+    assert {k: v[0] for k, v in provenance.items() if k != "rerun.controls.RowId"} == PROPERTIES
+
+
+def test_blueprint_saved(recording):
+    assert len(recording.blueprints) == 1
+    assert recording.blueprints[0].application_id == recording.recordings[0].application_id
+    origins = {row["ViewBlueprint:space_origin"][0] for row in recording.blueprint_rows if row.get("ViewBlueprint:space_origin")}
+    assert {"/ned", "/ecef", "/diff/afrc-reference/position_ecef_ft", "/model/gravity/J8_ecef_ftps2"} <= origins
+    names = {row["ViewBlueprint:display_name"][0] for row in recording.blueprint_rows if row.get("ViewBlueprint:display_name")}
+    assert {"gePosition_ft", "eulerAngle_deg", "bodyAngularRateWrtEi_deg_s", "gravityEcef_ft_s2", "mach"} <= names
+    tabs = {row["ContainerBlueprint:display_name"][0] for row in recording.blueprint_rows if row.get("ContainerBlueprint:display_name")}
+    assert {"position", "attitude", "rates", "gravity", "air data", "model", "afrc-reference", "3D"} <= tabs
+    assert any(row.get("TimePanelBlueprint:timeline") == ["sim_time"] for row in recording.blueprint_rows)
+
+
+def test_new_columns_appear_without_code_changes(tmp_path, case, trajectories, differences, model_differences):
+    diff = differences["afrc-reference"].copy()
+    diff["foo_ft"] = np.linspace(-1.0, 1.0, len(diff))
+    for k in "NED":
+        diff[f"bar_ft_{k}"] = np.full(len(diff), float("NED".index(k)))
+    model = model_differences.copy()
+    model["winds/shear_fps_X"] = 1.5
+    path = tmp_path / "new.rrd"
+    write_recording(path, case, trajectories, {"afrc-reference": diff}, model, PROPERTIES)
+    rec = Recording(path)
+    assert np.array_equal(_bits(rec.scalars("/diff/afrc-reference/foo_ft")[1][:, 0]), _bits(diff["foo_ft"].to_numpy()))
+    assert np.array_equal(rec.scalars("/diff/afrc-reference/bar_ft")[1][0], [0.0, 1.0, 2.0])
+    assert rec.scalars("/model/winds/shear_fps")[1].shape[1] == 1
+    views = {row["ViewBlueprint:space_origin"][0] for row in rec.blueprint_rows if row.get("ViewBlueprint:space_origin")}
+    assert "/diff/afrc-reference/foo_ft" in views  # in the "other" tab
+
+
+def test_each_call_is_a_fresh_recording(tmp_path, case, trajectories, differences):
+    first, second = tmp_path / "first.rrd", tmp_path / "second.rrd"
+    extra = differences["afrc-reference"].assign(only_in_first_ft=1.0)
+    write_recording(first, case, trajectories, {"afrc-reference": extra}, None, {})
+    write_recording(second, case, trajectories, {"reference-afrc": differences["reference-afrc"]}, None, {})
+    a, b = Recording(first), Recording(second)
+    assert a.recordings[0].recording_id != b.recordings[0].recording_id
+    assert "/diff/afrc-reference/only_in_first_ft" in a.entities
+    assert not any(e.startswith("/diff/afrc-reference") for e in b.entities)
+    assert "/__properties/provenance" not in b.entities
+    assert "/model" not in {e[:6] for e in b.entities}
+
+
+def test_vehicle_attitude_and_local_position(tmp_path, case):
+    """In /ned the vehicle's body x axis points along the heading of its Euler
+    angles (checked with scipy's own xyzw convention), and a dropped sphere
+    falls along +down."""
+    euler_deg = (10.0, 20.0, 30.0)  # roll, pitch, yaw
+    tilted = dataclasses.replace(case, initial=dataclasses.replace(case.initial, roll_deg=euler_deg[0], pitch_deg=euler_deg[1], yaw_deg=euler_deg[2]))
+    vehicle = load_vehicle(tilted.root, tilted.vehicle, [s.property for s in tilted.inputs])
+    frames = {"afrc": engines.run_afrc(tilted, vehicle)}
+    path = tmp_path / "tilted.rrd"
+    write_recording(path, tilted, frames, {}, None, {})
+    rec = Recording(path)
+    q_xyzw = np.array(rec.column("/ned/afrc/vehicle", "Transform3D:quaternion"), dtype=float)
+    ned = np.array(rec.column("/ned/afrc/vehicle", "Transform3D:translation"), dtype=float)
+    q_xyzw = q_xyzw.reshape(len(q_xyzw), 4)
+    ned = ned.reshape(len(ned), 3)
+    body_axes_in_ned = Rotation.from_quat(q_xyzw[0]).as_matrix()  # columns: body x, y, z in NED
+    phi, theta, psi = np.radians(euler_deg)
+    T_ned2b = rotations.dcm_from_euler(phi, theta, psi)
+    assert np.max(np.abs(body_axes_in_ned - T_ned2b.T)) < 1e-6  # float32 pictures: 1e-7 rad resolution
+    # heading 30 deg, pitch up 20 deg: the nose points north-east and up
+    nose = body_axes_in_ned[:, 0]
+    assert nose[0] > 0 and nose[1] > 0 and nose[2] < 0
+    assert np.all(ned[0] == 0.0)
+    # 2 s of fall from rest: about g t^2 / 2 = 64 ft down, drift far below a foot
+    assert 60.0 < ned[-1, 2] < 66.0 and np.max(np.abs(ned[:, :2])) < 1.0
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="display detection is by DISPLAY / WAYLAND_DISPLAY on Linux")
+def test_no_viewer_is_a_clear_error(tmp_path, monkeypatch, case, trajectories, differences):
+    for var in ("DISPLAY", "WAYLAND_DISPLAY", "WAYLAND_SOCKET"):
+        monkeypatch.delenv(var, raising=False)
+    with pytest.raises(RuntimeError, match="no display"):
+        write_recording(None, case, trajectories, differences, None, PROPERTIES, spawn=True)
+    path = tmp_path / "saved.rrd"
+    with pytest.raises(RuntimeError, match="recording saved to .*no display"):
+        write_recording(path, case, trajectories, differences, None, PROPERTIES, spawn=True)
+    assert Recording(path).scalars("/diff/afrc-reference/mach")[1].size == len(differences["afrc-reference"])
+    with pytest.raises(RuntimeError, match="no display"):
+        view(path)
+    with pytest.raises(RuntimeError, match="no such file"):
+        view(tmp_path / "missing.rrd")
