@@ -71,15 +71,23 @@ def _load_for_run(path: str, engines_arg: str | None):
     return case, vehicle, names
 
 
+def _load_or_complain(command: str, args):
+    """(case, vehicle, engines), or None after one line on stderr."""
+    try:
+        return _load_for_run(args.case, args.engines)
+    except _BadInput as exc:
+        print(f"harness {command}: {exc}", file=sys.stderr)
+        return None
+
+
 def _run(args) -> int:
     from harness import identity
     from harness.run import fly, write_outputs
 
-    try:
-        case, vehicle, names = _load_for_run(args.case, args.engines)
-    except _BadInput as exc:
-        print(f"harness run: {exc}", file=sys.stderr)
+    loaded = _load_or_complain("run", args)
+    if loaded is None:
         return EXIT_BAD_INPUT
+    case, vehicle, names = loaded
     out = Path(args.out) if args.out else Path("out") / case.name
 
     def progress(name, frame, timing, error):
@@ -126,11 +134,10 @@ def _bench(args) -> int:
 
     from harness.run import fly, write_outputs
 
-    try:
-        case, vehicle, names = _load_for_run(args.case, args.engines)
-    except _BadInput as exc:
-        print(f"harness bench: {exc}", file=sys.stderr)
+    loaded = _load_or_complain("bench", args)
+    if loaded is None:
         return EXIT_BAD_INPUT
+    case, vehicle, names = loaded
     best, frames = {}, {}
     for _ in range(args.repeat):
         flown = fly(case, vehicle, names)

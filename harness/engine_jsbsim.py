@@ -40,6 +40,7 @@ import numpy as np
 from harness import gravity, rotations, trajectory
 from harness.afrc.derivc import AirData
 from harness.case import JSBSIM_INTEGRATORS, Case
+from harness.childio import last_words, stdout_to_stderr
 from harness.flight import initial_physical, output_steps, output_times
 
 _TIMEOUT_S = 3600.0
@@ -213,8 +214,7 @@ def run_jsbsim(case: Case, vehicle=None, timing=None):
         stdout, stderr = proc.stdout.decode(errors="replace"), proc.stderr.decode(errors="replace")
         if proc.returncode != 0:
             how = f"crashed (signal {-proc.returncode})" if proc.returncode < 0 else f"failed (exit {proc.returncode})"
-            lines = [ln.strip() for ln in (stderr + stdout).splitlines() if ln.strip()]
-            raise JSBSimError(f"{case.name}: JSBSim {how}: {lines[-1] if lines else 'no message'}")
+            raise JSBSimError(f"{case.name}: JSBSim {how}: {last_words(stderr + stdout)}")
         frame = pd.read_parquet(out)
     info = json.loads(stdout.strip().splitlines()[-1])
     if timing is not None:
@@ -229,20 +229,13 @@ def _child(out_path: str) -> int:
     import pandas as pd
 
     case = pickle.loads(sys.stdin.buffer.read())
-    # JSBSim writes its banner and notices to stdout: keep stdout for the
-    # JSON result by pointing file descriptor 1 at stderr while it runs.
-    saved = os.dup(1)
-    os.dup2(2, 1)
-    try:
+    with stdout_to_stderr():
         try:
             rows, info = fly(case)
         except JSBSimError as exc:
             print(f"{exc}", file=sys.stderr)
             return 1
         trajectory.write_parquet(pd.DataFrame(rows), Path(out_path))
-    finally:
-        sys.stdout.flush()
-        os.dup2(saved, 1)
     print(json.dumps(info))
     return 0
 

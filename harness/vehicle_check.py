@@ -16,6 +16,8 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from harness.childio import last_words, stdout_to_stderr
+
 _TIMEOUT_S = 60.0
 
 
@@ -31,11 +33,6 @@ class LoadedVehicle:
     model_name: str
     mass_slug: float
     inertia_slug_ft2: tuple[tuple[float, float, float], ...]
-
-
-def _last_words(text: str) -> str:
-    lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
-    return lines[-1] if lines else "no message"
 
 
 def check_loads(root: Path, name: str) -> LoadedVehicle:
@@ -56,7 +53,7 @@ def check_loads(root: Path, name: str) -> LoadedVehicle:
         raise VehicleError(f"JSBSim did not finish loading {name!r} within {_TIMEOUT_S:.0f} s") from None
     if proc.returncode != 0:
         how = f"crashed (signal {-proc.returncode})" if proc.returncode < 0 else f"failed (exit {proc.returncode})"
-        raise VehicleError(f"JSBSim {how} loading aircraft/{name}/{name}.xml: {_last_words(proc.stderr + proc.stdout)}")
+        raise VehicleError(f"JSBSim {how} loading aircraft/{name}/{name}.xml: {last_words(proc.stderr + proc.stdout)}")
     result = json.loads(proc.stdout.strip().splitlines()[-1])
     return LoadedVehicle(
         jsbsim_version=result["jsbsim_version"],
@@ -67,11 +64,7 @@ def check_loads(root: Path, name: str) -> LoadedVehicle:
 
 
 def _child(root: str, name: str) -> int:
-    # JSBSim prints its banner and notices on stdout: keep stdout for the
-    # JSON result by sending file descriptor 1 to stderr while JSBSim runs.
-    saved = os.dup(1)
-    os.dup2(2, 1)
-    try:
+    with stdout_to_stderr():
         import jsbsim
 
         fdm = jsbsim.FGFDMExec(root, None)
@@ -86,9 +79,6 @@ def _child(root: str, name: str) -> int:
             "mass_slug": fdm["inertia/mass-slugs"],
             "inertia_slug_ft2": [[float(v) for v in row] for row in fdm.get_mass_balance().get_J().tolist()],
         }
-    finally:
-        sys.stdout.flush()
-        os.dup2(saved, 1)
     print(json.dumps(result))
     return 0
 
