@@ -286,6 +286,7 @@ class Tolerance:
     metric: str
     limit: float
     reason: str
+    regression: float = 0.1  # allowed relative growth over the stored baseline
 
 
 @dataclass(frozen=True)
@@ -386,6 +387,7 @@ _TOLERANCE_SPEC = {
     "metric": _Text(default="max", choices=METRICS),
     "limit": _Num(lo=0.0),
     "reason": _Text(),
+    "regression": _Num(default=0.1, lo=0.0, hi=1e6),
 }
 
 _TOP_SECTIONS = ("case", "planet", "initial", "wind", "inputs", "integrator", "tolerances", "identity")
@@ -477,7 +479,7 @@ def _resolve_tolerances(raw, where: _Where, engines: tuple[str, ...]) -> tuple[T
         pair = tuple(fields["pair"].split("-"))
         if len(pair) != 2 or pair[0] == pair[1] or any(e not in engines for e in pair):
             w.child("pair").fail(f"{fields['pair']!r} must name two different engines of this case, as 'afrc-jsbsim' (engines: {', '.join(engines)})")
-        out.append(Tolerance(name, pair, fields["quantity"], fields["metric"], fields["limit"], fields["reason"]))
+        out.append(Tolerance(name, pair, fields["quantity"], fields["metric"], fields["limit"], fields["reason"], fields["regression"]))
     return tuple(out)
 
 
@@ -666,5 +668,6 @@ def render_case(case: Case) -> str:
             ("metric", t.metric, ""),
             ("limit", t.limit, ""),
             ("reason", t.reason, ""),
+            ("regression", t.regression, "allowed growth over the baseline, relative"),
         ])
     return "\n".join(lines).rstrip() + "\n"

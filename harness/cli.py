@@ -1,4 +1,4 @@
-"""Command line: `harness check | run | bench | view`.
+"""Command line: `harness check | run | bench | gate | view`.
 
 Exit codes: 0 all good, 1 a run failed, 2 unusable input (one line on
 stderr naming the file, the field and what is wrong; never a traceback).
@@ -177,6 +177,51 @@ def _bench(args) -> int:
     return EXIT_OK
 
 
+def _gate(args) -> int:
+    from harness import gate
+
+    paths = gate.expand(args.cases)
+    if not paths:
+        print("harness gate: no case files given", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    t0 = __import__("time").perf_counter()
+    results = gate.run_cases(paths, args.workers, gate.progress_bar)
+    bad = [r for r in results if r.bad_input]
+    for r in bad:
+        print(f"harness gate: {r.error}", file=sys.stderr)
+    checks, failed = {}, False
+    rows = []
+    for r in results:
+        if r.error:
+            failed = True
+            if not r.bad_input:
+                rows.append((r.name or r.path, "flight", "", "", "", "", "", "", f"FAILED: {r.error}"))
+            continue
+        baseline = gate.load_baseline(Path(args.baseline), r.name) if args.baseline else None
+        checks[r.path] = gate.judge(r, baseline)
+        for c in checks[r.path]:
+            failed |= not c.passed
+            base = "" if c.baseline is None else f"{c.baseline:.3g}"
+            rows.append((c.case, c.name, c.pair, c.quantity, c.metric, f"{c.value:.3g}", f"{c.limit:.3g}", base, "ok" if c.passed else f"FAILED: {c.why}"))
+        if args.update_baseline:
+            gate.save_baseline(Path(args.update_baseline), r)
+    header = ("case", "check", "pair", "quantity", "metric", "value", "limit", "baseline", "verdict")
+    widths = [max(len(str(row[k])) for row in rows + [header]) for k in range(len(header) - 1)]
+    for row in [header] + rows:
+        print("  ".join(f"{str(v):<{w}}" for v, w in zip(row, widths)) + "  " + str(row[-1]))
+    if args.junit:
+        from harness.trajectory import _atomic
+
+        text = gate.junit(results, checks)
+        _atomic(Path(args.junit), lambda tmp: Path(tmp).write_text(text))
+    n_checks = sum(len(c) for c in checks.values())
+    n_failed = sum(not c.passed for cs in checks.values() for c in cs)
+    print(f"{len(results)} cases, {n_checks} checks, {n_failed} failed, {sum(1 for r in results if r.error)} cases in error; {__import__('time').perf_counter() - t0:.1f} s")
+    if bad:
+        return EXIT_BAD_INPUT
+    return EXIT_RUN_FAILED if failed else EXIT_OK
+
+
 def _view(args) -> int:
     from harness.recording import view
 
@@ -212,6 +257,13 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--json", action="store_true", help="print one JSON object")
     bench.add_argument("--no-recording", action="store_true", help="leave the Rerun recording out of the overhead")
     bench.set_defaults(run=_bench)
+    gate_p = sub.add_parser("gate", help="check cases against their tolerances and a baseline (exit 0 pass, 1 fail, 2 bad input)")
+    gate_p.add_argument("cases", nargs="+", metavar="CASE", help="case files or folders of them")
+    gate_p.add_argument("--baseline", metavar="DIR", help="compare with the metrics stored here")
+    gate_p.add_argument("--update-baseline", metavar="DIR", help="store this run's metrics here")
+    gate_p.add_argument("--junit", metavar="FILE", help="write JUnit XML")
+    gate_p.add_argument("--workers", type=int, help="parallel processes (default: one per core)")
+    gate_p.set_defaults(run=_gate)
     view = sub.add_parser("view", help="open a recording (DIR/run.rrd) in the Rerun viewer")
     view.add_argument("recording", metavar="RRD")
     view.set_defaults(run=_view)

@@ -7,7 +7,7 @@ of Rerun or files.
   position_error_ft          its magnitude
   position_radial_ft         along b's radius (up)
   position_along_ft          along-track: in b's orbit plane, perpendicular to the radius,
-                             toward b's inertial velocity
+                             toward b's inertial velocity (north if it has none)
   position_cross_ft          cross-track: along r_b x v_b (inertial)
   downrange_ft, crossrange_ft  difference of the two ground tracks' downrange and
                              crossrange from b's start point and start azimuth
@@ -54,6 +54,15 @@ from harness.ground_track import downrange_crossrange
 from harness.planet import Planet
 from harness.rotations import wrap_deg
 
+# The columns of trajectory_differences (the quantities a tolerance may name).
+DIFFERENCE_QUANTITIES = (
+    "position_ecef_ft_X", "position_ecef_ft_Y", "position_ecef_ft_Z", "position_error_ft", "position_radial_ft",
+    "position_along_ft", "position_cross_ft", "downrange_ft", "crossrange_ft", "latitude_deg", "latitude_ft",
+    "longitude_deg", "longitude_ft", "altitude_ft", "velocity_ned_fps_N", "velocity_ned_fps_E", "velocity_ned_fps_D",
+    "attitude_error_rad", "euler_deg_Roll", "euler_deg_Pitch", "euler_deg_Yaw", "rates_deg_s_Roll", "rates_deg_s_Pitch",
+    "rates_deg_s_Yaw", "gravity_ecef_ftps2_X", "gravity_ecef_ftps2_Y", "gravity_ecef_ftps2_Z", "gravity_magnitude_ftps2",
+    "density_slug_ft3", "mach",
+)
 GRAVITY_MODELS = ("J8", "J4", "J2", "jsbsim", "point")
 GRAVITY_PAIRS = (("J8", "J4"), ("J4", "J2"), ("J8", "J2"), ("J2", "jsbsim"), ("J2", "point"))
 GEODESY_METHODS = ("tp", "fukushima", "series")
@@ -105,8 +114,14 @@ def trajectory_differences(a: pd.DataFrame, b: pd.DataFrame, planet: Planet) -> 
         out[f"position_ecef_ft_{axis}"] = d[:, k]
     out["position_error_ft"] = np.linalg.norm(d, axis=1)
     radial = rb / np.linalg.norm(rb, axis=1, keepdims=True)
+    # along-track is the direction of b's inertial velocity off the radius;
+    # with none (a vertical drop on a non-rotating planet), local north
+    lat = np.radians(b["latitudeGeocentric_deg"].to_numpy())
+    lon = np.radians(b["longitude_deg"].to_numpy())
+    north = np.stack([-np.sin(lat) * np.cos(lon), -np.sin(lat) * np.sin(lon), np.cos(lat)], axis=1)
     cross = np.cross(rb, _inertial_velocity_ecef(b, planet))
-    cross /= np.linalg.norm(cross, axis=1, keepdims=True)
+    norm = np.linalg.norm(cross, axis=1, keepdims=True)
+    cross = np.where(norm > 0.0, cross / np.where(norm > 0.0, norm, 1.0), np.cross(radial, north))
     along = np.cross(cross, radial)
     out["position_radial_ft"] = np.einsum("ni,ni->n", d, radial)
     out["position_along_ft"] = np.einsum("ni,ni->n", d, along)
@@ -142,6 +157,7 @@ def trajectory_differences(a: pd.DataFrame, b: pd.DataFrame, planet: Planet) -> 
     out["gravity_magnitude_ftps2"] = np.linalg.norm(ga, axis=1) - np.linalg.norm(gb, axis=1)
     out["density_slug_ft3"] = a["airDensity_slug_ft3"].to_numpy() - b["airDensity_slug_ft3"].to_numpy()
     out["mach"] = a["mach"].to_numpy() - b["mach"].to_numpy()
+    assert tuple(out)[1:] == DIFFERENCE_QUANTITIES
     return pd.DataFrame(out)
 
 

@@ -220,7 +220,7 @@ def test_valid_extras_resolve(scratch):
     case = load_case(_write(scratch, BASE + "\n" + extra))
     assert case.integrators.jsbsim["rate_rotational"] == "ab4" and case.integrators.jsbsim["rate_translational"] == "ab2"
     assert case.integrators.afrc_method == "rk4"
-    assert case.tolerances[0].pair == ("afrc", "jsbsim")
+    assert next(t for t in case.tolerances if t.name == "pos").pair == ("afrc", "jsbsim")
     assert parse_case(render_case(case), case.path, root=case.root) == case
 
 

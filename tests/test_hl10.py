@@ -165,7 +165,7 @@ def test_the_case_resolves():
     case = load_case(CASE)
     assert case.vehicle == NAME and case.engines == ("afrc", "reference", "jsbsim")
     assert case.planet.name == "wgs84" and case.gravity == "J2"
-    assert case.tolerances == ()  # they come from measurement, later
+    assert case.tolerances and all("measured" in t.reason for t in case.tolerances)  # from measurement, with the figure
     assert {s.property for s in case.inputs} == set(INPUTS)
     thrust = next(s for s in case.inputs if s.property == "fcs/thrust-lbs")
     assert thrust.interpolation == "step" and thrust.at(99.999) == 20000.0 and thrust.at(100.0) == 0.0

@@ -1,0 +1,85 @@
+"""The gate: exit 0 when every tolerance holds, 1 when one fails or a
+baseline regresses, 2 for unusable input; it bites."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def run_cli(*args):
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    return subprocess.run([sys.executable, "-m", "harness", *args], capture_output=True, text=True, cwd=ROOT, env=env, timeout=600)
+
+
+@pytest.fixture
+def project(tmp_path):
+    """Two shipped cases, shortened to 2 s, in a scratch project."""
+    (tmp_path / "aircraft").symlink_to(ROOT / "aircraft")
+    (tmp_path / "cases").mkdir()
+    for name in ("nesc_atmos_01", "nesc_atmos_09"):
+        text = (ROOT / "cases" / f"{name}.toml").read_text().replace("duration_s = 30.0", "duration_s = 2.0")
+        (tmp_path / "cases" / f"{name}.toml").write_text(text)
+    return tmp_path
+
+
+def test_gate_passes_and_writes_junit(project):
+    junit = project / "gate.xml"
+    proc = run_cli("gate", str(project / "cases"), "--junit", str(junit))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "2 cases, 10 checks, 0 failed" in proc.stdout
+    suites = ET.parse(junit).getroot().findall("testsuite")
+    assert [s.get("name") for s in suites] == ["nesc_atmos_01", "nesc_atmos_09"]
+    assert all(s.get("failures") == "0" for s in suites) and sum(len(s.findall("testcase")) for s in suites) == 10
+
+
+def test_a_tightened_tolerance_fails(project):
+    path = project / "cases" / "nesc_atmos_09.toml"
+    text = path.read_text()
+    # below the real difference (the TP RK2 against the truth: ~1e-7 ft in 2 s)
+    text = re.sub(r'(\[tolerances\.afrc_vs_truth_position\][^\[]*?limit = )[0-9.e+-]+', r"\g<1>1e-12", text, flags=re.S)
+    path.write_text(text)
+    junit = project / "gate.xml"
+    proc = run_cli("gate", str(project / "cases"), "--junit", str(junit))
+    assert proc.returncode == 1
+    assert "afrc_vs_truth_position" in proc.stdout and "exceeds the limit 1e-12" in proc.stdout
+    failures = [t for t in ET.parse(junit).getroot().iter("testcase") if t.find("failure") is not None]
+    assert [t.get("name") for t in failures] == ["afrc_vs_truth_position"]
+
+
+def test_a_baseline_regression_fails(project, tmp_path):
+    baseline = tmp_path / "baseline"
+    proc = run_cli("gate", str(project / "cases"), "--update-baseline", str(baseline))
+    assert proc.returncode == 0 and (baseline / "nesc_atmos_09.json").is_file()
+    assert run_cli("gate", str(project / "cases"), "--baseline", str(baseline)).returncode == 0  # the same run: no regression
+    # an earlier run that was 10x better: today's result is a regression
+    stored = json.loads((baseline / "nesc_atmos_09.json").read_text())
+    stored["pairs"]["afrc-jsbsim"]["position_error_ft"]["max"] /= 10.0
+    (baseline / "nesc_atmos_09.json").write_text(json.dumps(stored))
+    proc = run_cli("gate", str(project / "cases"), "--baseline", str(baseline))
+    assert proc.returncode == 1
+    assert "afrc_vs_jsbsim_position" in proc.stdout and "grew from the baseline" in proc.stdout
+
+
+def test_unusable_input_exits_2_and_the_other_cases_still_run(project):
+    (project / "cases" / "bad.toml").write_text("[case\n")
+    proc = run_cli("gate", str(project / "cases"))
+    assert proc.returncode == 2
+    assert "bad.toml" in proc.stderr and "not valid TOML" in proc.stderr and "Traceback" not in proc.stderr
+    assert "nesc_atmos_01" in proc.stdout and "nesc_atmos_09" in proc.stdout  # judged all the same
+
+
+def test_an_unknown_tolerance_quantity_is_unusable_input(project):
+    path = project / "cases" / "nesc_atmos_01.toml"
+    path.write_text(path.read_text().replace('quantity = "position_error_ft"', 'quantity = "position_err_ft"', 1))
+    proc = run_cli("gate", str(path))
+    assert proc.returncode == 2 and "unknown quantity position_err_ft" in proc.stderr
