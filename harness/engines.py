@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from harness import gravity, reference, trajectory
-from harness.afrc import conversions, derivc, integrator, state as S
+from harness.afrc import conversions, derivc, integrator
 from harness.case import Case
 from harness.engine_jsbsim import run_jsbsim
 from harness.flight import ForceModel, initial_physical, output_steps, output_times

@@ -173,7 +173,7 @@ def test_round_trip_geodetic_ecef_geodetic(lat_deg, lon_deg, alt_ft):
 
 
 def test_geodetic_to_ecef_against_exact_forward():
-    for k, lat in enumerate(LATS_DEG):
+    for lat in LATS_DEG:
         r = geodesy.geodetic_to_ecef(math.radians(lat), 0.5, 12345.0, WGS84)
         exact = oracles.geodetic_to_ecef_exact(math.radians(lat), 0.5, 12345.0, A_FT, B_FT)
         assert np.max(np.abs(r - np.array([float(v) for v in exact]))) < 1e-8  # ft, 3 ulp at 2e7 ft

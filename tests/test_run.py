@@ -90,7 +90,7 @@ def test_bench_json():
 
 def test_atomic_write_leaves_nothing_on_failure(tmp_path):
     frame = pd.DataFrame({"time": [0.0], "bad": [object()]})  # pyarrow cannot write an object
-    with pytest.raises(Exception):
+    with pytest.raises(ValueError):  # pyarrow's ArrowInvalid
         trajectory.write_parquet(frame, tmp_path / "x.parquet")
     assert list(tmp_path.iterdir()) == []
 
