@@ -1,4 +1,4 @@
-"""Command line: `harness check | run | bench | gate | view`.
+"""Command line: `harness check | run | bench | gate | report | view`.
 
 Exit codes: 0 all good, 1 a run failed, 2 unusable input (one line on
 stderr naming the file, the field and what is wrong; never a traceback).
@@ -222,6 +222,29 @@ def _gate(args) -> int:
     return EXIT_RUN_FAILED if failed else EXIT_OK
 
 
+def _report(args) -> int:
+    import time
+
+    from harness import gate, report
+
+    paths = gate.expand(args.cases)
+    if not paths:
+        print("harness report: no case files given", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    t0 = time.perf_counter()
+    results = report.run_cases(paths, args.workers, lambda done, total, r: gate.progress_bar(done, total, gate.CaseResult(r["path"], r["name"], error=r["error"])))
+    bad = [r for r in results if r["bad_input"]]
+    for r in bad:
+        print(f"harness report: {r['error']}", file=sys.stderr)
+    html_path, md_path = report.write_report(results, Path(args.out))
+    failed = any(r["error"] and not r["bad_input"] for r in results)
+    failed |= any(report.gate_verdict(r)[0] is False or report.identity_verdict(r)[0] is False for r in results if not r["bad_input"])
+    print(f"{len(results)} cases, {len(bad)} unusable; wrote {html_path} and {md_path}; {time.perf_counter() - t0:.1f} s")
+    if bad:
+        return EXIT_BAD_INPUT
+    return EXIT_RUN_FAILED if failed else EXIT_OK
+
+
 def _view(args) -> int:
     from harness.recording import view
 
@@ -264,6 +287,11 @@ def build_parser() -> argparse.ArgumentParser:
     gate_p.add_argument("--junit", metavar="FILE", help="write JUnit XML")
     gate_p.add_argument("--workers", type=int, help="parallel processes (default: one per core)")
     gate_p.set_defaults(run=_gate)
+    report_p = sub.add_parser("report", help="fly cases and write DIR/report.html (self-contained) and DIR/report.md")
+    report_p.add_argument("cases", nargs="+", metavar="CASE", help="case files or folders of them")
+    report_p.add_argument("--out", metavar="DIR", required=True, help="output folder (report.html, report.md, plots/)")
+    report_p.add_argument("--workers", type=int, help="parallel processes (default: one per core)")
+    report_p.set_defaults(run=_report)
     view = sub.add_parser("view", help="open a recording (DIR/run.rrd) in the Rerun viewer")
     view.add_argument("recording", metavar="RRD")
     view.set_defaults(run=_view)

@@ -244,3 +244,31 @@ def compare(trajectory, case: int, sims=(4, 5, 6), quantities=COMPARED) -> list[
             }
         )
     return rows
+
+
+# Round-off floors, in the units of each quantity, for reading "inside the
+# spread of the SIMs" where the SIMs agree to the last digit (latitude
+# 1e-18 deg on an equatorial drop): 1e-6 ft on the ground for latitude and
+# longitude (the Earth's equatorial radius, TM Table 73), 1e-6 ft of
+# altitude, 1e-12 ft/s, 1e-10 deg, 1e-12 deg/s.
+_GROUND_FT_PER_DEG = np.radians(1.0) * 20925646.32546
+FLOORS = {
+    "altitudeMsl_ft": 1e-6,
+    "latitude_deg": 1e-6 / _GROUND_FT_PER_DEG,
+    "longitude_deg": 1e-6 / _GROUND_FT_PER_DEG,
+    "feVelocity_ft_s_X": 1e-12,
+    "feVelocity_ft_s_Y": 1e-12,
+    "feVelocity_ft_s_Z": 1e-12,
+    "eulerAngle_deg_Yaw": 1e-10,
+    "eulerAngle_deg_Pitch": 1e-10,
+    "eulerAngle_deg_Roll": 1e-10,
+    "bodyAngularRateWrtEi_deg_s_Roll": 1e-12,
+    "bodyAngularRateWrtEi_deg_s_Pitch": 1e-12,
+    "bodyAngularRateWrtEi_deg_s_Yaw": 1e-12,
+}
+
+
+def inside(row: dict) -> bool:
+    """A row of `compare`: the worst difference from the SIMs' median within
+    their spread, or within the round-off floor of the quantity."""
+    return row["vs_median"] <= max(row["spread"], FLOORS.get(row["quantity"], 0.0))

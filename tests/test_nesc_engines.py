@@ -4,9 +4,9 @@
 Target (the issue): inside the spread of SIMs 4/5/6, which agree most
 closely.  Where the SIMs agree to round-off (latitude 1e-18 deg on an
 equatorial drop, a north velocity of 1e-16 ft/s), "inside the spread" is
-read with a floor in physical units, the round-off of the quantity itself:
-1e-6 ft on the ground for latitude and longitude, 1e-6 ft of altitude,
-1e-12 ft/s, 1e-10 deg and 1e-12 deg/s.
+read with a floor in physical units, the round-off of the quantity itself
+(harness.nesc.FLOORS: 1e-6 ft on the ground for latitude and longitude,
+1e-6 ft of altitude, 1e-12 ft/s, 1e-10 deg and 1e-12 deg/s).
 """
 
 from __future__ import annotations
@@ -23,22 +23,7 @@ from harness.case import load_case
 from harness.vehicle import load_vehicle
 
 ROOT = Path(__file__).resolve().parent.parent
-GROUND_FT_PER_DEG = math.radians(1.0) * 20925646.32546
-
-FLOORS = {
-    "altitudeMsl_ft": 1e-6,
-    "latitude_deg": 1e-6 / GROUND_FT_PER_DEG,
-    "longitude_deg": 1e-6 / GROUND_FT_PER_DEG,
-    "feVelocity_ft_s_X": 1e-12,
-    "feVelocity_ft_s_Y": 1e-12,
-    "feVelocity_ft_s_Z": 1e-12,
-    "eulerAngle_deg_Yaw": 1e-10,
-    "eulerAngle_deg_Pitch": 1e-10,
-    "eulerAngle_deg_Roll": 1e-10,
-    "bodyAngularRateWrtEi_deg_s_Roll": 1e-12,
-    "bodyAngularRateWrtEi_deg_s_Pitch": 1e-12,
-    "bodyAngularRateWrtEi_deg_s_Yaw": 1e-12,
-}
+FLOORS = nesc.FLOORS
 CASES = (1, 2, 3, 6, 9)
 
 
@@ -54,7 +39,7 @@ def flown(number: int, engine: str):
 def test_inside_the_spread_of_sims_4_5_6(number, engine):
     rows = nesc.compare(flown(number, engine), number)
     assert {r["quantity"] for r in rows} == set(nesc.COMPARED)
-    outside = [r for r in rows if r["vs_median"] > max(r["spread"], FLOORS[r["quantity"]])]
+    outside = [r for r in rows if not nesc.inside(r)]
     assert not outside, "\n".join(f"{r['quantity']}: {r['vs_median']:.3g} vs spread {r['spread']:.3g}" for r in outside)
 
 
