@@ -118,21 +118,28 @@ def expand(paths) -> list[str]:
     return out
 
 
-def run_cases(paths, workers: int | None = None, progress=None) -> list[CaseResult]:
-    """Evaluate the cases in parallel processes; results in the given order."""
-    workers = workers or min(len(paths), os.cpu_count() or 1)
+def parallel(fn, paths, workers: int | None = None, progress=None, died=None) -> list:
+    """fn(path) for every path in parallel processes, results in the given
+    order; died(path, exception) stands in for a worker that died (e.g. an
+    abort) so that the other cases still run; progress(done, total, result)."""
+    workers = max(1, workers or min(len(paths), os.cpu_count() or 1))
     results = {}
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        futures = {pool.submit(_evaluate, p): p for p in paths}
+        futures = {pool.submit(fn, p): p for p in paths}
         for future in as_completed(futures):
             path = futures[future]
             try:
                 results[path] = future.result()
-            except Exception as exc:  # a worker that died (e.g. aborted)
-                results[path] = CaseResult(path, error=f"{type(exc).__name__}: {exc}")
+            except Exception as exc:  # a worker that died
+                results[path] = died(path, exc)
             if progress:
                 progress(len(results), len(paths), results[path])
     return [results[p] for p in paths]
+
+
+def run_cases(paths, workers: int | None = None, progress=None) -> list[CaseResult]:
+    """Evaluate the cases in parallel processes; results in the given order."""
+    return parallel(_evaluate, paths, workers, progress, lambda path, exc: CaseResult(path, error=f"{type(exc).__name__}: {exc}"))
 
 
 def load_baseline(folder: Path, name: str) -> dict | None:

@@ -21,9 +21,7 @@ from __future__ import annotations
 import base64
 import html
 import io
-import os
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
@@ -258,19 +256,10 @@ def evaluate(path: str) -> dict:
 
 def run_cases(paths, workers: int | None = None, progress=None) -> list[dict]:
     """evaluate() each case in parallel processes; results in the given order."""
-    workers = max(1, workers or min(len(paths), os.cpu_count() or 1))
-    results = {}
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        futures = {pool.submit(evaluate, p): p for p in paths}
-        for future in as_completed(futures):
-            p = futures[future]
-            try:
-                results[p] = future.result()
-            except Exception as exc:  # a worker that died
-                results[p] = {"path": p, "name": Path(p).stem, "error": f"{type(exc).__name__}: {exc}", "bad_input": False}
-            if progress:
-                progress(len(results), len(paths), results[p])
-    return [results[p] for p in paths]
+    return gate.parallel(
+        evaluate, paths, workers, progress,
+        lambda p, exc: {"path": p, "name": Path(p).stem, "error": f"{type(exc).__name__}: {exc}", "bad_input": False},
+    )
 
 
 # --------------------------------------------------------------------------
