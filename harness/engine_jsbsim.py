@@ -176,10 +176,15 @@ def fly(case: Case) -> tuple:
     every = output_steps(case)
     times = output_times(case)
     seconds = 0.0
+    # run_ic clears the wind: set it again; a steady wind then stays, a
+    # sheared one follows the height before every step
+    _set_wind(fdm, case)
+    sheared = any(case.wind.shear_fps_per_ft)
     for k in range(len(times) - 1):
         t0 = time.perf_counter()
         for j in range(every):
-            _set_wind(fdm, case)
+            if sheared:
+                _set_wind(fdm, case)
             _set_inputs(fdm, case, (k * every + j) * case.dt_s)
             fdm.run()
         seconds += time.perf_counter() - t0
