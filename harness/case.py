@@ -271,6 +271,33 @@ class InputSchedule:
 
 
 @dataclass(frozen=True)
+class PointMass:
+    """The attitude a point-mass case prescribes, relative to the
+    air-relative velocity: the angle of attack, held, and the bank angle
+    (seed 001: about the velocity, from the vertical plane, positive for a
+    right turn) as a schedule in time.  Sideslip is zero."""
+
+    alpha_deg: float
+    bank_deg: InputSchedule
+
+    @property
+    def alpha_rad(self) -> float:
+        return self.alpha_deg * RAD_PER_DEG
+
+    def bank_rad(self, t_s: float) -> float:
+        return self.bank_deg.at(t_s) * RAD_PER_DEG
+
+
+@dataclass(frozen=True)
+class Entry:
+    """Entry-heating data: the nose radius of Chapman's stagnation-point
+    heat rate (seed 001) and the reference sea-level density rho_0."""
+
+    nose_radius_ft: float
+    rho0_slug_ft3: float
+
+
+@dataclass(frozen=True)
 class Integrators:
     afrc_method: str
     jsbsim: dict  # the four JSBSim integrator properties -> name
@@ -309,6 +336,8 @@ class Case:
     integrators: Integrators
     tolerances: tuple[Tolerance, ...] = field(default=())
     identity: dict = field(default_factory=dict)  # quantity -> why a t = 0 difference is expected
+    point_mass: PointMass | None = None  # the prescribed attitude of a point-mass case
+    entry: Entry | None = None
 
     @property
     def vehicle_xml(self) -> Path:
@@ -374,6 +403,21 @@ _INPUT_SPEC = {
     "interpolation": _Text(default="linear", choices=("linear", "step")),
 }
 
+_POINT_MASS_SPEC = {
+    "alpha_deg": _Num(default=0.0, lo=-180.0, hi=180.0),
+    "bank_time_s": _List(_Num(lo=0.0), default=[0.0], min_len=1),
+    "bank_deg": _List(_Num(lo=-360.0, hi=360.0), min_len=1),
+    "bank_interpolation": _Text(default="linear", choices=("linear", "step")),
+}
+# US 1976 sea-level density, 0.0023768924 slug/ft^3 (JSBSim's and the
+# harness's atmosphere at h = 0), Chapman's rho_0 by default.
+_RHO_SL_SLUG_FT3 = 0.00237689240
+_ENTRY_SPEC = {
+    "nose_radius_ft": _Num(lo=0.0, lo_open=True),
+    "rho0_slug_ft3": _Num(default=_RHO_SL_SLUG_FT3, lo=0.0, lo_open=True),
+}
+# The engines that fly a point mass with a prescribed attitude.
+POINT_MASS_ENGINES = ("flightpath", "reference")
 _AFRC_SPEC = {"method": _Text(default="tp_rk2", choices=AFRC_METHODS)}
 _JSBSIM_SPEC = {k: _Text(default=v, choices=JSBSIM_INTEGRATORS) for k, v in JSBSIM_DEFAULT_INTEGRATORS.items()}
 _REFERENCE_SPEC = {
@@ -390,7 +434,7 @@ _TOLERANCE_SPEC = {
     "regression": _Num(default=0.1, lo=0.0, hi=1e6),
 }
 
-_TOP_SECTIONS = ("case", "planet", "initial", "wind", "inputs", "integrator", "tolerances", "identity")
+_TOP_SECTIONS = ("case", "planet", "initial", "wind", "inputs", "point_mass", "entry", "integrator", "tolerances", "identity")
 # harness.identity.QUANTITIES: what the t = 0 identity check compares
 IDENTITY_QUANTITIES = ("position", "velocity", "attitude", "rates", "mass", "cg", "inertia", "aero_force", "aero_moment", "external_force", "external_moment")
 
@@ -438,17 +482,31 @@ def _resolve_inputs(raw, where: _Where, duration_s: float) -> tuple[InputSchedul
     for i, table in enumerate(raw):
         w = where.index(i)
         fields = _fields(table, w, _INPUT_SPEC)
-        times, values = fields["time_s"], fields["value"]
-        if len(times) != len(values):
-            w.child("value").fail(f"has {len(values)} entries but time_s has {len(times)}")
-        if any(b <= a for a, b in zip(times, times[1:])):
-            w.child("time_s").fail("breakpoints must increase strictly")
-        if times[0] > duration_s:
-            w.child("time_s").fail(f"first breakpoint {_num(times[0])} s is after the end of the case ({_num(duration_s)} s)")
+        _check_breakpoints(fields["time_s"], fields["value"], w.child("time_s"), w.child("value"), duration_s)
         if any(s.property == fields["property"] for s in schedules):
             w.child("property").fail(f"{fields['property']!r} already has a schedule")
-        schedules.append(InputSchedule(fields["property"], times, values, fields["interpolation"]))
+        schedules.append(InputSchedule(fields["property"], fields["time_s"], fields["value"], fields["interpolation"]))
     return tuple(schedules)
+
+
+def _check_breakpoints(times, values, where_t: _Where, where_v: _Where, duration_s: float) -> None:
+    if len(times) != len(values):
+        where_v.fail(f"has {len(values)} entries but {where_t.name.rsplit('.', 1)[-1]} has {len(times)}")
+    if any(b <= a for a, b in zip(times, times[1:])):
+        where_t.fail("breakpoints must increase strictly")
+    if times[0] > duration_s:
+        where_t.fail(f"first breakpoint {_num(times[0])} s is after the end of the case ({_num(duration_s)} s)")
+
+
+def _resolve_point_mass(raw, where: _Where, duration_s: float, engines: tuple[str, ...]) -> PointMass:
+    fields = _fields(raw, where, _POINT_MASS_SPEC)
+    times, banks = fields["bank_time_s"], fields["bank_deg"]
+    _check_breakpoints(times, banks, where.child("bank_time_s"), where.child("bank_deg"), duration_s)
+    attitude_engines = [e for e in engines if e not in POINT_MASS_ENGINES]
+    if attitude_engines:
+        where.fail(f"prescribes the attitude of a point mass, which only {' and '.join(POINT_MASS_ENGINES)} fly; "
+                   f"remove {', '.join(attitude_engines)} from case.engines")
+    return PointMass(fields["alpha_deg"], InputSchedule("point_mass/bank_deg", times, banks, fields["bank_interpolation"]))
 
 
 def _resolve_integrators(raw, where: _Where) -> Integrators:
@@ -539,6 +597,10 @@ def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
     tolerances = _resolve_tolerances(raw.get("tolerances", {}), top.child("tolerances"), meta["engines"])
     identity = _fields(raw.get("identity", {}), top.child("identity"), {q: _Text(default=None) for q in IDENTITY_QUANTITIES})
     identity = {q: reason for q, reason in identity.items() if reason is not None}
+    point_mass = None
+    if "point_mass" in raw:
+        point_mass = _resolve_point_mass(raw["point_mass"], top.child("point_mass"), duration, meta["engines"])
+    entry = Entry(**_fields(raw["entry"], top.child("entry"), _ENTRY_SPEC)) if "entry" in raw else None
     vehicle, root = _resolve_vehicle(meta["vehicle"], Path(path), root, where_case.child("vehicle"))
     return Case(
         path=Path(path),
@@ -559,6 +621,8 @@ def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
         integrators=integrators,
         tolerances=tolerances,
         identity=identity,
+        point_mass=point_mass,
+        entry=entry,
     )
 
 
@@ -649,6 +713,19 @@ def render_case(case: Case) -> str:
             ("time_s", s.time_s, ""),
             ("value", s.value, ""),
             ("interpolation", s.interpolation, ""),
+        ])
+    if case.point_mass is not None:
+        pm = case.point_mass
+        lines += _toml_table("point_mass", [
+            ("alpha_deg", pm.alpha_deg, "held, relative to the air-relative velocity"),
+            ("bank_time_s", pm.bank_deg.time_s, ""),
+            ("bank_deg", pm.bank_deg.value, "positive for a right turn"),
+            ("bank_interpolation", pm.bank_deg.interpolation, ""),
+        ])
+    if case.entry is not None:
+        lines += _toml_table("entry", [
+            ("nose_radius_ft", case.entry.nose_radius_ft, "Chapman heat rate"),
+            ("rho0_slug_ft3", case.entry.rho0_slug_ft3, "Chapman's reference density"),
         ])
     ints = case.integrators
     lines += _toml_table("integrator.afrc", [("method", ints.afrc_method, "")])

@@ -44,13 +44,11 @@ value and the RMS.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pandas as pd
 
 from harness import geodesy, gravity, rotations
-from harness.ground_track import downrange_crossrange
+from harness.trajectory import ground_ranges
 from harness.planet import Planet
 from harness.rotations import wrap_deg
 
@@ -98,12 +96,6 @@ def _inertial_velocity_ecef(frame, planet: Planet) -> np.ndarray:
     return v_ecef + np.cross([0.0, 0.0, planet.rotation_rad_s], r)
 
 
-def _ranges(frame, lat0, lon0, az0, planet: Planet):
-    lat_gc = np.radians(frame["latitudeGeocentric_deg"].to_numpy())
-    lon = np.radians(frame["longitude_deg"].to_numpy())
-    return downrange_crossrange(lat0, lon0, az0, lat_gc, lon, planet.semimajor_ft)
-
-
 def trajectory_differences(a: pd.DataFrame, b: pd.DataFrame, planet: Planet) -> pd.DataFrame:
     """a - b at their common output times (columns: the module docstring)."""
     a, b = common_times(a, b)
@@ -128,11 +120,8 @@ def trajectory_differences(a: pd.DataFrame, b: pd.DataFrame, planet: Planet) -> 
     out["position_cross_ft"] = np.einsum("ni,ni->n", d, cross)
     # ground tracks from b's start point and start azimuth (Earth-relative;
     # north when b starts with no horizontal velocity)
-    lat0 = math.radians(b["latitudeGeocentric_deg"].iloc[0])
-    lon0 = math.radians(b["longitude_deg"].iloc[0])
-    az0 = math.atan2(b["feVelocity_ft_s_Y"].iloc[0], b["feVelocity_ft_s_X"].iloc[0])
-    down_a, cross_a = _ranges(a, lat0, lon0, az0, planet)
-    down_b, cross_b = _ranges(b, lat0, lon0, az0, planet)
+    down_a, cross_a = ground_ranges(a, b, planet.semimajor_ft)
+    down_b, cross_b = ground_ranges(b, b, planet.semimajor_ft)
     out["downrange_ft"] = down_a - down_b
     out["crossrange_ft"] = cross_a - cross_b
     dlat = a["latitude_deg"].to_numpy() - b["latitude_deg"].to_numpy()

@@ -14,6 +14,7 @@ from harness import gravity, reference, trajectory
 from harness.afrc import conversions, derivc, integrator
 from harness.case import Case
 from harness.engine_jsbsim import run_jsbsim
+from harness.flightpath import run_flightpath
 from harness.flight import ForceModel, initial_physical, output_steps, output_times
 from harness.vehicle import Vehicle
 
@@ -92,11 +93,15 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None) -> pd.D
 
 def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None) -> pd.DataFrame:
     forces = ForceModel(case, vehicle)
-    model = reference.ReferenceModel(case.planet, case.gravity, vehicle.mass_slug, vehicle.inertia_slug_ft2, forces, case.wind.steady_fps, case.wind.shear_fps_per_ft)
+    pm = case.point_mass
+    model = reference.ReferenceModel(case.planet, case.gravity, vehicle.mass_slug, vehicle.inertia_slug_ft2, forces, case.wind.steady_fps, case.wind.shear_fps_per_ft, pm)
     start = initial_physical(case)
     y0 = reference.initial_state(start["r_ecef_ft"], start["v_ecef_rel_fps"], start["T_ecef2b"], start["w_ib_b_rad_s"], case.planet)
+    if pm is not None:
+        y0 = y0[:6]  # translation only: the case prescribes the attitude
     times = output_times(case)
-    breaks = sorted({t for s in case.inputs for t in s.time_s})
+    schedules = list(case.inputs) + ([pm.bank_deg] if pm is not None else [])
+    breaks = sorted({t for s in schedules for t in s.time_s})
     counting = _Counting(model)
     t0 = time.perf_counter()
     ys = reference.integrate(counting, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft, breaks)
@@ -120,4 +125,4 @@ class _Counting:
         return self.model.rhs(t, y)
 
 
-ENGINES = {"afrc": run_afrc, "reference": run_reference, "jsbsim": run_jsbsim}
+ENGINES = {"afrc": run_afrc, "reference": run_reference, "jsbsim": run_jsbsim, "flightpath": run_flightpath}

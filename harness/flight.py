@@ -4,6 +4,8 @@ state in common frames, and the output times."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from harness import geodesy, rotations
@@ -62,6 +64,26 @@ class ForceModel:
         """Aerodynamic and external parts apart (harness.vehicle.Loads), for
         the trajectory columns."""
         return self.vehicle.loads(self.properties(air))
+
+
+def path_angles(v_lv_fps) -> tuple[float, float, float]:
+    """(V, gamma, psi) of a velocity in a north-east-down frame: speed,
+    flight-path angle (up positive) and azimuth (clockwise from north), the
+    angles of seed 001."""
+    vn, ve, vd = (float(c) for c in v_lv_fps)
+    horizontal = math.hypot(vn, ve)
+    return math.hypot(horizontal, vd), math.atan2(-vd, horizontal), math.atan2(ve, vn)
+
+
+def T_lv2b_point_mass(gamma_rad: float, psi_rad: float, bank_rad: float, alpha_rad: float) -> np.ndarray:
+    """The body attitude a point-mass case prescribes, relative to the
+    geocentric lv-frame: heading psi and flight-path angle gamma of the
+    air-relative velocity, then the bank about it, then the angle of attack
+    about the body y axis (zero sideslip).  Seed 002 eqs. (6) and (8) (with
+    sigma = 0), written with seed 001's azimuth psi = chi + pi/2 from north.
+    The bank is seed 001's: from the vertical plane through the velocity,
+    positive for a right turn."""
+    return rotations.rot_y(alpha_rad) @ rotations.rot_x(bank_rad) @ rotations.rot_y(gamma_rad) @ rotations.rot_z(psi_rad)
 
 
 def initial_physical(case: Case) -> dict:

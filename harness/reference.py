@@ -12,6 +12,10 @@ DOP853 at a tight tolerance.
 Equations: r' = v; v' = T_b2eci F/m + T_ecef2eci g_ecef(r_ecef) (Newton in
 an inertial frame); q' = 1/2 q (x) [0, w] (rotations.quat_rates); the Euler
 equation I w' = M - w x I w solved with numpy.linalg.solve.
+
+Point-mass mode (a case with [point_mass]): y is y[0:6] alone, and the
+attitude is the one the case prescribes relative to the air-relative
+velocity (harness.flight.T_lv2b_point_mass), with no body rates.
 """
 
 from __future__ import annotations
@@ -24,14 +28,18 @@ from scipy.integrate import solve_ivp
 from harness import geodesy, gravity, rotations
 from harness.afrc.derivc import AirData, ForceModel
 from harness.atmosphere import us1976
+from harness.case import PointMass
+from harness.flight import T_lv2b_point_mass, path_angles
 from harness.planet import Planet
 
 
 class ReferenceModel:
     """Right-hand side of the ECI equations for one case."""
 
-    def __init__(self, planet: Planet, gravity_model: str, mass_slug: float, inertia_slug_ft2, force_model: ForceModel, wind_ned_fps=(0.0, 0.0, 0.0), wind_shear_ned_per_s=(0.0, 0.0, 0.0)):
+    def __init__(self, planet: Planet, gravity_model: str, mass_slug: float, inertia_slug_ft2, force_model: ForceModel,
+                 wind_ned_fps=(0.0, 0.0, 0.0), wind_shear_ned_per_s=(0.0, 0.0, 0.0), point_mass: PointMass | None = None):
         self.planet = planet
+        self.point_mass = point_mass
         self.gravity_model = gravity_model
         self.mass = mass_slug
         self.J = np.asarray(inertia_slug_ft2, dtype=float)
@@ -42,12 +50,9 @@ class ReferenceModel:
 
     def evaluate(self, t: float, y: np.ndarray) -> dict:
         """Everything at (t, y): the derivative and the physical state."""
-        r_eci, v_eci, q, w = y[0:3], y[3:6], y[6:10], y[10:13]
-        q = q / np.linalg.norm(q)
+        r_eci, v_eci = y[0:3], y[3:6]
         earth_angle = self.planet.rotation_rad_s * t
         T_eci2ecef = rotations.T_eci2ecef(earth_angle)
-        T_eci2b = rotations.dcm_from_quat(q)
-        T_ecef2b = T_eci2b @ T_eci2ecef.T
         r_ecef = T_eci2ecef @ r_eci
         v_rel_ecef = T_eci2ecef @ (v_eci - np.cross(self.omega_eci, r_eci))
         r_ft, lat_gc, lon = (float(v) for v in geodesy.geocentric(r_ecef))
@@ -56,11 +61,22 @@ class ReferenceModel:
         if self.wind.any() or self.shear.any():
             lat_gd, alt_gd, _ = geodesy.tp_geodetic_scalar(r_ft, lat_gc, self.planet.semimajor_ft, self.planet.semiminor_ft)
             wind_ecef = rotations.T_ecef2ned(lat_gd, lon).T @ (self.wind + self.shear * alt_gd)
+        if self.point_mass is None:
+            q, w = y[6:10] / np.linalg.norm(y[6:10]), y[10:13]
+            T_eci2b = rotations.dcm_from_quat(q)
+            T_ecef2b = T_eci2b @ T_eci2ecef.T
+            w_aero = w - T_eci2b @ self.omega_eci  # the air mass turns with the Earth
+        else:
+            T_ecef2lv = rotations.T_ecef2lv(lat_gc, lon)
+            _, gamma, psi = path_angles(T_ecef2lv @ (v_rel_ecef - wind_ecef))
+            T_ecef2b = T_lv2b_point_mass(gamma, psi, self.point_mass.bank_rad(t), self.point_mass.alpha_rad) @ T_ecef2lv
+            T_eci2b = T_ecef2b @ T_eci2ecef
+            w = np.full(3, np.nan)
+            w_aero = np.zeros(3)  # a point mass does not rotate relative to the air
         u, v, wz = T_ecef2b @ (v_rel_ecef - wind_ecef)
         uw2 = u * u + wz * wz
         vt = math.sqrt(uw2 + v * v)
         temperature, pressure, rho, sound = us1976(h_ft)
-        w_aero = w - T_eci2b @ self.omega_eci  # the air mass turns with the Earth
         air = AirData(
             t, 0.5 * rho * vt * vt, math.atan2(wz, u) if uw2 > 0.0 else 0.0, math.atan2(v, math.sqrt(uw2)) if vt > 0.0 else 0.0,
             vt, vt / sound, w_aero[0], w_aero[1], w_aero[2], rho, h_ft, temperature, pressure, sound,
@@ -68,8 +84,11 @@ class ReferenceModel:
         fx, fy, fz, mx, my, mz = self.force_model(air)
         g_ecef = gravity.gravity_ecef(r_ecef, self.planet, self.gravity_model)
         a_eci = T_eci2b.T @ (np.array([fx, fy, fz]) / self.mass) + T_eci2ecef.T @ g_ecef
-        w_dot = np.linalg.solve(self.J, np.array([mx, my, mz]) - np.cross(w, self.J @ w))
-        ydot = np.concatenate([v_eci, a_eci, rotations.quat_rates(q, w), w_dot])
+        if self.point_mass is None:
+            w_dot = np.linalg.solve(self.J, np.array([mx, my, mz]) - np.cross(w, self.J @ w))
+            ydot = np.concatenate([v_eci, a_eci, rotations.quat_rates(q, w), w_dot])
+        else:
+            ydot = np.concatenate([v_eci, a_eci])
         return {
             "ydot": ydot,
             "t_s": t,
@@ -103,7 +122,7 @@ def integrate(model: ReferenceModel, y0: np.ndarray, times_s, rtol: float, atol_
     boundary and no output is interpolated.  Absolute tolerances scale from
     atol_ft: velocities atol_ft/s, attitude and rates atol_ft / 2e7 (a ft at
     the Earth's radius)."""
-    atol = np.concatenate([np.full(3, atol_ft), np.full(3, atol_ft), np.full(4, atol_ft / 2.0e7), np.full(3, atol_ft / 2.0e7)])
+    atol = np.concatenate([np.full(3, atol_ft), np.full(3, atol_ft), np.full(4, atol_ft / 2.0e7), np.full(3, atol_ft / 2.0e7)])[: len(y0)]
     stops = sorted(set(float(t) for t in times_s) | set(float(b) for b in breaks_s if times_s[0] < b < times_s[-1]))
     states = {float(times_s[0]): y0.copy()}
     y = y0.copy()
@@ -112,6 +131,7 @@ def integrate(model: ReferenceModel, y0: np.ndarray, times_s, rtol: float, atol_
         if not sol.success:
             raise RuntimeError(f"reference integration failed between {t0} and {t1} s: {sol.message}")
         y = sol.y[:, -1].copy()
-        y[6:10] /= np.linalg.norm(y[6:10])
+        if len(y) > 6:
+            y[6:10] /= np.linalg.norm(y[6:10])
         states[t1] = y.copy()
     return [states[float(t)] for t in times_s]

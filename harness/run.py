@@ -14,7 +14,7 @@ from pathlib import Path
 from harness import compare, identity
 from harness.case import Case
 from harness.engines import ENGINES, Timing
-from harness.trajectory import write_json, write_parquet
+from harness.trajectory import with_entry_columns, write_json, write_parquet
 
 
 @dataclass
@@ -41,7 +41,7 @@ def fly(case: Case, vehicle, names, on_engine=None) -> Flown:
             if on_engine:
                 on_engine(name, None, timing, flown.failures[name])
             continue
-        flown.frames[name] = frame
+        flown.frames[name] = with_entry_columns(frame, case, vehicle.mass_slug)
         flown.timings[name] = timing
         if on_engine:
             on_engine(name, frame, timing, None)

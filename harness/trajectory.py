@@ -37,6 +37,20 @@ An engine may add columns of its own with a prefix.  The AFRC engine adds
   tp_phidot/thetadot/psidot_rad_s       Euler-angle rates relative to the lv-frame (eqs. (179)-(181))
 The JSBSim engine adds jsbsim_sim_time_s, JSBSim's own clock (it sums dt;
 `time` is the nominal output time).
+
+Every engine's trajectory then gains the entry columns (`with_entry_columns`):
+  loadFactor_total, loadFactor_axial, loadFactor_normal
+                                        seed 001 "Load Factors" from the aerodynamic plus
+                                        external force: |F|/W, -F_x/W (aft), -F_z/W (up),
+                                        W = m g0 (g0 = 32.174049 ft/s^2, JSBSim's)
+  downrange_ft, crossrange_ft           seed 001 (harness.ground_track) from the trajectory's
+                                        own start point and start azimuth, r_e = semimajor
+                                        axis; crossrange positive left
+  heatRateChapman_BTU_ft2_s             seed 001 Chapman stagnation-point heat rate at the
+                                        true airspeed, when the case has an [entry] table
+A point-mass engine with no prescribed attitude writes NaN for the attitude
+columns and the body rates; one with a prescribed attitude ([point_mass])
+writes that attitude and NaN body rates.
 """
 
 from __future__ import annotations
@@ -48,9 +62,10 @@ from pathlib import Path
 
 import numpy as np
 
-from harness import geodesy, rotations
+from harness import entry, geodesy, rotations
+from harness.ground_track import downrange_crossrange
 from harness.planet import Planet
-from harness.units import DEG_PER_RAD
+from harness.units import DEG_PER_RAD, JSBSIM_LBS_PER_SLUG
 
 
 def row(
@@ -80,11 +95,15 @@ def row(
     lat_gd, alt_gd, _ = geodesy.tp_geodetic_scalar(r_ft, lat_gc, planet.semimajor_ft, planet.semiminor_ft)
     T_ecef2ned = rotations.T_ecef2ned(lat_gd, lon)
     T_ecef2lv = rotations.T_ecef2lv(lat_gc, lon)
-    T_ecef2b = np.asarray(T_ecef2b, dtype=float)
-    q_ecef2b = rotations.quat_from_dcm(T_ecef2b)
-    q_ecef2b = q_ecef2b / np.linalg.norm(q_ecef2b)  # JSBSim's Tec2b is |q|^2 times a rotation
-    phi, theta, psi = rotations.euler_from_quat(rotations.quat_from_dcm(T_ecef2b @ T_ecef2ned.T))
-    phi_lv, theta_lv, psi_lv = rotations.euler_from_quat(rotations.quat_from_dcm(T_ecef2b @ T_ecef2lv.T))
+    if T_ecef2b is None:  # a point mass with no prescribed attitude
+        q_ecef2b = np.full(4, np.nan)
+        phi = theta = psi = phi_lv = theta_lv = psi_lv = np.nan
+    else:
+        T_ecef2b = np.asarray(T_ecef2b, dtype=float)
+        q_ecef2b = rotations.quat_from_dcm(T_ecef2b)
+        q_ecef2b = q_ecef2b / np.linalg.norm(q_ecef2b)  # JSBSim's Tec2b is |q|^2 times a rotation
+        phi, theta, psi = rotations.euler_from_quat(rotations.quat_from_dcm(T_ecef2b @ T_ecef2ned.T))
+        phi_lv, theta_lv, psi_lv = rotations.euler_from_quat(rotations.quat_from_dcm(T_ecef2b @ T_ecef2lv.T))
     r_eci = rotations.T_eci2ecef(earth_angle_rad).T @ r_ecef
     v_ned = T_ecef2ned @ np.asarray(v_ecef_rel_fps, dtype=float)
     g = np.asarray(g_ecef_ftps2, dtype=float)
@@ -130,6 +149,31 @@ def row(
     out.update(zip(("external_bodyForce_lbf_X", "external_bodyForce_lbf_Y", "external_bodyForce_lbf_Z"), external_force_body_lbf))
     out.update(zip(("external_bodyMoment_ftlbf_L", "external_bodyMoment_ftlbf_M", "external_bodyMoment_ftlbf_N"), external_moment_body_ftlbf))
     return {k: float(v) for k, v in out.items()}
+
+
+def ground_ranges(frame, start, radius_ft: float):
+    """(downrange_ft, crossrange_ft) of every row of `frame` from the first
+    row of `start`: its point and its Earth-relative azimuth (north when it
+    has no horizontal velocity).  Seed 001, harness.ground_track."""
+    lat0 = np.radians(start["latitudeGeocentric_deg"].iloc[0])
+    lon0 = np.radians(start["longitude_deg"].iloc[0])
+    azimuth0 = np.arctan2(start["feVelocity_ft_s_Y"].iloc[0], start["feVelocity_ft_s_X"].iloc[0])
+    lat = np.radians(frame["latitudeGeocentric_deg"].to_numpy())
+    return downrange_crossrange(lat0, lon0, azimuth0, lat, np.radians(frame["longitude_deg"].to_numpy()), radius_ft)
+
+
+def with_entry_columns(frame, case, mass_slug: float):
+    """`frame` with the entry columns of the module docstring added."""
+    frame = frame.copy()
+    force = np.stack([frame[f"aero_bodyForce_lbf_{a}"].to_numpy() + frame[f"external_bodyForce_lbf_{a}"].to_numpy() for a in "XYZ"], axis=-1)
+    total, axial, normal = entry.load_factors_body(force, mass_slug * JSBSIM_LBS_PER_SLUG)
+    frame["loadFactor_total"], frame["loadFactor_axial"], frame["loadFactor_normal"] = total, axial, normal
+    frame["downrange_ft"], frame["crossrange_ft"] = ground_ranges(frame, frame, case.planet.semimajor_ft)
+    if case.entry is not None:
+        frame["heatRateChapman_BTU_ft2_s"] = entry.chapman_heat_rate(
+            frame["trueAirspeed_ft_s"].to_numpy(), frame["airDensity_slug_ft3"].to_numpy(), case.entry.nose_radius_ft,
+            case.entry.rho0_slug_ft3, case.planet.gm_ft3_s2, case.planet.semimajor_ft)
+    return frame
 
 
 def _atomic(path: Path, write) -> None:

@@ -36,10 +36,10 @@ def test_gate_passes_and_writes_junit(project):
     junit = project / "gate.xml"
     proc = run_cli("gate", str(project / "cases"), "--junit", str(junit))
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    assert "2 cases, 10 checks, 0 failed" in proc.stdout
+    assert "2 cases, 11 checks, 0 failed" in proc.stdout
     suites = ET.parse(junit).getroot().findall("testsuite")
     assert [s.get("name") for s in suites] == ["nesc_atmos_01", "nesc_atmos_09"]
-    assert all(s.get("failures") == "0" for s in suites) and sum(len(s.findall("testcase")) for s in suites) == 10
+    assert all(s.get("failures") == "0" for s in suites) and sum(len(s.findall("testcase")) for s in suites) == 11
 
 
 def test_a_tightened_tolerance_fails(project):
