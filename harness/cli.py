@@ -82,13 +82,23 @@ def _load_or_complain(command: str, args):
 
 def _run(args) -> int:
     from harness import identity
-    from harness.run import fly, write_outputs
+    from harness.run import fly, provenance, write_outputs
 
     loaded = _load_or_complain("run", args)
     if loaded is None:
         return EXIT_BAD_INPUT
     case, vehicle, names = loaded
     out = Path(args.out) if args.out else Path("out") / case.name
+    status = EXIT_OK
+    live = None
+    if args.spawn:
+        from harness.recording import LiveView
+
+        try:
+            live = LiveView(case)
+        except RuntimeError as exc:
+            print(f"harness run: {case.name}: {exc}; the recording is still written to {out / 'run.rrd'}" if not args.no_recording else f"harness run: {case.name}: {exc}", file=sys.stderr)
+            status = EXIT_RUN_FAILED
 
     def progress(name, frame, timing, error):
         if frame is None and error is None:
@@ -101,12 +111,17 @@ def _run(args) -> int:
                 f"{timing.seconds:.2f} s, {timing.us_per_step:.1f} us/step; t = {last['time']:g} s: alt {last['altitudeMsl_ft']:.6f} ft, "
                 f"lat {last['latitude_deg']:.9f} deg, lon {last['longitude_deg']:.9f} deg"
             )
+            if live is not None:
+                live.engine(name, frame)  # the viewer shows it while the next engine flies
 
     flown = fly(case, vehicle, names, progress)
-    status = EXIT_RUN_FAILED if flown.failures else EXIT_OK
+    if flown.failures:
+        status = EXIT_RUN_FAILED
     try:
-        written = write_outputs(case, vehicle, flown.frames, out, recording=not args.no_recording, spawn=args.spawn)
-    except RuntimeError as exc:  # e.g. no viewer to spawn
+        written = write_outputs(case, vehicle, flown.frames, out, recording=not args.no_recording)
+        if live is not None:
+            live.finish(flown.frames, written.differences, written.model, provenance(case))
+    except RuntimeError as exc:  # Rerun disabled, or the viewer went away
         print(f"harness run: {case.name}: {exc}", file=sys.stderr)
         return EXIT_RUN_FAILED
     print(f"{case.name}: wrote {', '.join(sorted(p.name for p in out.iterdir() if not p.name.startswith('.')))} in {out}")
@@ -270,7 +285,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("case", metavar="CASE")
     run.add_argument("--engines", help="comma-separated engines (default: the case's)")
     run.add_argument("--out", metavar="DIR", help="output folder (default: out/<case name>)")
-    run.add_argument("--spawn", action="store_true", help="also stream the recording to a Rerun viewer")
+    run.add_argument("--spawn", action="store_true", help="also stream the run to a Rerun viewer as it goes, engine by engine")
     run.add_argument("--no-recording", action="store_true", help="skip the Rerun recording (run.rrd)")
     run.set_defaults(run=_run)
     bench = sub.add_parser("bench", help="microseconds per integration step of each engine on a case")

@@ -7,7 +7,7 @@ id), one timeline `sim_time` in exact integer nanoseconds
   /<engine>/<group>/<quantity>   each engine's trajectory columns
                                  (harness.trajectory), groups position,
                                  altitude, velocity, attitude, rates, gravity,
-                                 air, loads, other
+                                 air, loads, entry, other
   /diff/<pair>/<quantity>        trajectory differences, pair "a-b"
   /model/<group>/<quantity>      same-point model differences
   /ecef                          the ellipsoid and each engine's ECEF path
@@ -15,7 +15,8 @@ id), one timeline `sim_time` in exact integer nanoseconds
                                  output position of the first engine: paths
                                  and each engine's vehicle (a 1 x 0.5 x 0.2
                                  box with body axes, 1/12 of the flight's
-                                 extent long), moved and turned over sim_time
+                                 extent long; a point for a point mass with
+                                 no attitude), moved and turned over sim_time
 
 Entities come from the column names by one rule (`group_columns`): columns
 ending in _X/_Y/_Z, _N/_E/_D, _Roll/_Pitch/_Yaw, _L/_M/_N or _0.._3 that
@@ -30,6 +31,9 @@ a vector are shades of it.  The recording carries the case and the caller's
 provenance (file hashes, versions, revision) as recording properties, and a
 default blueprint: per quantity group the engines overlaid beside the
 differences of each pair, the 3D scenes, a time panel.
+
+`write_recording` writes the .rrd of a finished run; `LiveView` streams a
+run to a viewer while it goes (`harness run --spawn`), engine by engine.
 """
 
 from __future__ import annotations
@@ -89,6 +93,7 @@ ENGINE_GROUPS = {
         "trueAirspeed_ft_s", "mach", "dynamicPressure_lbf_ft2", "alpha_deg", "beta_deg",
     ),
     "loads": ("aero_bodyForce_lbf", "aero_bodyMoment_ftlbf", "external_bodyForce_lbf", "external_bodyMoment_ftlbf"),
+    "entry": ("loadFactor_total", "loadFactor_axial", "loadFactor_normal", "heatRateChapman_BTU_ft2_s", "downrange_ft", "crossrange_ft"),
 }
 _GROUP_OF = {name: group for group, names in ENGINE_GROUPS.items() for name in names}
 
@@ -103,6 +108,7 @@ PANELS = (
     ("gravity", ("gravity",), ("gravity",)),
     ("air data", ("air",), ("density", "mach", "air", "pressure", "temperature", "sound", "alpha", "beta", "qbar", "dynamic")),
     ("loads", ("loads",), ("force", "moment", "load")),
+    ("entry", ("entry",), ("heat",)),
     ("other", ("other",), ()),
 )
 
@@ -350,9 +356,10 @@ class _Scene:
         q_ned02ecef = rotations.quat_conjugate(rotations.quat_from_dcm(T_ecef2ned0))
         for engine, frame in self.flown.items():
             self.ned[engine] = (self.ecef[engine] - r0) @ T_ecef2ned0.T
-            if all(c in frame.columns for c in QUAT_ECEF2B):
+            q_ecef2b = frame[list(QUAT_ECEF2B)].to_numpy(dtype=np.float64) if all(c in frame.columns for c in QUAT_ECEF2B) else None
+            if q_ecef2b is not None and np.isfinite(q_ecef2b).all():  # a point mass may have no attitude
                 # q_ned0->b = q_ned0->ecef (x) q_ecef->b (harness.rotations).
-                self.q_ned02b[engine] = rotations.quat_multiply(q_ned02ecef, frame[list(QUAT_ECEF2B)].to_numpy(dtype=np.float64))
+                self.q_ned02b[engine] = rotations.quat_multiply(q_ned02ecef, q_ecef2b)
         finite = [p[np.all(np.isfinite(p), axis=1)] for p in self.ned.values()]
         finite = [p for p in finite if len(p)]
         self.extent_ft = max((float(np.max(np.ptp(p, axis=0))) for p in finite), default=0.0)
@@ -400,8 +407,11 @@ class _Scene:
             rgb = engine_color(engine)
             rec.log(entity_path("ned", engine, "trajectory"), rr.LineStrips3D([_decimate(p).astype(np.float32)], colors=[rgb], radii=rr.Radius.ui_points(1.5)), static=True)
             vehicle = entity_path("ned", engine, "vehicle")
-            rec.log(vehicle, rr.Boxes3D(half_sizes=[half_sizes], colors=[rgb], fill_mode="solid"), static=True)
-            rec.log(vehicle, rr.TransformAxes3D(axis_length=float(self.vehicle_length_ft)), static=True)
+            if engine in self.q_ned02b:
+                rec.log(vehicle, rr.Boxes3D(half_sizes=[half_sizes], colors=[rgb], fill_mode="solid"), static=True)
+                rec.log(vehicle, rr.TransformAxes3D(axis_length=float(self.vehicle_length_ft)), static=True)
+            else:  # no attitude: a point, not a box turned some made-up way
+                rec.log(vehicle, rr.Points3D([[0.0, 0.0, 0.0]], colors=[rgb], radii=rr.Radius.ui_points(8.0)), static=True)
             if engine in self.q_ned02b:
                 # The DCM of q_ned0->b is T_ned02b (v_b = T v_ned): as an active
                 # rotation it takes body to NED, Rerun's child -> parent.  Rerun
@@ -437,7 +447,7 @@ def _port_open(port: int, timeout_s: float = 1.0) -> bool:
         return False
 
 
-def _spawn_viewer(rec, bp) -> None:
+def _spawn_viewer(rec) -> None:
     """Start a viewer (or reuse one on VIEWER_PORT) and stream `rec` to it;
     RuntimeError if that cannot work here."""
     import rerun as rr
@@ -451,7 +461,7 @@ def _spawn_viewer(rec, bp) -> None:
     rr.spawn(port=VIEWER_PORT, connect=False, executable_path=exe, recording=rec)
     if not _port_open(VIEWER_PORT):
         raise RuntimeError(f"cannot open a Rerun viewer: {exe} did not start listening on port {VIEWER_PORT}")
-    rec.connect_grpc(f"rerun+http://127.0.0.1:{VIEWER_PORT}/proxy", default_blueprint=bp)
+    rec.connect_grpc(f"rerun+http://127.0.0.1:{VIEWER_PORT}/proxy")
 
 
 def view(path, wait: bool = True) -> None:
@@ -488,66 +498,89 @@ def view(path, wait: bool = True) -> None:
 
 
 def write_recording(
-    path: Path | None,
+    path: Path,
     case,
     trajectories: dict[str, pd.DataFrame],
     differences: dict[str, pd.DataFrame],
     model_differences: pd.DataFrame | None,
     properties: dict[str, str],
-    spawn: bool = False,
 ) -> None:
-    """Write the recording of one case run to `path` (.rrd) and/or stream it
-    to a viewer (spawn).  With a path and spawn, the file is written, then
-    opened in a viewer.  RuntimeError (a message, for the caller to print)
-    when the viewer cannot open; the file is still written."""
+    """Write the recording of one case run to `path` (.rrd), with its
+    default blueprint.  RuntimeError when Rerun logging is disabled."""
     import rerun as rr
 
-    if path is None and not spawn:
-        raise ValueError("write_recording: give a path, spawn=True, or both")
     plan = _plan(trajectories, differences, model_differences)
     scene = _Scene(trajectories)
-    bp = blueprint(plan, scene)
+    rec = _new_stream()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    # Written beside, then renamed over `path`: a failure never leaves a partial file.
+    tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex}.tmp")
+    try:
+        with rec:
+            rec.save(tmp, default_blueprint=blueprint(plan, scene))
+            for engine, frame in trajectories.items():
+                _log_engine(rec, plan, engine, frame)
+            _log_results(rec, case, trajectories, differences, model_differences, properties, plan, scene)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def _new_stream():
+    import rerun as rr
+
     rec = rr.RecordingStream(APPLICATION_ID, recording_id=uuid.uuid4())  # a fresh recording every call
     if not rr.is_enabled(rec):
         raise RuntimeError("Rerun logging is disabled (RERUN=off in the environment): no recording written")
-    if path is not None:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        # Written beside, then renamed over `path`: a failure never leaves a partial file.
-        tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex}.tmp")
+    return rec
+
+
+class LiveView:
+    """`harness run --spawn`: a viewer fed while the case runs.  Each
+    engine's trajectory is streamed as soon as that engine has flown (the
+    others still flying), then the differences, the model differences, the
+    3D scenes, the properties and the default blueprint.  RuntimeError,
+    with the reason, when no viewer can open.  `rec`: a stream of the
+    caller's (tests use a memory sink) instead of a spawned viewer."""
+
+    def __init__(self, case, rec=None):
+        self.case = case
+        self._owned = rec is None  # the caller's stream is the caller's to close
+        if rec is None:
+            rec = _new_stream()
+            _spawn_viewer(rec)
+        self.rec = rec
+
+    def engine(self, name: str, frame: pd.DataFrame) -> None:
+        _log_engine(self.rec, _plan({name: frame}, {}, None), name, frame)
+
+    def finish(self, trajectories, differences, model_differences, properties) -> None:
+        plan = _plan(trajectories, differences, model_differences)
+        scene = _Scene(trajectories)
         try:
-            with rec:
-                rec.save(tmp, default_blueprint=bp)
-                _log_all(rec, case, trajectories, differences, model_differences, properties, plan, scene)
-            os.replace(tmp, path)
+            _log_results(self.rec, self.case, trajectories, differences, model_differences, properties, plan, scene)
+            self.rec.send_blueprint(blueprint(plan, scene), make_active=True, make_default=True)
+            self.rec.flush(timeout_sec=60.0)
+        except RuntimeError as exc:
+            raise RuntimeError(f"streaming to the Rerun viewer failed: {exc}") from None
         finally:
-            tmp.unlink(missing_ok=True)
-        if spawn:
-            try:
-                view(path, wait=False)
-            except RuntimeError as exc:
-                raise RuntimeError(f"recording saved to {path}, but {exc}") from None
+            if self._owned:
+                self.rec.disconnect()
+
+
+def _log_engine(rec, plan: _Plan, engine: str, frame: pd.DataFrame) -> None:
+    if not len(frame):
         return
-    _spawn_viewer(rec, bp)
-    try:
-        _log_all(rec, case, trajectories, differences, model_differences, properties, plan, scene)
-        rec.flush(timeout_sec=60.0)
-    except RuntimeError as exc:
-        raise RuntimeError(f"streaming to the Rerun viewer failed: {exc}") from None
-    finally:
-        rec.disconnect()
+    index = _time_column(frame)
+    for group, q in plan.engines[engine]:
+        _send_scalars(rec, entity_path(engine, group, q.name), index, plan.columns[("engine", engine)], q, engine, engine_color(engine))
 
 
-def _log_all(rec, case, trajectories, differences, model_differences, properties, plan: _Plan, scene: _Scene) -> None:
+def _log_results(rec, case, trajectories, differences, model_differences, properties, plan: _Plan, scene: _Scene) -> None:
+    """Everything but the engines' own columns."""
     import rerun as rr
 
-    for engine, quantities in plan.engines.items():
-        frame = trajectories[engine]
-        if not len(frame):
-            continue
-        index = _time_column(frame)
-        for group, q in quantities:
-            _send_scalars(rec, entity_path(engine, group, q.name), index, plan.columns[("engine", engine)], q, engine, engine_color(engine))
     for pair, quantities in plan.diffs.items():
         frame = differences[pair]
         if not len(frame):

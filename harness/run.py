@@ -41,7 +41,8 @@ def fly(case: Case, vehicle, names, on_engine=None) -> Flown:
             if on_engine:
                 on_engine(name, None, timing, flown.failures[name])
             continue
-        flown.frames[name] = with_entry_columns(frame, case, vehicle.mass_slug)
+        frame = with_entry_columns(frame, case, vehicle.mass_slug)
+        flown.frames[name] = frame
         flown.timings[name] = timing
         if on_engine:
             on_engine(name, frame, timing, None)
@@ -76,7 +77,7 @@ class Written:
     identity_rows: list | None
 
 
-def write_outputs(case: Case, vehicle, frames: dict, out: Path, recording: bool = True, spawn: bool = False) -> Written:
+def write_outputs(case: Case, vehicle, frames: dict, out: Path, recording: bool = True) -> Written:
     """Trajectories, diff.parquet, model_diff.parquet, metrics.json and
     run.rrd into `out`; the identity check when afrc and jsbsim both flew."""
     for name, frame in frames.items():
@@ -100,5 +101,5 @@ def write_outputs(case: Case, vehicle, frames: dict, out: Path, recording: bool 
     if recording and frames:
         from harness.recording import write_recording
 
-        write_recording(out / "run.rrd", case, frames, differences, model, provenance(case), spawn=spawn)
+        write_recording(out / "run.rrd", case, frames, differences, model, provenance(case))
     return Written(differences, model, result, rows)

@@ -23,7 +23,7 @@ from scipy.spatial.transform import Rotation  # noqa: E402
 
 from harness import engines, rotations  # noqa: E402
 from harness.case import load_case  # noqa: E402
-from harness.recording import ENGINE_COLORS, view, write_recording  # noqa: E402
+from harness.recording import ENGINE_COLORS, LiveView, view, write_recording  # noqa: E402
 from harness.vehicle import load_vehicle  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -329,12 +329,42 @@ def test_no_viewer_is_a_clear_error(tmp_path, monkeypatch, case, trajectories, d
     for var in ("DISPLAY", "WAYLAND_DISPLAY", "WAYLAND_SOCKET"):
         monkeypatch.delenv(var, raising=False)
     with pytest.raises(RuntimeError, match="no display"):
-        write_recording(None, case, trajectories, differences, None, PROPERTIES, spawn=True)
+        LiveView(case)
     path = tmp_path / "saved.rrd"
-    with pytest.raises(RuntimeError, match="recording saved to .*no display"):
-        write_recording(path, case, trajectories, differences, None, PROPERTIES, spawn=True)
-    assert Recording(path).scalars("/diff/afrc-reference/mach")[1].size == len(differences["afrc-reference"])
+    write_recording(path, case, trajectories, differences, None, PROPERTIES)
     with pytest.raises(RuntimeError, match="no display"):
         view(path)
     with pytest.raises(RuntimeError, match="no such file"):
         view(tmp_path / "missing.rrd")
+
+
+def _received(memory, tmp_path, name):
+    """What a memory sink has received, read as an .rrd."""
+    path = tmp_path / name
+    path.write_bytes(memory.drain_as_bytes())
+    return Recording(path)
+
+
+def test_live_view_streams_each_engine_before_the_run_ends(tmp_path, case, trajectories, differences, model_differences):
+    """--spawn: an engine's series reach the viewer as soon as it has flown,
+    before the next engine and the differences; the blueprint comes last."""
+    rec = rr.RecordingStream("harness", recording_id="live-test")
+    memory = rec.memory_recording()
+    live = LiveView(case, rec=rec)
+    first, second = list(trajectories)[:2]
+    live.engine(first, trajectories[first])
+    rec.flush()
+    early = _received(memory, tmp_path, "early.rrd")
+    assert any(e.startswith(f"/{first}/") for e in early.entities)
+    assert not any(e.startswith(f"/{second}/") or e.startswith("/diff/") for e in early.entities)
+    t, v = early.scalars(f"/{first}/altitude/altitudeMsl_ft")
+    assert np.array_equal(v[:, 0], trajectories[first]["altitudeMsl_ft"].to_numpy())  # bit for bit
+    memory = rec.memory_recording()  # a second sink: it receives what follows
+    live.engine(second, trajectories[second])
+    live.finish(trajectories, differences, model_differences, PROPERTIES)
+    late = _received(memory, tmp_path, "late.rrd")
+    pair = next(iter(differences))
+    assert any(e.startswith(f"/{second}/") for e in late.entities)
+    assert not any(e.startswith(f"/{first}/") for e in late.entities)  # sent once, early
+    assert any(e.startswith(f"/diff/{pair}/") for e in late.entities)
+    assert late.blueprints, "the default blueprint is sent at the end"
