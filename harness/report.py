@@ -104,6 +104,29 @@ def _nesc_rows(frame, number: int):
     return rows, f"this run flies {t[-1]:g} s of the NESC 30 s: the SIMs are compared over 0 to {t[-1]:g} s only"
 
 
+HEAT_RATE = "heatRateChapman_BTU_ft2_s"
+
+
+def _entry_rows(frames) -> list[dict]:
+    """Per engine of an entry case (one with a heat-rate column): the peaks
+    of heat rate and load factor, the heat load and the final ranges."""
+    from scipy.integrate import trapezoid
+
+    rows = []
+    for name, f in frames.items():
+        if HEAT_RATE not in f.columns:
+            continue
+        t = f["time"].to_numpy()
+        q = f[HEAT_RATE].to_numpy()
+        k, j = int(np.argmax(q)), int(np.argmax(f["loadFactor_total"].to_numpy()))
+        rows.append({
+            "engine": name, "peak_heat_rate": float(q[k]), "t_peak_heat_rate": float(t[k]),
+            "heat_load": float(trapezoid(q, t)), "peak_load_factor": float(f["loadFactor_total"].iloc[j]), "t_peak_load_factor": float(t[j]),
+            "downrange_ft": float(f["downrange_ft"].iloc[-1]), "crossrange_ft": float(f["crossrange_ft"].iloc[-1]),
+        })
+    return rows
+
+
 def _png(fig) -> bytes:
     import matplotlib.pyplot as plt
 
@@ -170,6 +193,19 @@ def _plots(frames, differences, model) -> list[tuple[str, str, bytes]]:
             ax.grid(True, alpha=0.3)
         axes[0].legend(fontsize=7)
         plots.append(("euler", "Engines overlaid: Euler angles vs time", _png(fig)))
+    entry_frames = {name: f for name, f in frames.items() if HEAT_RATE in f.columns}
+    if entry_frames:
+        fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.0))
+        for name, f in entry_frames.items():
+            axes[0].plot(f["time"], f[HEAT_RATE], label=name, lw=1)
+            for kind, style in (("total", "-"), ("axial", "--"), ("normal", ":")):
+                axes[1].plot(f["time"], f[f"loadFactor_{kind}"], style, label=f"{name} {kind}", lw=1)
+        axes[0].set(title="Chapman stagnation-point heat rate", xlabel="time, s", ylabel="BTU/(ft^2 s)")
+        axes[1].set(title="load factors (W = m g0)", xlabel="time, s", ylabel="g")
+        for ax in axes:
+            ax.title.set_fontsize(9)
+            ax.legend(fontsize=7), ax.grid(True, alpha=0.3)
+        plots.append(("entry", "Entry: heat rate and load factors", _png(fig)))
     if differences:
         plots.append(("position_error", "Position error per pair", _log_lines("|position difference|", "ft", [(p, d["time"], d["position_error_ft"]) for p, d in differences.items()])))
         plots.append(("attitude_error", "Attitude error per pair", _log_lines("attitude difference (rotation angle)", "rad", [(p, d["time"], d["attitude_error_rad"]) for p, d in differences.items()])))
@@ -249,6 +285,7 @@ def evaluate(path: str) -> dict:
             if rows is not None:
                 per_engine[name] = rows
         r["nesc"] = {"number": number, "sims": list(nesc.sims(number)), "engines": per_engine, "note": note}
+    r["entry"] = _entry_rows(frames)
     r["plots"] = _plots(frames, differences, model)
     r["seconds"] = time.perf_counter() - t0
     return r
@@ -397,6 +434,15 @@ def _case_blocks(r):
                              *[(_g(x["vs_sim"].get(s)) if s in x["vs_sim"] else "not logged", None) for s in n["sims"]],
                              ("inside the spread" if inside else "outside the spread", inside)])  # fmt: skip
             out.append(("table", (f"NESC {engine}", [f"{engine}: {header[0]}", *header[1:]], rows)))
+    if r.get("entry"):
+        out.append(("h3", "Entry: heating and loads"))
+        out.append(("p", "Chapman's stagnation-point heat rate and the load factors of seed 001 (harness.entry); heat load: the heat rate integrated over the run "
+                         "(trapezoids on the output times); ranges from the engine's own start point and azimuth, crossrange positive left."))  # fmt: skip
+        header = ["engine", "peak heat rate, BTU/(ft^2 s)", "at, s", "heat load, BTU/ft^2", "peak load factor, g", "at, s", "downrange, ft", "crossrange, ft"]
+        rows = [[(x["engine"], None), (_g(x["peak_heat_rate"], 4), None), (_g(x["t_peak_heat_rate"]), None), (_g(x["heat_load"], 4), None),
+                 (_g(x["peak_load_factor"], 4), None), (_g(x["t_peak_load_factor"]), None), (_g(x["downrange_ft"], 7), None), (_g(x["crossrange_ft"], 5), None)]
+                for x in r["entry"]]  # fmt: skip
+        out.append(("table", ("entry", header, rows)))
     if r.get("plots"):
         out.append(("h3", "Plots"))
         for key, title, png in r["plots"]:

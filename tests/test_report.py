@@ -111,3 +111,22 @@ def test_a_bad_case_is_named_and_the_others_still_reported(tmp_path):
     assert "Traceback" not in proc.stderr
     text = (out / "report.html").read_text()
     assert '<h2 id="case-nesc_atmos_01">' in text and "unusable input" in text
+
+
+def test_an_entry_case_shows_heating_and_loads(tmp_path):
+    (tmp_path / "aircraft").symlink_to(ROOT / "aircraft")
+    (tmp_path / "cases").mkdir()
+    text = (ROOT / "cases" / "afe_entry.toml").read_text()
+    assert "duration_s = 340.0" in text
+    (tmp_path / "cases" / "afe_entry.toml").write_text(text.replace("duration_s = 340.0", "duration_s = 100.0"))
+    out = tmp_path / "report"
+    proc = run_cli("report", str(tmp_path / "cases"), "--out", str(out))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    section = _section((out / "report.html").read_text(), "afe_entry")
+    assert "Entry: heating and loads" in section and "Entry: heat rate and load factors" in section
+    rows = re.findall(r"<tr><td>(flightpath|reference)</td><td>([0-9.e+-]+)</td>", section)
+    assert {engine for engine, _ in rows} == {"flightpath", "reference"}
+    # 100 s into the pass: tens of BTU/(ft^2 s), the same from both engines to 4 digits
+    peaks = {engine: float(v) for engine, v in rows}
+    assert 10.0 < peaks["flightpath"] < 200.0 and peaks["flightpath"] == peaks["reference"]
+    assert "t = 0 identity" in section and "does not fly both afrc and jsbsim" in section
