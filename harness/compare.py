@@ -193,12 +193,15 @@ def metrics(frame: pd.DataFrame) -> dict:
 
 def pairs_for(engines: list[str]) -> list[tuple[str, str]]:
     """The comparisons of a run: afrc vs jsbsim first, then every other
-    engine vs the reference when it ran."""
+    engine vs the reference when it ran, then each 6-DOF engine vs the
+    point-mass flightpath (its third opinion on the translation)."""
     pairs = []
     if "afrc" in engines and "jsbsim" in engines:
         pairs.append(("afrc", "jsbsim"))
     if "reference" in engines:
         pairs += [(e, "reference") for e in engines if e != "reference"]
+    if "flightpath" in engines:
+        pairs += [(e, "flightpath") for e in ("afrc", "jsbsim") if e in engines]
     return pairs
 
 

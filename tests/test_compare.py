@@ -138,6 +138,9 @@ def test_metrics():
 def test_pairs_and_common_times():
     assert compare.pairs_for(["afrc", "reference", "jsbsim"]) == [("afrc", "jsbsim"), ("afrc", "reference"), ("jsbsim", "reference")]
     assert compare.pairs_for(["afrc"]) == []
+    assert compare.pairs_for(["afrc", "reference", "jsbsim", "flightpath"]) == [
+        ("afrc", "jsbsim"), ("afrc", "reference"), ("jsbsim", "reference"), ("flightpath", "reference"), ("afrc", "flightpath"), ("jsbsim", "flightpath")]
+    assert compare.pairs_for(["flightpath", "reference"]) == [("flightpath", "reference")]
     a = pd.DataFrame({"time": [0.0, 0.1, 0.2, 0.3]})
     b = pd.DataFrame({"time": [0.1 + 1e-12, 0.3, 0.5]})
     ca, cb = compare.common_times(a, b)
