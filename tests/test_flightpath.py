@@ -171,7 +171,7 @@ CASE_TEXT = (ROOT / "cases" / "afe_entry.toml").read_text()
 
 
 def test_point_mass_cases_refuse_the_six_dof_engines():
-    text = CASE_TEXT.replace('engines = ["flightpath", "reference"]', 'engines = ["flightpath", "afrc"]')
+    text = CASE_TEXT.replace('engines = ["flightpath", "reference"]', 'engines = ["flightpath", "reference", "afrc"]')
     with pytest.raises(CaseError, match="point_mass.*only flightpath and reference"):
         parse_case(text, ROOT / "cases" / "x.toml")
 
