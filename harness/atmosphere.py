@@ -69,7 +69,8 @@ contrast, use the table's T_b.  The round-trip value is precomputed here
 density differ from the wheel by up to 4e-15 (tests/test_atmosphere.py).
 
 Both functions are pure float arithmetic on module-level tuples; `us1976`
-is written for numba (no numpy, no dicts).
+is compiled with numba (harness.jit) and serves Python callers and the
+compiled AFRC loop alike.
 """
 
 from __future__ import annotations
@@ -78,6 +79,7 @@ import math
 
 import numpy as np
 
+from harness.jit import njit
 from harness.units import M_PER_FT
 
 # ---------------------------------------------------------------- constants
@@ -196,12 +198,13 @@ _NEG_G0_FT_S2 = -G0_FT_S2
 _GAMMA_R = GAMMA_AIR * R_AIR_FT2_S2_R
 
 
+@njit
 def us1976(h_ft: float) -> tuple[float, float, float, float]:
     """(temperature_R, pressure_psf, density_slug_ft3, speed_of_sound_fps) at
     JSBSim's `position/h-sl-ft` h_ft (the radial height above the ellipsoid).
 
-    JSBSim FGStandardAtmosphere on a standard day (module docstring); numba-
-    compatible: floats, math and tuple indexing only."""
+    JSBSim FGStandardAtmosphere on a standard day (module docstring);
+    compiled: floats, math and tuple indexing only."""
     hgp = (h_ft * R0_GEOPOTENTIAL_FT) / (R0_GEOPOTENTIAL_FT + h_ft)  # eq. (18)
     # GetPressure's layer: the last b (<= 7) with H_b <= H.
     b = 0

@@ -5,13 +5,14 @@ harness.afrc), `reference` (ECI truth, harness.reference) and `jsbsim`
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
 import pandas as pd
 
-from harness import gravity, reference, trajectory
-from harness.afrc import conversions, derivc, integrator
+from harness import gravity, reference, trajectory, vehicle_tape
+from harness.afrc import compiled, conversions, derivc, integrator
 from harness.case import Case
 from harness.engine_jsbsim import run_jsbsim
 from harness.flightpath import run_flightpath
@@ -59,14 +60,19 @@ class Timing:
 
 
 def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None) -> pd.DataFrame:
+    """The TP's equations flown compiled (harness.afrc.compiled, the vehicle
+    as harness.vehicle_tape compiles it); the outputs from the Python force
+    model, which gives the same forces and moments."""
     forces = ForceModel(case, vehicle)
     p = afrc_params(case, vehicle, forces)
+    compiled_vehicle = vehicle_tape.compile_vehicle(case, vehicle)
+    model = (p.constants(), compiled_vehicle.tape)
     ini = case.initial
     x = conversions.initial_state(
         ini.lat_gd_rad, ini.lon_rad, ini.alt_gd_ft, ini.euler_ned_rad, ini.velocity_frame, ini.velocity_fps,
         ini.rates_frame, ini.rates_rad_s, case.planet, p,
     )
-    integ = integrator.Integrator(p, case.dt_s, case.integrators.afrc_method)
+    method = integrator.method_code(case.integrators.afrc_method)
     every = output_steps(case)
     rows, states = [], []
 
@@ -77,14 +83,24 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None) -> pd.D
 
     record(x)
     timing = timing or Timing()
-    for _ in range(len(output_times(case)) - 1):
-        t0 = time.perf_counter()
-        for _ in range(every):
-            x = integ.step(x)
-        timing.seconds += time.perf_counter() - t0
-        timing.steps += every
-        record(x)
-    timing.evaluations = integ.evaluations
+    try:
+        # tp_rk2's seed, one DERIVC call (TP section 15); then the machine
+        # code loaded (or compiled) by a call of no steps, outside the timing
+        f_n = compiled.derivative(x, model) if method == integrator.TP_RK2 else np.zeros_like(x)
+        evaluations = 1 if method == integrator.TP_RK2 else 0
+        compiled.advance(x, f_n, 0, case.dt_s, method, model, False)
+        for _ in range(len(output_times(case)) - 1):
+            t0 = time.perf_counter()
+            x, f_n, n, beyond = compiled.advance(x, f_n, every, case.dt_s, method, model, False)
+            timing.seconds += time.perf_counter() - t0
+            timing.steps += every
+            evaluations += n
+            if not math.isnan(beyond):
+                raise integrator.LatitudeLimitError(integrator.latitude_message(beyond))
+            record(x)
+    except vehicle_tape.MalformedConditional as exc:
+        raise compiled_vehicle.error(exc) from None
+    timing.evaluations = evaluations
     frame = pd.DataFrame(rows)
     frame["time"] = output_times(case)
     tp = pd.DataFrame(np.array(states), columns=list(TP_COLUMNS))

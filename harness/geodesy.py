@@ -29,6 +29,7 @@ import math
 
 import numpy as np
 
+from harness.jit import njit
 from harness.planet import Planet
 
 METHODS = ("tp", "fukushima", "series", "bisection")
@@ -74,6 +75,7 @@ def geocentric(r_ecef_ft):
     return np.sqrt(w * w + z * z), np.arctan2(z, w), np.arctan2(y, x)
 
 
+@njit
 def tp_geodetic_scalar(r_ft: float, lat_gc_rad: float, semimajor_ft: float, semiminor_ft: float) -> tuple[float, float, float]:
     """TP section 5.2 for one position given by the TP's own states R and
     lambda: returns (lat_gd_rad, alt_gd_ft, lat_gc_pierce_rad), the geodetic
@@ -89,7 +91,7 @@ def tp_geodetic_scalar(r_ft: float, lat_gc_rad: float, semimajor_ft: float, semi
     Newton started where F >= 0 converges to it monotonically.  Working in u
     rather than alpha keeps the digits that alpha = b_g^2 - u would lose near
     the centre of the planet, where a_g, b_g grow without bound.
-    Plain floats and math: the AFRC kernel's form.
+    Plain floats and math, compiled (harness.jit): the AFRC kernel's form.
     """
     if r_ft == 0.0:
         return 0.0, -semimajor_ft, 0.0  # the centre (module docstring)

@@ -30,6 +30,7 @@ import math
 
 import numpy as np
 
+from harness.jit import njit, shared
 from harness.planet import Planet
 
 MODELS = ("point", "J2", "J4", "J8", "jsbsim")
@@ -64,28 +65,44 @@ def _check_model(model: str) -> None:
         raise ValueError(f"unknown gravity model {model!r}; expected one of {', '.join(MODELS)}")
 
 
-def _horner(coeffs, s):
-    """Polynomial with ascending coefficients at s (float or array)."""
+def _table(eq: dict):
+    """An equation's table as arrays numba can read: k_n, and the
+    coefficients of p_n zero-padded, row n - 2, with their count."""
+    k = np.array([eq[n][0] for n in sorted(eq)])
+    width = max(len(eq[n][1]) for n in eq)
+    coeffs = np.array([eq[n][1] + (0,) * (width - len(eq[n][1])) for n in sorted(eq)], dtype=float)
+    counts = np.array([len(eq[n][1]) for n in sorted(eq)])
+    return k, coeffs, counts
+
+
+_K_XY, _C_XY, _N_XY = _table(_TP_EQ96_XY)
+_K_Z, _C_Z, _N_Z = _table(_TP_EQ98_Z)
+
+
+@shared
+def _horner(coeffs, s, count=-1):
+    """Polynomial with ascending coefficients at s (float or array); the
+    first `count` coefficients (all by default)."""
     total = 0.0
-    for c in reversed(coeffs):
-        total = total * s + c
+    for i in range((len(coeffs) if count < 0 else count) - 1, -1, -1):
+        total = total * s + coeffs[i]
     return total
 
 
+@shared
 def tp_brackets(s, rho, zonal):
     """The brackets of TP eqs. (96) and (98) at s = Z/R, rho = R_e/R:
     (1 + sum_n k_n J_n rho^n p_n(s),  s + sum_n k_n' J_n rho^n p_n'(s)),
     with zonal = (J2 + dJ2, J3, ...).  Plain arithmetic, so it serves floats
-    (the AFRC kernel) and arrays alike."""
+    (the AFRC kernel, compiled) and arrays alike."""
     sum_xy = 1.0
     sum_z = s
     rho_n = rho
-    for n, jn in enumerate(zonal, start=2):
+    for i in range(len(zonal)):  # degree n = i + 2
+        jn = zonal[i]
         rho_n = rho_n * rho
-        k_xy, c_xy = _TP_EQ96_XY[n]
-        k_z, c_z = _TP_EQ98_Z[n]
-        sum_xy = sum_xy + k_xy * jn * rho_n * _horner(c_xy, s)
-        sum_z = sum_z + k_z * jn * rho_n * _horner(c_z, s)
+        sum_xy = sum_xy + _K_XY[i] * jn * rho_n * _horner(_C_XY[i], s, _N_XY[i])
+        sum_z = sum_z + _K_Z[i] * jn * rho_n * _horner(_C_Z[i], s, _N_Z[i])
     return sum_xy, sum_z
 
 
@@ -120,13 +137,15 @@ def gravity_ecef(r_ecef_ft, planet: Planet, model: str):
     return np.stack(np.broadcast_arrays(g_xy * x, g_xy * y, -mu_r2 * sum_z), axis=-1)
 
 
-def gravity_lv_scalar(r_ft: float, lat_gc_rad: float, gm_ft3_s2: float, semimajor_ft: float, zonal) -> tuple[float, float]:
+@njit
+def gravity_lv_kernel(r_ft: float, lat_gc_rad: float, gm_ft3_s2: float, semimajor_ft: float, zonal: np.ndarray) -> tuple[float, float]:
     """(north, down) gravitational acceleration in the geocentric lv-frame,
     ft/s^2, for one position given by R and the geocentric latitude: TP eqs.
     (96)-(101) substituted into (108) and (110) (east is 0, eq. (109)).
     With X/R = cos(lam) cos(theta), Y/R = cos(lam) sin(theta), Z/R = sin(lam),
     the meridian component of eqs. (108)/(110) is -(mu/R^2) cos(lam) sum_xy.
-    Plain floats and math: the AFRC kernel's form."""
+    Plain floats and math, compiled (harness.jit): the AFRC kernel's form;
+    `zonal` a float array (gravity_lv_scalar takes any sequence)."""
     s = math.sin(lat_gc_rad)
     c = math.cos(lat_gc_rad)
     sum_xy, sum_z = tp_brackets(s, semimajor_ft / r_ft, zonal)
@@ -134,6 +153,11 @@ def gravity_lv_scalar(r_ft: float, lat_gc_rad: float, gm_ft3_s2: float, semimajo
     north = mu_r2 * (c * s * sum_xy - c * sum_z)  # eq. (108)
     down = mu_r2 * (c * c * sum_xy + s * sum_z)  # eq. (110)
     return north, down
+
+
+def gravity_lv_scalar(r_ft: float, lat_gc_rad: float, gm_ft3_s2: float, semimajor_ft: float, zonal) -> tuple[float, float]:
+    """`gravity_lv_kernel` with `zonal` as any sequence, () for point mass."""
+    return gravity_lv_kernel(r_ft, lat_gc_rad, gm_ft3_s2, semimajor_ft, np.asarray(zonal, dtype=float))
 
 
 def gravity_ecef_jsbsim(r_ecef_ft, planet: Planet):

@@ -36,6 +36,8 @@ from xml.parsers import expat
 
 import numpy as np
 
+from harness.jit import shared
+
 # --------------------------------------------------------------------------
 # Errors
 
@@ -372,13 +374,26 @@ def _ceil_fast(x):
 # (src/math/FGTable.cpp), once at load, into closures f(v) -> float where v
 # is the dict of property values of one evaluation.  A compiled node is a
 # float (a constant, folded at load exactly as JSBSim would evaluate it) or
-# a closure.
+# a closure.  Each closure carries its tree as `closure.ir`, from which
+# harness.vehicle_tape compiles the same arithmetic a second way: a tuple
+# (operator, operands...) whose operands are nodes or such tuples (`_ir`).
+
+def _ir(fn, *tree):
+    """`fn` with its tree: ("input", name), (operator tag, args, element),
+    ("table", keys, lookup), ("t1", xs, ys), ... (harness.vehicle_tape)."""
+    fn.ir = tree
+    return fn
+
+
+def _input(name: str):
+    return _ir(lambda v: v[name], "input", name)
+
 
 def _fn(node):
     if callable(node):
         return node
     c = node
-    return lambda v: c
+    return _ir(lambda v: c, "const", c)
 
 
 class _Compiler:
@@ -442,7 +457,7 @@ class _Compiler:
             if order >= self.current:
                 self.r.fail(el, f"reads {name!r} (line {def_el.line}) before JSBSim evaluates it this frame: JSBSim would use the previous frame's value")
             self.dep_stack[-1] = max(self.dep_stack[-1], order)
-            return lambda v: v[name]
+            return _input(name)
         if name in self.live:
             node, dep = self.compile_live(name)
             if dep >= self.current:
@@ -450,7 +465,7 @@ class _Compiler:
             self.dep_stack[-1] = max(self.dep_stack[-1], dep)
             return node
         if name in self.declared:
-            return lambda v: v[name]
+            return _input(name)
         if name in self.constants:
             return self.constants[name]
         if name in _DERIVED:
@@ -467,7 +482,7 @@ class _Compiler:
         if name not in self.supplied:
             self.r.fail(el, f"reads {name!r}, which no one supplies (engines supply {', '.join(ENGINE_PROPERTIES)}; declare it with <property> or give it as an input of the case)")
         self.note_input(name, el)
-        return lambda v: v[name]
+        return _input(name)
 
     def compile_live(self, name: str):
         if name in self.live_compiled:
@@ -516,7 +531,7 @@ class _Compiler:
                 return node
             if not callable(node):
                 return node * sign
-            return lambda v: node(v) * -1.0
+            return _ir(lambda v: node(v) * -1.0, "mul", node, -1.0)
         if tag in ("table", "t"):
             if "name" in el.attrib:
                 name = el.attrib["name"]
@@ -541,7 +556,7 @@ class _Compiler:
         node = build(args, self, el)
         if callable(node) and not any(callable(a) for a in args):
             return node({})  # FGFunction::Load folds operators on constants: the same arithmetic, once
-        return node
+        return _ir(node, tag, tuple(args), el)
 
     # -- tables
 
@@ -567,7 +582,7 @@ class _Compiler:
                 text, sign = text[1:], -1.0
             key = self.reference(r.prop_name(iv, text), iv)
             if sign != 1.0:
-                key = key * sign if not callable(key) else (lambda k: lambda v: k(v) * -1.0)(key)
+                key = key * sign if not callable(key) else (lambda k: _ir(lambda v: k(v) * -1.0, "mul", k, -1.0))(key)
             axes[axis] = key
         if not axes:
             r.fail(el, "no <independentVar> (an internal table is not supported)")
@@ -587,11 +602,11 @@ class _Compiler:
         keys = tuple(_fn(axes[a]) for a in range(dims))
         if dims == 1:
             (k0,) = keys
-            return lambda v: lookup((k0(v),))
+            return _ir(lambda v: lookup((k0(v),)), "table", keys, lookup)
         if dims == 2:
             k0, k1 = keys
-            return lambda v: lookup((k0(v), k1(v)))
-        return lambda v: lookup(tuple(k(v) for k in keys))
+            return _ir(lambda v: lookup((k0(v), k1(v))), "table", keys, lookup)
+        return _ir(lambda v: lookup(tuple(k(v) for k in keys)), "table", keys, lookup)
 
     def nd_table(self, el: _El, datas: list[_El]):
         """FGTable ND: several <tableData breakPoint=...>, each a table of one
@@ -703,7 +718,7 @@ def _lookup_1d(xs: tuple, ys: tuple):
         y0 = ys[r - 1]
         return (key - x0) / (xs[r] - x0) * (ys[r] - y0) + y0
 
-    return lookup
+    return _ir(lookup, "t1", xs, ys)
 
 
 def _lookup_2d(rows: tuple, cols: tuple, vals: tuple):
@@ -713,8 +728,7 @@ def _lookup_2d(rows: tuple, cols: tuple, vals: tuple):
     one row: the columns alone."""
     nr, nc = len(rows), len(cols)
     if nc == 1:
-        one = _lookup_1d(rows, tuple(v[0] for v in vals))
-        return lambda keys: one(keys)
+        return _lookup_1d(rows, tuple(v[0] for v in vals))
     bl = bisect.bisect_left
 
     def constrain(x):
@@ -736,7 +750,7 @@ def _lookup_2d(rows: tuple, cols: tuple, vals: tuple):
         col2 = rf * hi[c] + (1.0 - rf) * lo[c]
         return cf * (col2 - col1) + col1
 
-    return lookup
+    return _ir(lookup, "t2", rows, cols, vals)
 
 
 def _nd_lookup(bps: tuple, subs: tuple, sub_dim: int):
@@ -759,7 +773,7 @@ def _nd_lookup(bps: tuple, subs: tuple, sub_dim: int):
         y0 = subs[r - 1](keys)
         return factor * (subs[r](keys) - y0) + y0
 
-    return lookup
+    return _ir(lookup, "tnd", bps, subs, outer)
 
 
 # -- operators: (min args, max args or None, builder(args, compiler, element))
@@ -986,7 +1000,7 @@ _PASS_THROUGH = ("product", "sum", "difference", "avg", "min", "max")  # VarArgs
 def _derived_qbar_area(c: _Compiler, el: _El):
     c.note_input("aero/qbar-psf", el)
     s = c.metrics["metrics/Sw-sqft"]
-    return lambda v: s * v["aero/qbar-psf"]  # qbar_area = in.Wingarea * in.Qbar
+    return _ir(lambda v: s * v["aero/qbar-psf"], "mul", s, ("input", "aero/qbar-psf"))  # qbar_area = in.Wingarea * in.Qbar
 
 
 def _derived_i2vel(length_key: str):
@@ -999,14 +1013,14 @@ def _derived_i2vel(length_key: str):
         def f(v):
             twovel = 2 * v["velocities/vt-fps"]
             return length / twovel if twovel != 0 else 0.0
-        return f
+        return _ir(f, "i2vel", length, ("input", "velocities/vt-fps"))
     return build
 
 
 def _derived_alpha_wing(c: _Compiler, el: _El):
     c.note_input("aero/alpha-rad", el)
     iw = c.metrics["metrics/iw-rad"]
-    return lambda v: v["aero/alpha-rad"] + iw  # alphaw = in.Alpha + in.Wingincidence
+    return _ir(lambda v: v["aero/alpha-rad"] + iw, "add", ("input", "aero/alpha-rad"), iw)  # alphaw = in.Alpha + in.Wingincidence
 
 
 def _derived_angle(source: str, magnitude: bool, degrees: bool):
@@ -1014,10 +1028,10 @@ def _derived_angle(source: str, magnitude: bool, degrees: bool):
     def build(c: _Compiler, el: _El):
         c.note_input(source, el)
         if magnitude and degrees:
-            return lambda v: abs(v[source]) * RADTODEG
+            return _ir(lambda v: abs(v[source]) * RADTODEG, "mul", ("abs", (("input", source),), None), RADTODEG)
         if magnitude:
-            return lambda v: abs(v[source])
-        return lambda v: v[source] * RADTODEG
+            return _ir(lambda v: abs(v[source]), "abs", (("input", source),), None)
+        return _ir(lambda v: v[source] * RADTODEG, "mul", ("input", source), RADTODEG)
     return build
 
 
@@ -1036,9 +1050,11 @@ _DERIVED = {
 
 # --------------------------------------------------------------------------
 # Vectors and matrices, written out in JSBSim's operation order
-# (FGMatrix33::operator*(FGColumnVector3), FGColumnVector3::operator*)
+# (FGMatrix33::operator*(FGColumnVector3), FGColumnVector3::operator*).
+# `shared`: the compiled vehicle (harness.vehicle_tape) runs the same code.
 
 
+@shared
 def _matvec(m, x, y, z):
     """FGMatrix33 * FGColumnVector3: each row summed left to right."""
     return (x * m[0] + y * m[1] + z * m[2],
@@ -1046,24 +1062,42 @@ def _matvec(m, x, y, z):
             x * m[6] + y * m[7] + z * m[8])
 
 
+@shared
 def _cross(a, b):
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-def _tw2b(alpha, beta):
-    """FGAuxiliary::UpdateWindMatrices, row-major."""
-    ca, sa, cb, sb = _cos(alpha), _sin(alpha), _cos(beta), _sin(beta)
+@shared
+def _wind_to_body(ca, sa, cb, sb):
+    """FGAuxiliary::UpdateWindMatrices, row-major, from cos and sin of alpha
+    and beta."""
     return (ca * cb, -ca * sb, -sa,
             sb, cb, 0.0,
             sa * cb, -sa * sb, ca)
 
 
-def _ts2b(alpha):
-    """FGAerodynamics::BuildStabilityTransformMatrices, row-major."""
-    ca, sa = _cos(alpha), _sin(alpha)
+@shared
+def _stability_to_body(ca, sa):
+    """FGAerodynamics::BuildStabilityTransformMatrices, row-major, from cos
+    and sin of alpha."""
     return (ca, 0.0, -sa,
             0.0, 1.0, 0.0,
             sa, 0.0, ca)
+
+
+def _tw2b(alpha, beta):
+    return _wind_to_body(_cos(alpha), _sin(alpha), _cos(beta), _sin(beta))
+
+
+def _ts2b(alpha):
+    return _stability_to_body(_cos(alpha), _sin(alpha))
+
+
+@shared
+def _native_to_body(T, f):
+    """Wind or stability axes hold drag and lift positive aft and up: both
+    are negated before the transform, F = T (-D, Y, -L)."""
+    return _matvec(T, f[0] * -1, f[1], f[2] * -1)
 
 
 _IDENTITY = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)  # FGForce::mT for BODY
@@ -1326,7 +1360,7 @@ def _named_top(node, name: str | None):
         x = f(v)
         v[name] = x
         return x
-    return store
+    return _ir(store, "store", name, f)
 
 
 # --------------------------------------------------------------------------
@@ -1466,8 +1500,7 @@ class Vehicle:
 
 def _aero_forces_body(frame: str, fn, fcg, v):
     """FGAerodynamics::Run, the switch on forceAxisType: native forces to body
-    axes.  Wind (and stability) axes hold drag and lift positive aft and up:
-    both are negated before the transform, F = Tw2b (-D, Y, -L)."""
+    axes."""
     if frame == "body":
         return tuple(fn), tuple(fcg)
     if frame == "axial-normal":
@@ -1476,12 +1509,27 @@ def _aero_forces_body(frame: str, fn, fcg, v):
         T = _tw2b(v["aero/alpha-rad"], v["aero/beta-rad"])
     else:
         T = _ts2b(v["aero/alpha-rad"])
-    return _matvec(T, fn[0] * -1, fn[1], fn[2] * -1), _matvec(T, fcg[0] * -1, fcg[1], fcg[2] * -1)
+    return _native_to_body(T, fn), _native_to_body(T, fcg)
+
+
+@shared
+def _item_loads(is_force, T, mag, d, r):
+    """FGForce::GetBodyForces of one external force or moment of magnitude
+    `mag` along `d`, acting at r (body, from the CG), T its frame to body:
+    (vFb, vM) with vFb = T vFn, vM = vMn + r x vFb."""
+    if is_force:
+        fb = _matvec(T, mag * d[0], mag * d[1], mag * d[2])
+        rx = _cross(r, fb)
+        return fb, (0.0 + rx[0], 0.0 + rx[1], 0.0 + rx[2])
+    mn = _matvec(T, mag * d[0], mag * d[1], mag * d[2])
+    fb = _matvec(T, 0.0, 0.0, 0.0)
+    rx = _cross(r, fb)
+    return fb, (mn[0] + rx[0], mn[1] + rx[1], mn[2] + rx[2])
 
 
 def _external(items, v):
     """FGExternalReactions::Run: the sum of FGExternalForce::GetBodyForces
-    and GetMoments, FGForce::GetBodyForces: vFb = T vFn, vM = vMn + r x vFb."""
+    and GetMoments."""
     F = [0.0, 0.0, 0.0]
     M = [0.0, 0.0, 0.0]
     T_wind = None
@@ -1493,16 +1541,7 @@ def _external(items, v):
             T = T_wind
         else:
             T = _IDENTITY
-        d = item.direction
-        if item.kind == "force":
-            fb = _matvec(T, mag * d[0], mag * d[1], mag * d[2])
-            rx = _cross(item.r_body_ft, fb)
-            m = (0.0 + rx[0], 0.0 + rx[1], 0.0 + rx[2])
-        else:
-            mn = _matvec(T, mag * d[0], mag * d[1], mag * d[2])
-            fb = _matvec(T, 0.0, 0.0, 0.0)
-            rx = _cross(item.r_body_ft, fb)
-            m = (mn[0] + rx[0], mn[1] + rx[1], mn[2] + rx[2])
+        fb, m = _item_loads(item.kind == "force", T, mag, item.direction, item.r_body_ft)
         for k in range(3):
             F[k] += fb[k]
             M[k] += m[k]
@@ -1779,7 +1818,7 @@ def load_vehicle(root: Path, name: str, extra_properties: Iterable[str] = ()) ->
                 if prop not in supplied:
                     r.fail(el, f"has no <function>: its magnitude is the property {prop!r}, which no one supplies")
                 comp.note_input(prop, el)
-                node = (lambda p: lambda v: v[p])(prop)
+                node = _input(prop)
             compiled[i] = _fn(node)
         else:
             extra = ("apply_at_cg",) if kind.startswith("force") or kind.startswith("moment") else ("type",)

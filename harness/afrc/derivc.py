@@ -1,8 +1,11 @@
 """DERIVC: the derivative of the AFRC state, NASA/TP-2016-218956 sections 4-11.
 
-A pure kernel on floats: the state is the flat array of harness.afrc.state,
-the constants a `Params`, and the forces come from a callable the engine
-supplies (the vehicle model), which sees the air data of eqs. (1)-(26).
+A pure kernel on floats, compiled with numba (harness.jit): the state is the
+flat array of harness.afrc.state, the constants a `Constants`.  DERIVC is
+cut where the forces enter: `airmass` gives the air data of eqs. (1)-(26)
+that the vehicle's force model sees, `rates` the derivative from the forces
+and moments.  `derivc` joins them around a Python force model (a `Params`
+callable); harness.afrc.compiled joins them around the compiled vehicle.
 
 TP typos met here (each pinned by tests/test_afrc.py):
 * eq. (167) divides by (I_yy I_zz - I_xy^2); the inverse of the 2x2 matrix
@@ -17,9 +20,13 @@ from __future__ import annotations
 import math
 from typing import Callable, NamedTuple
 
+import numpy as np
+
+from harness.afrc.state import DR
 from harness.atmosphere import us1976
 from harness.geodesy import tp_geodetic_scalar
-from harness.gravity import gravity_lv_scalar
+from harness.gravity import gravity_lv_kernel
+from harness.jit import njit, shared
 
 
 class AirData(NamedTuple):
@@ -65,7 +72,22 @@ class Params(NamedTuple):
     wind_shear_ned_per_s: tuple  # d(wind)/d(alt_gd), (ft/s)/ft
     force_model: ForceModel
 
+    def constants(self) -> "Constants":
+        """As the compiled kernel takes them: zonal a float array, the wind
+        two 3-tuples of floats, no force model."""
+        values = self._asdict()
+        del values["force_model"]
+        values["zonal"] = np.asarray(self.zonal, dtype=float)
+        for key in ("wind_ned_fps", "wind_shear_ned_per_s"):
+            values[key] = tuple(float(w) for w in values[key])
+        return Constants(**values)
 
+
+# `Params` without the force model: what the compiled kernel reads.
+Constants = NamedTuple("Constants", [(f, Params.__annotations__[f]) for f in Params._fields if f != "force_model"])
+
+
+@shared
 def dcm_lv2b(e0, e1, e2, e3):
     """[D], lv -> body, from the quaternion.  TP eq. (60)."""
     return (
@@ -75,51 +97,57 @@ def dcm_lv2b(e0, e1, e2, e3):
     )
 
 
+@shared
 def _mul(D, v):
     return (D[0][0] * v[0] + D[0][1] * v[1] + D[0][2] * v[2], D[1][0] * v[0] + D[1][1] * v[1] + D[1][2] * v[2], D[2][0] * v[0] + D[2][1] * v[1] + D[2][2] * v[2])
 
 
+@shared
 def _mul_t(D, v):
     """[D]^-1 v = [D]^T v for the orthonormal [D] (eq. (29))."""
     return (D[0][0] * v[0] + D[1][0] * v[1] + D[2][0] * v[2], D[0][1] * v[0] + D[1][1] * v[1] + D[2][1] * v[2], D[0][2] * v[0] + D[1][2] * v[1] + D[2][2] * v[2])
 
 
-def wind_lv(lat_gc: float, r_ft: float, p: Params) -> tuple[float, float, float]:
+@njit
+def wind_lv(lat_gc: float, r_ft: float, c: Constants) -> tuple[float, float, float]:
     """The case's wind (geodetic NED, with its shear in geodetic height) in
     the lv-frame (X_w, Y_w, Z_w of eqs. (13)-(15)).  The two frames differ
     by a rotation about east by (lat_gd - lat_gc); the TP takes them as one.
     Zero wind costs nothing."""
-    wn, we, wd = p.wind_ned_fps
-    sn, se, sd = p.wind_shear_ned_per_s
+    wn, we, wd = c.wind_ned_fps
+    sn, se, sd = c.wind_shear_ned_per_s
     if wn == we == wd == sn == se == sd == 0.0:
         return 0.0, 0.0, 0.0
-    lat_gd, alt_gd, _ = tp_geodetic_scalar(r_ft, lat_gc, p.semimajor_ft, p.semiminor_ft)
+    lat_gd, alt_gd, _ = tp_geodetic_scalar(r_ft, lat_gc, c.semimajor_ft, c.semiminor_ft)
     wn, we, wd = wn + sn * alt_gd, we + se * alt_gd, wd + sd * alt_gd
     delta = lat_gd - lat_gc
-    c, s = math.cos(delta), math.sin(delta)
+    cos_d, sin_d = math.cos(delta), math.sin(delta)
     # lv = R_y(delta) ned (harness.rotations.T_ned2lv)
-    return c * wn - s * wd, we, s * wn + c * wd
+    return cos_d * wn - sin_d * wd, we, sin_d * wn + cos_d * wd
 
 
-def derivc(x, p: Params, outputs: dict | None = None):
-    """xdot = f(x) for the state of harness.afrc.state.  If `outputs` is a
-    dict, the derived parameters of the evaluation are stored in it."""
-    t, pb, qb, rb, ruh, psih, wh, e0, e1, e2, e3, dr, lam, _theta = x
+@njit
+def airmass(x, c: Constants):
+    """TP section 5.1 for the state x: the air data (the fields of `AirData`,
+    in order) and the geometry `rates` takes on from here (R, R_local,
+    cos/sin lambda, U_h, cos/sin psi_h, u/v/w_lv, [D])."""
+    t, pb, qb, rb, ruh, psih, wh = x[0], x[1], x[2], x[3], x[4], x[5], x[6]
+    e0, e1, e2, e3, dr, lam = x[7], x[8], x[9], x[10], x[11], x[12]
 
     # -- Airmass parameters, TP section 5.1 ------------------------------
-    r_ft = p.semimajor_ft + dr  # eq. (7)
+    r_ft = c.semimajor_ft + dr  # eq. (7)
     cos_lam, sin_lam = math.cos(lam), math.sin(lam)
-    ratio2 = (p.semiminor_ft / p.semimajor_ft) ** 2
-    r_local = p.semiminor_ft / math.sqrt(1.0 - (1.0 - ratio2) * cos_lam * cos_lam)  # eq. (6)
+    ratio2 = (c.semiminor_ft / c.semimajor_ft) ** 2
+    r_local = c.semiminor_ft / math.sqrt(1.0 - (1.0 - ratio2) * cos_lam * cos_lam)  # eq. (6)
     h_ft = r_ft - r_local  # eq. (8)
     u_h = ruh / r_ft  # eq. (9)
     cos_psih, sin_psih = math.cos(psih), math.sin(psih)
     u_lv = u_h * cos_psih  # eq. (10)
     v_lv = u_h * sin_psih  # eq. (11)
     w_lv = wh  # eq. (12)
-    xw, yw, zw = wind_lv(lam, r_ft, p)
+    xw, yw, zw = wind_lv(lam, r_ft, c)
     # eqs. (13)-(15): the atmosphere rotates with the Earth
-    v_lv_ra = (u_lv - xw, v_lv - yw - r_ft * cos_lam * p.omega_rad_s, w_lv - zw)
+    v_lv_ra = (u_lv - xw, v_lv - yw - r_ft * cos_lam * c.omega_rad_s, w_lv - zw)
     D = dcm_lv2b(e0, e1, e2, e3)
     ub, vb, wb = _mul(D, v_lv_ra)  # eqs. (16)-(17), no gusts
     uw2 = ub * ub + wb * wb
@@ -131,14 +159,25 @@ def derivc(x, p: Params, outputs: dict | None = None):
     qbar = 0.5 * rho * vt * vt  # eq. (23)
     # Body rate relative to the air mass (which turns with the Earth): the
     # inertial rate less the Earth rate, whose lv components are eq. (175).
-    we_b = _mul(D, (p.omega_rad_s * cos_lam, 0.0, -p.omega_rad_s * sin_lam))
-    air = AirData(t, qbar, alpha, beta, vt, mach, pb - we_b[0], qb - we_b[1], rb - we_b[2], rho, h_ft, temperature, pressure, sound)
+    we_b = _mul(D, (c.omega_rad_s * cos_lam, 0.0, -c.omega_rad_s * sin_lam))
+    air = (t, qbar, alpha, beta, vt, mach, pb - we_b[0], qb - we_b[1], rb - we_b[2], rho, h_ft, temperature, pressure, sound)
+    return air, (r_ft, r_local, cos_lam, sin_lam, u_h, cos_psih, sin_psih, u_lv, v_lv, w_lv, D)
+
+
+@njit
+def rates(x, c: Constants, geometry, loads):
+    """TP sections 6-11: xdot from the state, its `airmass` geometry and the
+    force model's (Fx, Fy, Fz lbf, L, M, N ft lbf), body axes, about the CG.
+    Also returns (g_north, g_down, a_xh, a_yh, a_zh, p_lv, q_lv, r_lv) for
+    the outputs."""
+    pb, qb, rb, e0, e1, e2, e3, lam = x[1], x[2], x[3], x[7], x[8], x[9], x[10], x[12]
+    r_ft, _r_local, cos_lam, _sin_lam, u_h, cos_psih, sin_psih, u_lv, v_lv, w_lv, D = geometry
 
     # -- Forces and moments, eqs. (27)-(31) ------------------------------
-    fx, fy, fz, mx, my, mz = p.force_model(air)
-    m = p.mass_slug
+    fx, fy, fz, mx, my, mz = loads
+    m = c.mass_slug
     a_b = (fx / m, fy / m, fz / m)  # eq. (28)
-    g_north, g_down = gravity_lv_scalar(r_ft, lam, p.gm_ft3_s2, p.semimajor_ft, p.zonal)
+    g_north, g_down = gravity_lv_kernel(r_ft, lam, c.gm_ft3_s2, c.semimajor_ft, c.zonal)
     a_lv_f = _mul_t(D, a_b)
     a_lv = (a_lv_f[0] + g_north, a_lv_f[1], a_lv_f[2] + g_down)  # eq. (29)
     a_xh = cos_psih * a_lv[0] + sin_psih * a_lv[1]  # eq. (30)
@@ -153,11 +192,11 @@ def derivc(x, p: Params, outputs: dict | None = None):
     d_psih = v_lv * math.tan(lam) / r_ft + a_yh / u_h if u_h != 0.0 else 0.0
     d_wh = a_zh - u_h * u_h / r_ft  # eq. (136)
     d_lam = u_lv / r_ft  # eq. (137)
-    d_theta = v_lv / (r_ft * cos_lam) - p.omega_rad_s  # eq. (138)
+    d_theta = v_lv / (r_ft * cos_lam) - c.omega_rad_s  # eq. (138)
     d_dr = -w_lv  # eq. (143)
 
     # -- Rotational equations, section 10 --------------------------------
-    ixx, iyy, izz, ixy, ixz, iyz = p.ixx, p.iyy, p.izz, p.ixy, p.ixz, p.iyz
+    ixx, iyy, izz, ixy, ixz, iyz = c.ixx, c.iyy, c.izz, c.ixy, c.ixz, c.iyz
     hx = ixx * pb - ixy * qb - ixz * rb  # eq. (159): H = I w
     hy = -ixy * pb + iyy * qb - iyz * rb
     hz = -ixz * pb - iyz * qb + izz * rb
@@ -177,22 +216,37 @@ def derivc(x, p: Params, outputs: dict | None = None):
     d_e2 = 0.5 * (e3 * p_lv + e0 * q_lv - e1 * r_lv)
     d_e3 = 0.5 * (-e2 * p_lv + e1 * q_lv + e0 * r_lv)
 
+    xdot = np.array([1.0, d_p, d_q, d_r, d_ruh, d_psih, d_wh, d_e0, d_e1, d_e2, d_e3, d_dr, d_lam, d_theta])
+    return xdot, (g_north, g_down, a_xh, a_yh, a_zh, p_lv, q_lv, r_lv)
+
+
+def derivc(x, p: Params, outputs: dict | None = None) -> np.ndarray:
+    """xdot = f(x) for the state of harness.afrc.state, with the force model
+    of `p`.  If `outputs` is a dict, the derived parameters of the
+    evaluation are stored in it."""
+    x = np.asarray(x, dtype=float)
+    c = p.constants()
+    air, geometry = airmass(x, c)
+    air = AirData(*air)
+    loads = p.force_model(air)
+    xdot, (g_north, g_down, a_xh, a_yh, a_zh, p_lv, q_lv, r_lv) = rates(x, c, geometry, loads)
     if outputs is not None:
-        e2 = 1.0 - ratio2
+        r_ft, r_local, cos_lam, sin_lam, u_h, cos_psih, _sin_psih, u_lv, v_lv, w_lv, _D = geometry
+        e2 = 1.0 - (c.semiminor_ft / c.semimajor_ft) ** 2
         # eq. (184) (eq. (183) simplified): the local radius changes as the
         # vehicle moves in latitude; eq. (182): h-dot = R-dot - R_local-dot.
         r_local_dot = -(r_local * u_h * cos_psih * e2 * cos_lam * sin_lam) / (r_ft * (1.0 - e2 * cos_lam * cos_lam))
         outputs.update(
-            h_dot_fps=d_dr - r_local_dot,
+            h_dot_fps=xdot[DR] - r_local_dot,
             air=air,
             r_ft=r_ft,
             r_local_ft=r_local,
             u_h_fps=u_h,
             v_lv_fps=(u_lv, v_lv, w_lv),
             g_lv_ftps2=(g_north, 0.0, g_down),
-            force_body_lbf=(fx, fy, fz),
-            moment_body_ftlbf=(mx, my, mz),
+            force_body_lbf=tuple(loads[:3]),
+            moment_body_ftlbf=tuple(loads[3:]),
             rates_lv_rad_s=(p_lv, q_lv, r_lv),
             accel_h_ftps2=(a_xh, a_yh, a_zh),
         )
-    return [1.0, d_p, d_q, d_r, d_ruh, d_psih, d_wh, d_e0, d_e1, d_e2, d_e3, d_dr, d_lam, d_theta]
+    return xdot

@@ -1,6 +1,10 @@
 """Integration of the AFRC state: the TP's modified second-order Runge-Kutta
 (NASA/TP-2016-218956 section 13), true midpoint RK2 and classic RK4, and the
-range limits of section 14 applied after every step."""
+range limits of section 14 applied after every step.
+
+The step is written once (`make_step`) around a derivative function: here
+around `derivc` with a Python force model (`Integrator`), and compiled
+around the compiled vehicle in harness.afrc.compiled."""
 
 from __future__ import annotations
 
@@ -10,9 +14,11 @@ import warnings
 import numpy as np
 
 from harness.afrc.derivc import Params, derivc
-from harness.afrc.state import LAT, LON, PSIH, QUAT, RUH
+from harness.afrc.state import E0, E1, E2, E3, LAT, LON, PSIH, RUH
+from harness.jit import njit, shared
 
-METHODS = ("tp_rk2", "rk2", "rk4")
+METHODS = ("tp_rk2", "rk2", "rk4")  # the index is the method's code in `make_step`
+TP_RK2, RK2, RK4 = range(3)
 # TP footnote 16: psi_h and theta-dot are singular at the poles; the valid
 # range of the geocentric latitude is restricted to +-89.9 deg.
 LATITUDE_LIMIT_RAD = math.radians(89.9)
@@ -22,53 +28,106 @@ class LatitudeLimitError(RuntimeError):
     pass
 
 
-def _f(x, p):
-    return np.array(derivc(x.tolist(), p))
+def make_step(derivative):
+    """step(x, f_n, dt, method, model) -> (x_next, f_n_next, evaluations)
+    for derivative(x, model) -> xdot.  `f_n` is tp_rk2's saved derivative at
+    the start of the step (seeded by the caller with one derivative call;
+    the TP seeds its past derivatives while in RESET, section 15); the other
+    methods pass it through."""
+
+    def step(x, f_n, dt, method, model):
+        if method == TP_RK2:
+            # CAUTION: the five steps of TP section 13, in this order.
+            k1 = dt * f_n  # step 1, eq. (253): the saved derivative
+            f_half = derivative(x + 0.5 * k1, model)  # step 2, eqs. (254)-(256): one DERIVC call
+            x_next = x + dt * f_half  # step 3, eq. (257)
+            f_n = 1.5 * f_half - 0.5 * f_n  # step 4, eq. (259)
+            # step 5 (extrapolating derived parameters) is not needed: the
+            # outputs are computed from the end-of-step state itself.
+            return x_next, f_n, 1
+        if method == RK2:
+            k1 = dt * derivative(x, model)  # eq. (236)
+            return x + dt * derivative(x + 0.5 * k1, model), f_n, 2  # eqs. (235), (237)
+        k1 = derivative(x, model)
+        k2 = derivative(x + 0.5 * dt * k1, model)
+        k3 = derivative(x + 0.5 * dt * k2, model)
+        k4 = derivative(x + dt * k3, model)
+        return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4), f_n, 4
+
+    return step
 
 
+@shared
 def _wrap_pi(angle: float) -> float:
     """Into [-pi, pi) by whole turns."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def apply_range_limits(x: np.ndarray, latitude_guard: str = "error") -> None:
-    """TP section 14, in place.
+@njit
+def range_limits(x, warn: bool) -> bool:
+    """TP section 14, in place; True if the latitude is beyond the limit.
 
     1. RU_h < 0: make it positive and add pi to psi_h.
     2. psi_h and the longitude wrapped into [-pi, pi).
     3. The quaternion normalised (every step, eq. (62)).
-    4. |lambda| > 89.9 deg (footnote 16): an error, or with
-       latitude_guard="warn" a warning; past +-90 deg the latitude is
-       reflected back from the pole and the longitude and heading turn by pi.
-       (The TP writes "2 pi must be added" to the longitude; crossing a pole
-       changes the longitude by pi: 2 pi would change nothing.)
+    4. |lambda| > 89.9 deg (footnote 16): the state is left there (after 1)
+       for the caller's error, or with `warn` flown on: past +-90 deg the
+       latitude is reflected back from the pole and the longitude and
+       heading turn by pi.  (The TP writes "2 pi must be added" to the
+       longitude; crossing a pole changes the longitude by pi: 2 pi would
+       change nothing.)
     """
     if x[RUH] < 0.0:
         x[RUH] = -x[RUH]
         x[PSIH] += math.pi
     lam = x[LAT]
-    if abs(lam) > LATITUDE_LIMIT_RAD:
-        message = f"geocentric latitude {math.degrees(lam):.6f} deg is beyond the TP's +-89.9 deg limit (footnote 16): psi_h and the longitude rate are singular at the pole"
-        if latitude_guard == "error":
-            raise LatitudeLimitError(message)
-        warnings.warn(message, RuntimeWarning, stacklevel=2)
+    beyond = abs(lam) > LATITUDE_LIMIT_RAD
+    if beyond:
+        if not warn:
+            return True
         if abs(lam) > 0.5 * math.pi:
             x[LAT] = math.copysign(math.pi, lam) - lam
             x[LON] += math.pi
             x[PSIH] += math.pi
     x[PSIH] = _wrap_pi(x[PSIH])
     x[LON] = _wrap_pi(x[LON])
-    q = x[QUAT]
-    x[QUAT] = q / math.sqrt(float(q @ q))
+    # |q| summed in a fixed order (numpy's q @ q depends on the BLAS kernel)
+    norm = math.sqrt(x[E0] * x[E0] + x[E1] * x[E1] + x[E2] * x[E2] + x[E3] * x[E3])
+    for i in range(E0, E3 + 1):
+        x[i] = x[i] / norm
+    return beyond
+
+
+def latitude_message(lat_gc_rad: float) -> str:
+    return f"geocentric latitude {math.degrees(lat_gc_rad):.6f} deg is beyond the TP's +-89.9 deg limit (footnote 16): psi_h and the longitude rate are singular at the pole"
+
+
+def apply_range_limits(x: np.ndarray, latitude_guard: str = "error") -> None:
+    """`range_limits`: beyond the latitude limit a LatitudeLimitError, or
+    with latitude_guard="warn" a warning."""
+    lam = x[LAT]
+    if range_limits(x, latitude_guard == "warn"):
+        if latitude_guard == "error":
+            raise LatitudeLimitError(latitude_message(lam))
+        warnings.warn(latitude_message(lam), RuntimeWarning, stacklevel=2)
+
+
+_step = make_step(derivc)
+
+
+def method_code(method: str) -> int:
+    if method not in METHODS:
+        raise ValueError(f"unknown AFRC integrator {method!r}; expected one of {', '.join(METHODS)}")
+    return METHODS.index(method)
 
 
 class Integrator:
-    """Steps one state forward by dt.  `tp_rk2` keeps the extrapolated
-    derivative between steps, so one instance integrates one trajectory."""
+    """Steps one state forward by dt with the Python force model of
+    `params`.  `tp_rk2` keeps the extrapolated derivative between steps, so
+    one instance integrates one trajectory."""
 
     def __init__(self, params: Params, dt_s: float, method: str = "tp_rk2", latitude_guard: str = "error"):
-        if method not in METHODS:
-            raise ValueError(f"unknown AFRC integrator {method!r}; expected one of {', '.join(METHODS)}")
+        self.code = method_code(method)
         self.p = params
         self.dt = dt_s
         self.method = method
@@ -77,31 +136,10 @@ class Integrator:
         self.evaluations = 0
 
     def step(self, x: np.ndarray) -> np.ndarray:
-        dt, p = self.dt, self.p
-        if self.method == "tp_rk2":
-            if self._f_n is None:
-                # Seed the saved derivative with one DERIVC call (the TP seeds
-                # its past derivatives while in RESET, section 15).
-                self._f_n = _f(x, p)
-                self.evaluations += 1
-            # CAUTION: the five steps of TP section 13, in this order.
-            k1 = dt * self._f_n  # step 1, eq. (253): the saved derivative
-            f_half = _f(x + 0.5 * k1, p)  # step 2, eqs. (254)-(256): one DERIVC call
-            x_next = x + dt * f_half  # step 3, eq. (257)
-            self._f_n = 1.5 * f_half - 0.5 * self._f_n  # step 4, eq. (259)
-            # step 5 (extrapolating derived parameters) is not needed: the
-            # outputs are computed from the end-of-step state itself.
+        if self.code == TP_RK2 and self._f_n is None:
+            self._f_n = derivc(x, self.p)
             self.evaluations += 1
-        elif self.method == "rk2":
-            k1 = dt * _f(x, p)  # eq. (236)
-            x_next = x + dt * _f(x + 0.5 * k1, p)  # eqs. (235), (237)
-            self.evaluations += 2
-        else:
-            k1 = _f(x, p)
-            k2 = _f(x + 0.5 * dt * k1, p)
-            k3 = _f(x + 0.5 * dt * k2, p)
-            k4 = _f(x + dt * k3, p)
-            x_next = x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-            self.evaluations += 4
+        x_next, self._f_n, n = _step(x, self._f_n, self.dt, self.code, self.p)
+        self.evaluations += n
         apply_range_limits(x_next, self.latitude_guard)
         return x_next
