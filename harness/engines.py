@@ -11,12 +11,12 @@ import time
 import numpy as np
 import pandas as pd
 
-from harness import gravity, reference, trajectory, vehicle_tape
+from harness import gravity, reference, vehicle_tape
 from harness.afrc import compiled, conversions, derivc, integrator
 from harness.case import Case
 from harness.engine_jsbsim import run_jsbsim
 from harness.flightpath import run_flightpath
-from harness.flight import ForceModel, initial_physical, output_steps, output_times
+from harness.flight import ForceModel, Timing, initial_physical, output_steps, output_times, trajectory_row
 from harness.vehicle import Vehicle
 
 # The TP's states (harness.afrc.state, its units), then h-dot (eqs. (182),
@@ -35,28 +35,6 @@ def afrc_params(case: Case, vehicle: Vehicle, force_model) -> derivc.Params:
         vehicle.mass_slug, J[0, 0], J[1, 1], J[2, 2], -J[0, 1], -J[0, 2], -J[1, 2],
         case.wind.steady_fps, case.wind.shear_fps_per_ft, force_model,
     )
-
-
-def _row(case, forces, ps):
-    loads = forces.loads(ps["air"])
-    return trajectory.row(
-        ps["t_s"], ps["r_ecef_ft"], ps["v_eci_fps"], ps["v_ecef_rel_fps"], ps["T_ecef2b"], ps["w_ib_b_rad_s"],
-        ps["g_ecef_ftps2"], ps["earth_angle_rad"], ps["air"], loads.F_aero_body_lbf, loads.M_aero_body_ftlbf, case.planet,
-        loads.F_external_body_lbf, loads.M_external_body_ftlbf,
-    )
-
-
-class Timing:
-    """Wall time of the integration alone (outputs excluded)."""
-
-    def __init__(self):
-        self.seconds = 0.0
-        self.steps = 0
-        self.evaluations = 0
-
-    @property
-    def us_per_step(self) -> float:
-        return 1e6 * self.seconds / self.steps if self.steps else float("nan")
 
 
 def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None) -> pd.DataFrame:
@@ -78,7 +56,7 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None) -> pd.D
 
     def record(x):
         ps = conversions.physical_state(x, p)
-        rows.append(_row(case, forces, ps))
+        rows.append(trajectory_row(case, forces, ps))
         states.append([*x, ps["h_dot_fps"], *ps["euler_rates_lv_rad_s"]])
 
     record(x)
@@ -125,7 +103,7 @@ def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None) ->
     timing.seconds += time.perf_counter() - t0
     timing.steps += round(case.duration_s / case.dt_s)
     timing.evaluations = counting.calls
-    rows = [_row(case, forces, model.evaluate(float(t), y)) for t, y in zip(times, ys)]
+    rows = [trajectory_row(case, forces, model.evaluate(float(t), y)) for t, y in zip(times, ys)]
     return pd.DataFrame(rows)
 
 

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from harness import geodesy, rotations
+from harness import geodesy, rotations, trajectory
 from harness.afrc.derivc import AirData
 from harness.case import Case
 from harness.vehicle import Vehicle, VehicleError
@@ -112,3 +112,26 @@ def output_times(case: Case) -> np.ndarray:
     n = round(case.duration_s / case.output_dt_s)
     return np.arange(n + 1) * case.output_dt_s
 
+
+def trajectory_row(case: Case, forces: ForceModel, ps: dict) -> dict:
+    """The trajectory columns (harness.trajectory.row) of an engine's
+    physical state `ps`, with the vehicle's loads at its air data."""
+    loads = forces.loads(ps["air"])
+    return trajectory.row(
+        ps["t_s"], ps["r_ecef_ft"], ps["v_eci_fps"], ps["v_ecef_rel_fps"], ps["T_ecef2b"], ps["w_ib_b_rad_s"],
+        ps["g_ecef_ftps2"], ps["earth_angle_rad"], ps["air"], loads.F_aero_body_lbf, loads.M_aero_body_ftlbf, case.planet,
+        loads.F_external_body_lbf, loads.M_external_body_ftlbf,
+    )
+
+
+class Timing:
+    """Wall time of the integration alone (outputs excluded)."""
+
+    def __init__(self):
+        self.seconds = 0.0
+        self.steps = 0
+        self.evaluations = 0
+
+    @property
+    def us_per_step(self) -> float:
+        return 1e6 * self.seconds / self.steps if self.steps else float("nan")

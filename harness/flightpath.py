@@ -48,7 +48,7 @@ from harness import geodesy, gravity, rotations
 from harness.afrc.derivc import AirData
 from harness.atmosphere import us1976
 from harness.case import Case
-from harness.flight import ForceModel, T_lv2b_point_mass, initial_physical, output_steps, output_times, path_angles
+from harness.flight import ForceModel, T_lv2b_point_mass, Timing, initial_physical, output_steps, output_times, path_angles, trajectory_row
 from harness.vehicle import Vehicle
 
 STATE = ("r_ft", "lon_rad", "dec_rad", "v_fps", "gamma_rad", "psi_rad")
@@ -216,8 +216,6 @@ def rk4_step(model: FlightPathModel, t: float, y: np.ndarray, dt: float) -> np.n
 
 
 def run_flightpath(case: Case, vehicle: Vehicle, timing=None) -> pd.DataFrame:
-    from harness.engines import Timing, _row as loads_row  # engines imports this module
-
     forces = ForceModel(case, vehicle)
     model = FlightPathModel(case, vehicle, forces)
     y = initial_state(case)
@@ -225,7 +223,7 @@ def run_flightpath(case: Case, vehicle: Vehicle, timing=None) -> pd.DataFrame:
     every = output_steps(case)
     times = output_times(case)
     timing = timing or Timing()
-    rows = [loads_row(case, forces, model.physical(0.0, y))]
+    rows = [trajectory_row(case, forces, model.physical(0.0, y))]
     step = 0
     for _ in range(len(times) - 1):
         t0 = time.perf_counter()
@@ -234,7 +232,7 @@ def run_flightpath(case: Case, vehicle: Vehicle, timing=None) -> pd.DataFrame:
             step += 1
         timing.seconds += time.perf_counter() - t0
         timing.steps += every
-        rows.append(loads_row(case, forces, model.physical(step * case.dt_s, y)))
+        rows.append(trajectory_row(case, forces, model.physical(step * case.dt_s, y)))
     timing.evaluations = 4 * step
     frame = pd.DataFrame(rows)
     frame["time"] = times

@@ -507,7 +507,6 @@ def write_recording(
 ) -> None:
     """Write the recording of one case run to `path` (.rrd), with its
     default blueprint.  RuntimeError when Rerun logging is disabled."""
-    import rerun as rr
 
     plan = _plan(trajectories, differences, model_differences)
     scene = _Scene(trajectories)

@@ -13,7 +13,8 @@ from pathlib import Path
 
 from harness import compare, identity
 from harness.case import Case
-from harness.engines import ENGINES, Timing
+from harness.engines import ENGINES
+from harness.flight import Timing
 from harness.trajectory import with_entry_columns, write_json, write_parquet
 
 

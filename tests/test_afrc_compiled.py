@@ -29,6 +29,7 @@ from harness import engines
 from harness.afrc import compiled, integrator
 from harness.afrc import state as S
 from harness.case import load_case
+from harness.flight import Timing
 from harness.vehicle import load_vehicle
 
 from test_vehicle import DATA, ROOT
@@ -57,7 +58,7 @@ def fly(name: str, method: str, rows: int):
     case = load_case(ROOT / "cases" / f"{name}.toml")
     case = dataclasses.replace(case, duration_s=(rows - 1) * case.output_dt_s,
                                integrators=dataclasses.replace(case.integrators, afrc_method=method))
-    timing = engines.Timing()
+    timing = Timing()
     frame = engines.run_afrc(case, load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs]), timing)
     return frame, timing, case
 
