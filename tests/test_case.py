@@ -22,6 +22,7 @@ from harness.vehicle_check import check_loads
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = sorted((ROOT / "cases").glob("nesc_atmos_*.toml"))
+ALL_CASES = sorted((ROOT / "cases").glob("*.toml"))
 DATA = Path(__file__).resolve().parent / "data"
 
 
@@ -34,7 +35,7 @@ def test_ten_nesc_cases_ship():
     assert [p.stem for p in CASES] == [f"nesc_atmos_{n:02d}" for n in range(1, 11)]
 
 
-@pytest.mark.parametrize("path", CASES, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", ALL_CASES, ids=lambda p: p.stem)
 def test_shipped_case_resolves_and_round_trips(path):
     case = load_case(path)
     assert case.name == path.stem
