@@ -1,9 +1,10 @@
 """The shipped NESC reference trajectories (harness/nesc_data, harness.nesc).
 
 Two kinds of checks: the trimmed copies equal the published files
-(NASA/TM-2015-218675 data, at <repo>/../shared/nesc; skipped where that
-folder is absent), and the data say what the NESC README and the physics
-say they do.  Where the README's agreement figures are not what the data
+(NASA/TM-2015-218675 data: set HARNESS_NESC_SOURCE to the folder of the
+published Atmos_NN_* folders; skipped without it; the published files'
+sha256 are in harness/nesc_data/SOURCE.sha256), and the data say what the
+NESC README and the physics say they do.  Where the README's agreement figures are not what the data
 show, the test pins the data and says so.
 """
 
@@ -11,7 +12,9 @@ from __future__ import annotations
 
 import csv
 import gzip
+import hashlib
 import math
+import os
 from importlib import resources
 from pathlib import Path
 
@@ -21,7 +24,8 @@ import pytest
 from harness import nesc
 
 ROOT = Path(__file__).resolve().parent.parent
-SOURCE = ROOT.parent / "shared" / "nesc"  # CI has shared/ beside the clone
+SOURCE = os.environ.get("HARNESS_NESC_SOURCE")  # the published check-case data, if at hand
+MANIFEST = ROOT / "harness" / "nesc_data" / "SOURCE.sha256"
 CASES = (1, 2, 3, 6, 9)
 SIMS = {1: (1, 2, 3, 4, 5, 6), 2: (1, 2, 4, 5, 6), 3: (1, 2, 4, 5, 6), 6: (1, 2, 3, 4, 5, 6), 9: (1, 2, 3, 4, 5, 6)}
 PAIRS = [(c, s) for c in CASES for s in SIMS[c]]
@@ -44,17 +48,26 @@ def _final(case, column, sims=None):
 # -- the trimmed copies against the published files ---------------------------
 
 
+def _manifest() -> dict[str, str]:
+    lines = [ln.split() for ln in MANIFEST.read_text().splitlines() if ln and not ln.startswith("#")]
+    return {name: digest for digest, name in lines}
+
+
 @pytest.fixture(scope="module")
 def source() -> Path:
-    if not SOURCE.is_dir():
-        pytest.skip(f"NESC source data not present at {SOURCE}")
-    return SOURCE
+    if not SOURCE or not Path(SOURCE).is_dir():
+        pytest.skip("NESC source data not at hand (set HARNESS_NESC_SOURCE to the folder of the published Atmos_NN_* folders)")
+    return Path(SOURCE)
 
 
-def test_every_source_file_is_shipped(source):
-    published = sorted(p.stem for p in source.glob("Atmos_*/Atmos_*_sim_*.csv"))
-    shipped = sorted(f"Atmos_{c:02d}_sim_{s:02d}" for c, s in PAIRS)
-    assert published == shipped
+def test_the_manifest_names_every_shipped_file():
+    names = sorted(Path(name).stem for name in _manifest())
+    assert names == sorted(f"Atmos_{c:02d}_sim_{s:02d}" for c, s in PAIRS)
+
+
+def test_every_source_file_is_shipped_and_is_the_published_one(source):
+    published = {p.relative_to(source).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest() for p in source.glob("Atmos_*/Atmos_*_sim_*.csv")}
+    assert published == _manifest()
 
 
 @pytest.mark.parametrize("case, sim", PAIRS)
