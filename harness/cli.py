@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -128,7 +129,7 @@ def _run(args) -> int:
     if written.differences:
         print(f"  {'difference':<26}" + "".join(f" {pair + ' max':>22}" for pair in written.differences))
         for q in _SUMMARY:
-            print(f"  {q:<26}" + "".join(f" {written.metrics['pairs'][pair][q]['max']:>22.3g}" for pair in written.differences))
+            print(f"  {q:<26}" + "".join(f" {_max_cell(written.metrics['pairs'][pair][q]['max']):>22}" for pair in written.differences))
     if written.identity_rows is not None:
         print(identity.table(written.identity_rows))
         bad = identity.failures(written.identity_rows)
@@ -137,6 +138,11 @@ def _run(args) -> int:
             print(f"harness run: {case.name}: the t=0 identity check fails ({worst}): AFRC and JSBSim do not start from the same state and vehicle", file=sys.stderr)
             status = EXIT_RUN_FAILED
     return status
+
+
+def _max_cell(value: float) -> str:
+    """NaN is a quantity one engine has not got (a point mass's attitude)."""
+    return "n/a" if math.isnan(value) else f"{value:.3g}"
 
 
 # The quantities the run prints (all of them go to metrics.json).
