@@ -21,6 +21,7 @@ from __future__ import annotations
 import base64
 import html
 import io
+import math
 import time
 from pathlib import Path
 
@@ -348,7 +349,9 @@ def _worst(r, quantity):
 
 
 def _g(x, digits=3):
-    return "" if x is None else f"{x:.{digits}g}"
+    if x is None:
+        return ""
+    return "n/a" if math.isnan(x) else f"{x:.{digits}g}"  # NaN: a quantity one engine has not got
 
 
 # --------------------------------------------------------------------------
