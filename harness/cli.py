@@ -12,7 +12,7 @@ import math
 import sys
 from pathlib import Path
 
-from harness.case import CaseError, load_case, render_case
+from harness.case import POINT_MASS_ENGINES, CaseError, load_case, render_case
 from harness.vehicle_check import VehicleError, check_loads
 
 EXIT_OK = 0
@@ -62,13 +62,12 @@ def _load_for_run(path: str, engines_arg: str | None):
         unknown = [e for e in names if e not in ENGINES]
         if unknown:
             raise _BadInput(f"--engines: {', '.join(unknown)} not available (available: {', '.join(ENGINES)})")
+        attitude = [e for e in names if e not in POINT_MASS_ENGINES]
+        if case.point_mass is not None and attitude:
+            raise _BadInput(f"--engines: {path} prescribes the attitude of a point mass ([point_mass]), which only "
+                            f"{' and '.join(POINT_MASS_ENGINES)} fly; {', '.join(attitude)} cannot")
     else:
-        names = [e for e in case.engines if e in ENGINES]
-        skipped = [e for e in case.engines if e not in ENGINES]
-        if skipped:
-            print(f"harness: {case.name}: engines {', '.join(skipped)} are not available yet; flying {', '.join(names)}", file=sys.stderr)
-        if not names:
-            raise _BadInput(f"{path}: case.engines: none of {', '.join(case.engines)} is available (available: {', '.join(ENGINES)})")
+        names = list(case.engines)
     return case, vehicle, names
 
 

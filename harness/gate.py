@@ -52,7 +52,6 @@ class Check:
 def _evaluate(path: str) -> CaseResult:
     """Fly one case with its engines and compute its metrics (in a worker)."""
     from harness import compare
-    from harness.engines import ENGINES
     from harness.run import fly
     from harness.vehicle import VehicleError, load_vehicle
 
@@ -69,8 +68,7 @@ def _evaluate(path: str) -> CaseResult:
     if unknown:
         result.error, result.bad_input = f"{path}: tolerances: unknown quantity {', '.join(unknown)} (known: {', '.join(compare.DIFFERENCE_QUANTITIES)})", True
         return result
-    names = [e for e in case.engines if e in ENGINES]
-    flown = fly(case, vehicle, names)
+    flown = fly(case, vehicle, case.engines)
     if flown.failures:
         result.error = "; ".join(f"{n}: {e}" for n, e in flown.failures.items())
     else:

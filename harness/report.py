@@ -238,7 +238,6 @@ def evaluate(path: str) -> dict:
     """Fly one case and gather everything its report section shows."""
     from harness import compare, identity
     from harness.case import CaseError, load_case
-    from harness.engines import ENGINES
     from harness.run import fly
     from harness.vehicle import VehicleError, load_vehicle
 
@@ -255,11 +254,9 @@ def evaluate(path: str) -> dict:
         r.update(name=case.name, error=f"{path}: tolerances: unknown quantity {', '.join(unknown)}", bad_input=True)
         return r
     r.update(name=case.name, title=case.title, verifies=list(case.verifies), engines=list(case.engines), settings=_settings(case))
-    names = [e for e in case.engines if e in ENGINES]
-    flown = fly(case, vehicle, names)
+    flown = fly(case, vehicle, case.engines)
     frames = flown.frames
     r["failures"] = dict(flown.failures)
-    r["skipped"] = [e for e in case.engines if e not in ENGINES]
     if flown.failures:
         r["error"] = "; ".join(f"{n}: {e}" for n, e in flown.failures.items())
     differences = {f"{a}-{b}": compare.trajectory_differences(frames[a], frames[b], case.planet) for a, b in compare.pairs_for(list(frames))}
@@ -381,8 +378,6 @@ def _case_blocks(r):
     out.append(("p", f"{r.get('title', '')}.  Verifies: {', '.join(r['verifies'])}."))
     if r.get("error"):
         out.append(("p", f"Engine failure: {r['error']} (the other engines are reported)."))
-    if r.get("skipped"):
-        out.append(("p", f"Engines not available, not flown: {', '.join(r['skipped'])}."))
     out.append(("h3", "Engines and settings"))
     rows = [[(k, None), (v, None)] for k, v in s["integrators"].items()]
     out.append(("table", ("Integrators", ["engine", "integrators"], rows)))

@@ -109,3 +109,17 @@ def test_view_without_a_display_is_a_clear_error(tmp_path):
         env={k: v for k, v in dict(os.environ, PYTHONPATH=str(ROOT)).items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")},
     )
     assert env_run.returncode == 1 and "Traceback" not in env_run.stderr and env_run.stderr.strip()
+
+
+def test_every_engine_a_case_may_name_exists():
+    from harness import case as case_mod
+    from harness.engines import ENGINES
+
+    assert set(case_mod.ENGINES) == set(ENGINES)
+
+
+def test_a_point_mass_case_refuses_the_six_dof_engines_on_the_command_line(tmp_path):
+    proc = run_cli("run", str(ROOT / "cases" / "afe_entry.toml"), "--engines", "flightpath,afrc", "--out", str(tmp_path / "o"))
+    assert proc.returncode == 2
+    assert "prescribes the attitude of a point mass" in proc.stderr and "afrc cannot" in proc.stderr
+    assert "Traceback" not in proc.stderr and not (tmp_path / "o").exists()
