@@ -112,9 +112,9 @@ def _run(args) -> int:
                 f"lat {last['latitude_deg']:.9f} deg, lon {last['longitude_deg']:.9f} deg"
             )
             if live is not None:
-                live.engine(name, frame)  # the viewer shows it while the next engine flies
+                live.engine(name, frame)  # the rest of it, while the next engine flies
 
-    flown = fly(case, vehicle, names, progress)
+    flown = fly(case, vehicle, names, progress, on_rows=live.rows if live is not None else None)
     if flown.failures:
         status = EXIT_RUN_FAILED
     try:
@@ -124,7 +124,7 @@ def _run(args) -> int:
     except RuntimeError as exc:  # Rerun disabled, or the viewer went away
         print(f"harness run: {case.name}: {exc}", file=sys.stderr)
         return EXIT_RUN_FAILED
-    print(f"{case.name}: wrote {', '.join(sorted(p.name for p in out.iterdir() if not p.name.startswith('.')))} in {out}")
+    print(f"{case.name}: wrote {', '.join(written.files)} in {out}")
     if written.differences:
         print(f"  {'difference':<26}" + "".join(f" {pair + ' max':>22}" for pair in written.differences))
         for q in _SUMMARY:
@@ -290,7 +290,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("case", metavar="CASE")
     run.add_argument("--engines", help="comma-separated engines (default: the case's)")
     run.add_argument("--out", metavar="DIR", help="output folder (default: out/<case name>)")
-    run.add_argument("--spawn", action="store_true", help="also stream the run to a Rerun viewer as it goes, engine by engine")
+    run.add_argument("--spawn", action="store_true", help="also stream the run to a Rerun viewer as it goes")
     run.add_argument("--no-recording", action="store_true", help="skip the Rerun recording (run.rrd)")
     run.set_defaults(run=_run)
     bench = sub.add_parser("bench", help="microseconds per integration step of each engine on a case")

@@ -199,10 +199,11 @@ def fly(case: Case) -> tuple:
     return rows, info
 
 
-def run_jsbsim(case: Case, vehicle=None, timing=None):
+def run_jsbsim(case: Case, vehicle=None, timing=None, on_rows=None):
     """Fly the case with JSBSim in a child process; the trajectory as a
     DataFrame (columns of harness.trajectory).  `vehicle` is unused (JSBSim
-    reads the file itself); `timing`, if given, receives the cost."""
+    reads the file itself); `timing`, if given, receives the cost; `on_rows`
+    is unused too: the child's rows come back at its end, all at once."""
     import pandas as pd
 
     env = dict(os.environ)

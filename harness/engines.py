@@ -16,7 +16,7 @@ from harness.afrc import compiled, conversions, derivc, integrator
 from harness.case import Case
 from harness.engine_jsbsim import run_jsbsim
 from harness.flightpath import run_flightpath
-from harness.flight import ForceModel, Timing, initial_physical, output_steps, output_times, trajectory_row
+from harness.flight import ForceModel, RowStream, Timing, initial_physical, output_steps, output_times, trajectory_row
 from harness.vehicle import Vehicle
 
 # The TP's states (harness.afrc.state, its units), then h-dot (eqs. (182),
@@ -37,7 +37,7 @@ def afrc_params(case: Case, vehicle: Vehicle, force_model) -> derivc.Params:
     )
 
 
-def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None) -> pd.DataFrame:
+def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows=None) -> pd.DataFrame:
     """The TP's equations flown compiled (harness.afrc.compiled, the vehicle
     as harness.vehicle_tape compiles it); the outputs from the Python force
     model, which gives the same forces and moments."""
@@ -60,6 +60,7 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None) -> pd.D
         states.append([*x, ps["h_dot_fps"], *ps["euler_rates_lv_rad_s"]])
 
     record(x)
+    stream = RowStream(on_rows)
     timing = timing or Timing()
     try:
         # tp_rk2's seed, one DERIVC call (TP section 15); then the machine
@@ -76,6 +77,7 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None) -> pd.D
             if not math.isnan(beyond):
                 raise integrator.LatitudeLimitError(integrator.latitude_message(beyond))
             record(x)
+            stream.offer(rows)
     except vehicle_tape.MalformedConditional as exc:
         raise compiled_vehicle.error(exc) from None
     timing.evaluations = evaluations
@@ -85,7 +87,7 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None) -> pd.D
     return pd.concat([frame, tp], axis=1)
 
 
-def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None) -> pd.DataFrame:
+def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows=None) -> pd.DataFrame:
     forces = ForceModel(case, vehicle)
     pm = case.point_mass
     model = reference.ReferenceModel(case.planet, case.gravity, vehicle.mass_slug, vehicle.inertia_slug_ft2, forces, case.wind.steady_fps, case.wind.shear_fps_per_ft, pm)
@@ -97,13 +99,25 @@ def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None) ->
     schedules = list(case.inputs) + ([pm.bank_deg] if pm is not None else [])
     breaks = sorted({t for s in schedules for t in s.time_s})
     counting = _Counting(model)
+    rows, stream = [], RowStream(on_rows)
+    streaming_s = 0.0
+
+    def on_state(t, y):  # rows as the integration goes, only for a live viewer
+        nonlocal streaming_s
+        t0 = time.perf_counter()
+        rows.append(trajectory_row(case, forces, model.evaluate(t, y)))
+        stream.offer(rows)
+        streaming_s += time.perf_counter() - t0
+
     t0 = time.perf_counter()
-    ys = reference.integrate(counting, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft, breaks)
+    ys = reference.integrate(counting, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft, breaks,
+                             on_state if on_rows is not None else None)
     timing = timing or Timing()
-    timing.seconds += time.perf_counter() - t0
+    timing.seconds += time.perf_counter() - t0 - streaming_s
     timing.steps += round(case.duration_s / case.dt_s)
     timing.evaluations = counting.calls
-    rows = [trajectory_row(case, forces, model.evaluate(float(t), y)) for t, y in zip(times, ys)]
+    if on_rows is None:
+        rows = [trajectory_row(case, forces, model.evaluate(float(t), y)) for t, y in zip(times, ys)]
     return pd.DataFrame(rows)
 
 

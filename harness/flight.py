@@ -5,6 +5,7 @@ state in common frames, and the output times."""
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 
@@ -111,6 +112,34 @@ def output_steps(case: Case) -> int:
 def output_times(case: Case) -> np.ndarray:
     n = round(case.duration_s / case.output_dt_s)
     return np.arange(n + 1) * case.output_dt_s
+
+
+# How often an engine hands its new rows to a live viewer: often enough to
+# watch, rarely enough that logging them costs little.
+STREAM_INTERVAL_S = 0.5
+
+
+class RowStream:
+    """Hands an engine's new output rows to `callback(first_index, rows)`
+    while it flies, at most every `interval_s` (default STREAM_INTERVAL_S)
+    of wall time: what a live viewer shows (harness run --spawn).  Without
+    a callback, nothing.  The rows after the last hand-over come with the
+    engine's finished trajectory."""
+
+    def __init__(self, callback=None, interval_s: float | None = None):
+        self.callback = callback
+        self.interval_s = STREAM_INTERVAL_S if interval_s is None else interval_s
+        self.sent = 0
+        self.last = time.perf_counter()
+
+    def offer(self, rows: list) -> None:
+        if self.callback is None:
+            return
+        now = time.perf_counter()
+        if now - self.last >= self.interval_s and len(rows) > self.sent:
+            self.callback(self.sent, rows[self.sent :])
+            self.sent = len(rows)
+            self.last = time.perf_counter()
 
 
 def trajectory_row(case: Case, forces: ForceModel, ps: dict) -> dict:

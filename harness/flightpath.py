@@ -48,7 +48,7 @@ from harness import geodesy, gravity, rotations
 from harness.afrc.derivc import AirData
 from harness.atmosphere import us1976
 from harness.case import Case
-from harness.flight import ForceModel, T_lv2b_point_mass, Timing, initial_physical, output_steps, output_times, path_angles, trajectory_row
+from harness.flight import ForceModel, RowStream, T_lv2b_point_mass, Timing, initial_physical, output_steps, output_times, path_angles, trajectory_row
 from harness.vehicle import Vehicle
 
 STATE = ("r_ft", "lon_rad", "dec_rad", "v_fps", "gamma_rad", "psi_rad")
@@ -215,7 +215,7 @@ def rk4_step(model: FlightPathModel, t: float, y: np.ndarray, dt: float) -> np.n
     return y + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
-def run_flightpath(case: Case, vehicle: Vehicle, timing=None) -> pd.DataFrame:
+def run_flightpath(case: Case, vehicle: Vehicle, timing=None, on_rows=None) -> pd.DataFrame:
     forces = ForceModel(case, vehicle)
     model = FlightPathModel(case, vehicle, forces)
     y = initial_state(case)
@@ -224,6 +224,7 @@ def run_flightpath(case: Case, vehicle: Vehicle, timing=None) -> pd.DataFrame:
     times = output_times(case)
     timing = timing or Timing()
     rows = [trajectory_row(case, forces, model.physical(0.0, y))]
+    stream = RowStream(on_rows)
     step = 0
     for _ in range(len(times) - 1):
         t0 = time.perf_counter()
@@ -233,6 +234,7 @@ def run_flightpath(case: Case, vehicle: Vehicle, timing=None) -> pd.DataFrame:
         timing.seconds += time.perf_counter() - t0
         timing.steps += every
         rows.append(trajectory_row(case, forces, model.physical(step * case.dt_s, y)))
+        stream.offer(rows)
     timing.evaluations = 4 * step
     frame = pd.DataFrame(rows)
     frame["time"] = times

@@ -33,7 +33,7 @@ default blueprint: per quantity group the engines overlaid beside the
 differences of each pair, the 3D scenes, a time panel.
 
 `write_recording` writes the .rrd of a finished run; `LiveView` streams a
-run to a viewer while it goes (`harness run --spawn`), engine by engine.
+run to a viewer while it goes (`harness run --spawn`).
 """
 
 from __future__ import annotations
@@ -519,7 +519,7 @@ def write_recording(
         with rec:
             rec.save(tmp, default_blueprint=blueprint(plan, scene))
             for engine, frame in trajectories.items():
-                _log_engine(rec, plan, engine, frame)
+                _log_quantities(rec, engine, frame, plan.engines[engine], plan.columns[("engine", engine)])
             _log_results(rec, case, trajectories, differences, model_differences, properties, plan, scene)
         os.replace(tmp, path)
     finally:
@@ -536,23 +536,42 @@ def _new_stream():
 
 
 class LiveView:
-    """`harness run --spawn`: a viewer fed while the case runs.  Each
-    engine's trajectory is streamed as soon as that engine has flown (the
-    others still flying), then the differences, the model differences, the
+    """`harness run --spawn`: a viewer fed while the case runs.  An engine's
+    rows are streamed while it flies (`rows`, where the engine can hand them
+    out: harness.flight.RowStream), the rest of its trajectory as soon as it
+    has flown (`engine`), then the differences, the model differences, the
     3D scenes, the properties and the default blueprint.  RuntimeError,
     with the reason, when no viewer can open.  `rec`: a stream of the
     caller's (tests use a memory sink) instead of a spawned viewer."""
 
     def __init__(self, case, rec=None):
+        from harness.flight import output_times
+
         self.case = case
+        self._times = output_times(case)
+        self._streamed: dict[str, tuple[int, set]] = {}  # engine -> (rows sent, their columns)
         self._owned = rec is None  # the caller's stream is the caller's to close
         if rec is None:
             rec = _new_stream()
             _spawn_viewer(rec)
         self.rec = rec
 
+    def rows(self, name: str, first: int, rows: list[dict]) -> None:
+        """Rows first, first + 1, ... of an engine still flying, at their
+        nominal output times."""
+        frame = pd.DataFrame(rows)
+        frame["time"] = self._times[first : first + len(rows)]
+        _log_quantities(self.rec, name, frame, _plan({name: frame}, {}, None).engines[name])
+        self._streamed[name] = (first + len(rows), set(frame.columns))
+
     def engine(self, name: str, frame: pd.DataFrame) -> None:
-        _log_engine(self.rec, _plan({name: frame}, {}, None), name, frame)
+        """The finished trajectory: the rows not yet sent of the columns
+        streamed, every row of the others (those added at the end)."""
+        sent, columns = self._streamed.pop(name, (0, set()))
+        quantities = _plan({name: frame}, {}, None).engines[name]
+        streamed = [(g, q) for g, q in quantities if set(q.columns) <= columns]
+        _log_quantities(self.rec, name, frame.iloc[sent:], streamed)
+        _log_quantities(self.rec, name, frame, [(g, q) for g, q in quantities if (g, q) not in streamed])
 
     def finish(self, trajectories, differences, model_differences, properties) -> None:
         plan = _plan(trajectories, differences, model_differences)
@@ -568,12 +587,15 @@ class LiveView:
                 self.rec.disconnect()
 
 
-def _log_engine(rec, plan: _Plan, engine: str, frame: pd.DataFrame) -> None:
-    if not len(frame):
+def _log_quantities(rec, engine: str, frame: pd.DataFrame, quantities, columns: _Columns | None = None) -> None:
+    """The engine's [(group, Quantity)] of `frame`, all rows of it
+    (`columns`: frame's, when the caller has them already)."""
+    if not len(frame) or not quantities:
         return
     index = _time_column(frame)
-    for group, q in plan.engines[engine]:
-        _send_scalars(rec, entity_path(engine, group, q.name), index, plan.columns[("engine", engine)], q, engine, engine_color(engine))
+    columns = columns or _Columns(frame)
+    for group, q in quantities:
+        _send_scalars(rec, entity_path(engine, group, q.name), index, columns, q, engine, engine_color(engine))
 
 
 def _log_results(rec, case, trajectories, differences, model_differences, properties, plan: _Plan, scene: _Scene) -> None:

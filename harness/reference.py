@@ -116,15 +116,19 @@ def initial_state(r_ecef_ft, v_ecef_rel_fps, T_ecef2b, w_ib_b_rad_s, planet: Pla
     return np.concatenate([r, v, q, np.asarray(w_ib_b_rad_s, dtype=float)])
 
 
-def integrate(model: ReferenceModel, y0: np.ndarray, times_s, rtol: float, atol_ft: float, breaks_s=()):
+def integrate(model: ReferenceModel, y0: np.ndarray, times_s, rtol: float, atol_ft: float, breaks_s=(), on_state=None):
     """The states at `times_s`: DOP853 restarted at every output time and at
     every input breakpoint (`breaks_s`), so that step inputs fall on a step
     boundary and no output is interpolated.  Absolute tolerances scale from
     atol_ft: velocities atol_ft/s, attitude and rates atol_ft / 2e7 (a ft at
-    the Earth's radius)."""
+    the Earth's radius).  `on_state(t, y)`, if given, sees each output state
+    as soon as it is reached (the first one included)."""
     atol = np.concatenate([np.full(3, atol_ft), np.full(3, atol_ft), np.full(4, atol_ft / 2.0e7), np.full(3, atol_ft / 2.0e7)])[: len(y0)]
     stops = sorted(set(float(t) for t in times_s) | set(float(b) for b in breaks_s if times_s[0] < b < times_s[-1]))
     states = {float(times_s[0]): y0.copy()}
+    outputs = set(float(t) for t in times_s)
+    if on_state is not None:
+        on_state(float(times_s[0]), y0.copy())
     y = y0.copy()
     for t0, t1 in zip(stops, stops[1:]):
         sol = solve_ivp(model.rhs, (t0, t1), y, method="DOP853", rtol=rtol, atol=atol)
@@ -134,4 +138,6 @@ def integrate(model: ReferenceModel, y0: np.ndarray, times_s, rtol: float, atol_
         if len(y) > 6:
             y[6:10] /= np.linalg.norm(y[6:10])
         states[t1] = y.copy()
+        if on_state is not None and t1 in outputs:
+            on_state(t1, y.copy())
     return [states[float(t)] for t in times_s]

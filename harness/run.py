@@ -27,16 +27,19 @@ class Flown:
     failures: dict = field(default_factory=dict)
 
 
-def fly(case: Case, vehicle, names, on_engine=None) -> Flown:
+def fly(case: Case, vehicle, names, on_engine=None, on_rows=None) -> Flown:
     """Fly `names`; one engine failing does not stop the others.
-    `on_engine(name, frame_or_None, timing, error_or_None)` reports progress."""
+    `on_engine(name, frame_or_None, timing, error_or_None)` reports progress;
+    `on_rows(name, first_index, rows)` receives an engine's output rows
+    while it flies (harness.flight.RowStream), where the engine can."""
     flown = Flown()
     for name in names:
         timing = Timing()
         if on_engine:
             on_engine(name, None, None, None)
         try:
-            frame = ENGINES[name](case, vehicle, timing)
+            rows_of = (lambda first, rows, name=name: on_rows(name, first, rows)) if on_rows else None
+            frame = ENGINES[name](case, vehicle, timing, on_rows=rows_of)
         except Exception as exc:  # an engine's failure is reported, not raised
             flown.failures[name] = f"{type(exc).__name__}: {exc}"
             if on_engine:
@@ -76,13 +79,31 @@ class Written:
     model: object
     metrics: dict
     identity_rows: list | None
+    files: list = field(default_factory=list)  # the names written, in order
+
+
+# Every file a run may write into its folder.
+OUTPUT_FILES = (*(f"{e}.parquet" for e in ENGINES), "diff.parquet", "model_diff.parquet", "metrics.json", "run.rrd")
 
 
 def write_outputs(case: Case, vehicle, frames: dict, out: Path, recording: bool = True) -> Written:
     """Trajectories, diff.parquet, model_diff.parquet, metrics.json and
-    run.rrd into `out`; the identity check when afrc and jsbsim both flew."""
+    run.rrd into `out`; the identity check when afrc and jsbsim both flew.
+    A file an earlier run left there that this one does not write (an engine
+    not flown now, run.rrd with recording off) is removed, so the folder
+    never mixes two runs."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    for name in OUTPUT_FILES:
+        (out / name).unlink(missing_ok=True)
+    files = []
+
+    def written(name):
+        files.append(name)
+        return out / name
+
     for name, frame in frames.items():
-        write_parquet(frame, out / f"{name}.parquet")
+        write_parquet(frame, written(f"{name}.parquet"))
     differences = {}
     model = None
     result = {"case": case.name, "pairs": {}, "model": {}}
@@ -90,17 +111,17 @@ def write_outputs(case: Case, vehicle, frames: dict, out: Path, recording: bool 
         pairs = compare.pairs_for(list(frames))
         differences = {f"{a}-{b}": compare.trajectory_differences(frames[a], frames[b], case.planet) for a, b in pairs}
         if differences:
-            write_parquet(compare.wide(differences), out / "diff.parquet")
+            write_parquet(compare.wide(differences), written("diff.parquet"))
         first = "afrc" if "afrc" in frames else next(iter(frames))
         model = compare.model_differences(frames[first], case.planet)
-        write_parquet(model, out / "model_diff.parquet")
+        write_parquet(model, written("model_diff.parquet"))
         result = {"case": case.name, "model_engine": first, "model": compare.metrics(model), "pairs": {p: compare.metrics(f) for p, f in differences.items()}}
     rows = identity.check(case, vehicle, frames["afrc"], frames["jsbsim"]) if "afrc" in frames and "jsbsim" in frames else None
     if rows is not None:
         result["identity"] = rows
-    write_json(result, out / "metrics.json")
+    write_json(result, written("metrics.json"))
     if recording and frames:
         from harness.recording import write_recording
 
-        write_recording(out / "run.rrd", case, frames, differences, model, provenance(case))
-    return Written(differences, model, result, rows)
+        write_recording(written("run.rrd"), case, frames, differences, model, provenance(case))
+    return Written(differences, model, result, rows, files)

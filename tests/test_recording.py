@@ -368,3 +368,32 @@ def test_live_view_streams_each_engine_before_the_run_ends(tmp_path, case, traje
     assert not any(e.startswith(f"/{first}/") for e in late.entities)  # sent once, early
     assert any(e.startswith(f"/diff/{pair}/") for e in late.entities)
     assert late.blueprints, "the default blueprint is sent at the end"
+
+
+def test_live_view_streams_rows_while_an_engine_flies(tmp_path, case, trajectories):
+    """Rows handed over mid-flight, then the finished trajectory: every
+    entity ends with each output time once, the values bit for bit, and a
+    column added at the end (here loadFactor_total) complete."""
+    name = next(iter(trajectories))
+    frame = trajectories[name].copy()
+    frame["loadFactor_total"] = np.linspace(0.0, 1.0, len(frame))
+    rows = frame.drop(columns=["loadFactor_total"]).to_dict("records")
+    rec = rr.RecordingStream("harness", recording_id="rows-test")
+    memory = rec.memory_recording()
+    live = LiveView(case, rec=rec)
+    live.rows(name, 0, rows[:3])
+    live.rows(name, 3, rows[3:5])
+    rec.flush()
+    early = _received(memory, tmp_path, "early.rrd")
+    t_early, v_early = early.scalars(f"/{name}/altitude/altitudeMsl_ft")
+    assert len(t_early) == 5
+    memory = rec.memory_recording()
+    live.engine(name, frame)
+    rec.flush()
+    late = _received(memory, tmp_path, "late.rrd")
+    t_late, v_late = late.scalars(f"/{name}/altitude/altitudeMsl_ft")
+    times = np.concatenate([t_early, t_late])
+    assert np.array_equal(times, np.rint(frame["time"].to_numpy() * 1e9).astype(np.int64))
+    assert np.array_equal(np.concatenate([v_early, v_late])[:, 0], frame["altitudeMsl_ft"].to_numpy())
+    assert f"/{name}/entry/loadFactor_total" not in early.entities
+    assert late.scalars(f"/{name}/entry/loadFactor_total")[1].shape[0] == len(frame)

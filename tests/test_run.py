@@ -50,6 +50,12 @@ def test_run_writes_the_trajectories(tmp_path):
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     assert metrics["pairs"]["afrc-reference"]["position_error_ft"]["max"] == pytest.approx(diff["afrc-reference/position_error_ft"].abs().max())
     assert (tmp_path / "run.rrd").stat().st_size > 0
+    # a second run into the folder leaves nothing of the first behind
+    (tmp_path / "notes.txt").write_text("the user's own")
+    proc = run_cli("run", "cases/nesc_atmos_06.toml", "--engines", "afrc", "--out", str(tmp_path), "--no-recording")
+    assert proc.returncode == 0, proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afrc.parquet", "metrics.json", "model_diff.parquet", "notes.txt"]
+    assert "wrote afrc.parquet, model_diff.parquet, metrics.json in" in proc.stdout
 
 
 def test_run_bad_case_exits_2(tmp_path):
@@ -123,3 +129,26 @@ def test_a_point_mass_case_refuses_the_six_dof_engines_on_the_command_line(tmp_p
     assert proc.returncode == 2
     assert "prescribes the attitude of a point mass" in proc.stderr and "afrc cannot" in proc.stderr
     assert "Traceback" not in proc.stderr and not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("name", ["afrc", "reference", "flightpath"])
+def test_engines_hand_out_their_rows_while_they_fly(monkeypatch, name):
+    """What a live viewer gets mid-flight (harness.flight.RowStream) are the
+    finished trajectory's rows, in order, and streaming changes no value."""
+    from harness.case import load_case
+    from harness.engines import ENGINES
+
+    monkeypatch.setattr(flight, "STREAM_INTERVAL_S", 0.0)  # hand over every row
+    case = load_case(ROOT / "cases" / "nesc_atmos_09.toml")
+    case = type(case)(**{**case.__dict__, "duration_s": 1.0})
+    vehicle_ = vehicle.load_vehicle(case.root, case.vehicle)
+    handed = []
+    streamed = ENGINES[name](case, vehicle_, None, on_rows=lambda first, rows: handed.append((first, rows)))
+    plain = ENGINES[name](case, vehicle_)
+    # each hand-over starts where the last ended; with no interval the last one holds the last row
+    ends = np.cumsum([len(rows) for _, rows in handed])
+    assert [first for first, _ in handed] == [0, *ends[:-1]] and ends[-1] == len(plain)
+    pd.testing.assert_frame_equal(streamed, plain, check_exact=True)
+    for first, rows in handed:
+        for k, row in enumerate(rows):
+            assert row["altitudeMsl_ft"] == plain["altitudeMsl_ft"].iloc[first + k]
