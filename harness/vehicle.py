@@ -1430,26 +1430,10 @@ class Vehicle:
             for f in p.aero_pre:
                 f(v)
             if p.has_forces:
-                fn = [0.0, 0.0, 0.0]
-                fcg = [0.0, 0.0, 0.0]
-                for k in range(3):
-                    t = 0.0
-                    for f in p.force_axes[k]:
-                        t += f(v)
-                    fn[k] = t
-                    t = 0.0
-                    for f in p.force_axes_cg[k]:
-                        t += f(v)
-                    fcg[k] = t
-                F, Fcg = _aero_forces_body(p.force_frame, fn, fcg, v)
+                F, Fcg = _aero_forces_body(p.force_frame, _axis_totals(p.force_axes, v), _axis_totals(p.force_axes_cg, v), v)
             else:
                 F = Fcg = (0.0, 0.0, 0.0)
-            mn = [0.0, 0.0, 0.0]
-            for k in range(3):
-                t = 0.0
-                for f in p.moment_axes[k]:
-                    t += f(v)
-                mn[k] = t
+            mn = _axis_totals(p.moment_axes, v)
             if p.moment_frame == "body":
                 Mb = mn
             elif p.moment_frame == "stability":
@@ -1496,6 +1480,18 @@ class Vehicle:
             M_body_ftlbf=_frozen([a + e for a, e in zip(Ma, Me)]),
             values=MappingProxyType(values),
         )
+
+
+def _axis_totals(axes, v) -> list[float]:
+    """Each of the three axes' functions summed in file order from 0.0
+    (FGAerodynamics::Run)."""
+    totals = [0.0, 0.0, 0.0]
+    for k in range(3):
+        t = 0.0
+        for f in axes[k]:
+            t += f(v)
+        totals[k] = t
+    return totals
 
 
 def _aero_forces_body(frame: str, fn, fcg, v):
