@@ -49,7 +49,7 @@ from harness.afrc.derivc import AirData
 from harness.atmosphere import us1976
 from harness.case import Case
 from harness.flight import ForceModel, RowStream, T_lv2b_point_mass, Timing, initial_physical, output_steps, output_times, path_angles, trajectory_row
-from harness.vehicle import Vehicle
+from harness.vehicle import Vehicle, _tw2b
 
 STATE = ("r_ft", "lon_rad", "dec_rad", "v_fps", "gamma_rad", "psi_rad")
 # Below these the seed's 1/V and 1/cos(gamma) are not usable.
@@ -133,10 +133,8 @@ class FlightPathModel:
         return AirData(t, 0.5 * rho * v * v, self.alpha, 0.0, v, v / sound, 0.0, 0.0, 0.0, rho, h_ft, temperature, pressure, sound)
 
     def wind_force(self, air: AirData) -> tuple[float, float, float]:
-        """The vehicle's force on the wind axes (zero sideslip: body = R_y(alpha) wind)."""
-        fx, fy, fz, *_moments = self.forces(air)
-        ca, sa = math.cos(air.alpha_rad), math.sin(air.alpha_rad)
-        return ca * fx + sa * fz, fy, -sa * fx + ca * fz
+        """The vehicle's force on the wind axes at the air data's angles."""
+        return body_to_wind(self.forces(air)[:3], air.alpha_rad, air.beta_rad)
 
     def gravity(self, r: float, dec: float) -> tuple[float, float]:
         """(g_phi north, g_r down), ft/s^2."""
@@ -186,8 +184,7 @@ def check_point_mass(model: FlightPathModel, y0) -> None:
     forces = []
     for alpha, beta, rate in _PROBE:
         probe = air._replace(alpha_rad=alpha, beta_rad=beta, p_aero_rad_s=rate, q_aero_rad_s=rate, r_aero_rad_s=rate)
-        fb = np.array(model.forces(probe)[:3])
-        forces.append(_body_to_wind(fb, alpha, beta))
+        forces.append(np.array(body_to_wind(model.forces(probe)[:3], alpha, beta)))
     spread = max(float(np.max(np.abs(f - forces[0]))) for f in forces)
     scale = max(float(np.max(np.abs(forces[0]))), 1.0)
     if spread > 1e-12 * scale:
@@ -195,9 +192,13 @@ def check_point_mass(model: FlightPathModel, y0) -> None:
                               f"(by {spread:.3g} lbf at the start): it is not a point mass for translation; prescribe the attitude in a [point_mass] table")
 
 
-def _body_to_wind(f_body, alpha, beta):
-    """Body-axis force on the wind axes: JSBSim's Tb2w = (R_y(alpha) R_z(-beta))^T."""
-    return (rotations.rot_y(alpha) @ rotations.rot_z(-beta)).T @ f_body
+def body_to_wind(f_body, alpha_rad: float, beta_rad: float) -> tuple[float, float, float]:
+    """A body-axis vector on the wind axes: the transpose of JSBSim's Tw2b
+    (harness.vehicle._tw2b, the matrix the vehicle resolves wind-axis
+    forces with)."""
+    fx, fy, fz = f_body
+    m = _tw2b(alpha_rad, beta_rad)
+    return fx * m[0] + fy * m[3] + fz * m[6], fx * m[1] + fy * m[4] + fz * m[7], fx * m[2] + fy * m[5] + fz * m[8]
 
 
 def initial_state(case: Case) -> np.ndarray:
