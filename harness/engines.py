@@ -100,26 +100,22 @@ def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None, on
     breaks = sorted({t for s in schedules for t in s.time_s})
     counting = _Counting(model)
     rows, stream = [], RowStream(on_rows)
-    streaming_s = 0.0
+    output_s = 0.0
 
-    def on_state(t, y):  # rows as the integration goes, only for a live viewer
-        nonlocal streaming_s
+    def on_state(t, y):  # each output row as soon as it is reached; not timed
+        nonlocal output_s
         t0 = time.perf_counter()
         rows.append(trajectory_row(case, forces, model.evaluate(t, y)))
         stream.offer(rows)
-        streaming_s += time.perf_counter() - t0
+        output_s += time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    ys = reference.integrate(counting, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft, breaks,
-                             on_state if on_rows is not None else None)
+    reference.integrate(counting, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft, breaks, on_state)
     timing = timing or Timing()
-    timing.seconds += time.perf_counter() - t0 - streaming_s
+    timing.seconds += time.perf_counter() - t0 - output_s
     timing.steps += round(case.duration_s / case.dt_s)
     timing.evaluations = counting.calls
-    if on_rows is None:
-        rows = [trajectory_row(case, forces, model.evaluate(float(t), y)) for t, y in zip(times, ys)]
     return pd.DataFrame(rows)
-
 
 class _Counting:
     """Counts right-hand-side evaluations of a ReferenceModel."""
