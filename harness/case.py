@@ -18,11 +18,12 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from harness import planet as planet_mod
-from harness.planet import Planet
-from harness.units import RAD_PER_DEG
+from harness.engines.registry import ENGINES as _REGISTRY, POINT_MASS_ENGINES
+from harness.models import planet as planet_mod
+from harness.models.planet import Planet
+from harness.models.units import RAD_PER_DEG
 
-ENGINES = ("afrc", "reference", "jsbsim", "flightpath")
+ENGINES = tuple(_REGISTRY)
 GRAVITY_MODELS = ("point", "J2", "J4", "J8")
 DEFAULT_GRAVITY = {"wgs84": "J8", "jsbsim": "J2", "nesc": "J2"}
 AFRC_METHODS = ("tp_rk2", "rk2", "rk4")
@@ -416,8 +417,6 @@ _ENTRY_SPEC = {
     "nose_radius_ft": _Num(lo=0.0, lo_open=True),
     "rho0_slug_ft3": _Num(default=_RHO_SL_SLUG_FT3, lo=0.0, lo_open=True),
 }
-# The engines that fly a point mass with a prescribed attitude.
-POINT_MASS_ENGINES = ("flightpath", "reference")
 _AFRC_SPEC = {"method": _Text(default="tp_rk2", choices=AFRC_METHODS)}
 _JSBSIM_SPEC = {k: _Text(default=v, choices=JSBSIM_INTEGRATORS) for k, v in JSBSIM_DEFAULT_INTEGRATORS.items()}
 _REFERENCE_SPEC = {
@@ -435,7 +434,7 @@ _TOLERANCE_SPEC = {
 }
 
 _TOP_SECTIONS = ("case", "planet", "initial", "wind", "inputs", "point_mass", "entry", "integrator", "tolerances", "identity")
-# harness.identity.QUANTITIES: what the t = 0 identity check compares
+# harness.compare.identity.QUANTITIES: what the t = 0 identity check compares
 IDENTITY_QUANTITIES = ("position", "velocity", "attitude", "rates", "mass", "cg", "inertia", "aero_force", "aero_moment", "external_force", "external_moment")
 
 

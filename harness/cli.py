@@ -12,8 +12,8 @@ import math
 import sys
 from pathlib import Path
 
-from harness.case import POINT_MASS_ENGINES, CaseError, load_case, render_case
-from harness.vehicle_check import VehicleError, check_loads
+from harness.case import CaseError, load_case, render_case
+from harness.vehicle.check import VehicleError, check_loads
 
 EXIT_OK = 0
 EXIT_RUN_FAILED = 1
@@ -43,46 +43,22 @@ def _check(args) -> int:
     return status
 
 
-class _BadInput(Exception):
-    pass
-
-
-def _load_for_run(path: str, engines_arg: str | None):
-    """The case, its vehicle and the engines to fly; _BadInput on any problem."""
-    from harness.engines import ENGINES
-    from harness.vehicle import VehicleError as XmlError, load_vehicle
-
-    try:
-        case = load_case(Path(path))
-        vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
-    except (CaseError, XmlError) as exc:
-        raise _BadInput(str(exc)) from None
-    if engines_arg:
-        names = [e.strip() for e in engines_arg.split(",") if e.strip()]
-        unknown = [e for e in names if e not in ENGINES]
-        if unknown:
-            raise _BadInput(f"--engines: {', '.join(unknown)} not available (available: {', '.join(ENGINES)})")
-        attitude = [e for e in names if e not in POINT_MASS_ENGINES]
-        if case.point_mass is not None and attitude:
-            raise _BadInput(f"--engines: {path} prescribes the attitude of a point mass ([point_mass]), which only "
-                            f"{' and '.join(POINT_MASS_ENGINES)} fly; {', '.join(attitude)} cannot")
-    else:
-        names = list(case.engines)
-    return case, vehicle, names
-
-
 def _load_or_complain(command: str, args):
     """(case, vehicle, engines), or None after one line on stderr."""
+    from harness.pipeline import BadInput, load
+
+    engines = [e.strip() for e in args.engines.split(",") if e.strip()] if args.engines else None
     try:
-        return _load_for_run(args.case, args.engines)
-    except _BadInput as exc:
+        return load(args.case, engines)
+    except BadInput as exc:
         print(f"harness {command}: {exc}", file=sys.stderr)
         return None
 
 
 def _run(args) -> int:
-    from harness import identity
-    from harness.run import fly, provenance, write_outputs
+    from harness.compare import identity
+    from harness.pipeline import Result, compare_flown, fly, provenance
+    from harness.sinks.files import write_outputs
 
     loaded = _load_or_complain("run", args)
     if loaded is None:
@@ -92,7 +68,7 @@ def _run(args) -> int:
     status = EXIT_OK
     live = None
     if args.spawn:
-        from harness.recording import LiveView
+        from harness.sinks.recording import LiveView
 
         try:
             live = LiveView(case)
@@ -114,24 +90,26 @@ def _run(args) -> int:
             if live is not None:
                 live.engine(name, frame)  # the rest of it, while the next engine flies
 
-    flown = fly(case, vehicle, names, progress, on_rows=live.rows if live is not None else None)
-    if flown.failures:
+    result = Result(str(case.path), case, tuple(names), provenance=provenance(case))
+    fly(case, vehicle, names, progress, on_rows=live.rows if live is not None else None, result=result)
+    compare_flown(result, vehicle)
+    if result.failures:
         status = EXIT_RUN_FAILED
     try:
-        written = write_outputs(case, vehicle, flown.frames, out, recording=not args.no_recording)
+        files = write_outputs(result, out, recording=not args.no_recording)
         if live is not None:
-            live.finish(flown.frames, written.differences, written.model, provenance(case))
+            live.finish(result)
     except RuntimeError as exc:  # Rerun disabled, or the viewer went away
         print(f"harness run: {case.name}: {exc}", file=sys.stderr)
         return EXIT_RUN_FAILED
-    print(f"{case.name}: wrote {', '.join(written.files)} in {out}")
-    if written.differences:
-        print(f"  {'difference':<26}" + "".join(f" {pair + ' max':>22}" for pair in written.differences))
+    print(f"{case.name}: wrote {', '.join(files)} in {out}")
+    if result.differences:
+        print(f"  {'difference':<26}" + "".join(f" {pair + ' max':>22}" for pair in result.differences))
         for q in _SUMMARY:
-            print(f"  {q:<26}" + "".join(f" {_max_cell(written.metrics['pairs'][pair][q]['max']):>22}" for pair in written.differences))
-    if written.identity_rows is not None:
-        print(identity.table(written.identity_rows))
-        bad = identity.failures(written.identity_rows)
+            print(f"  {q:<26}" + "".join(f" {_max_cell(result.metrics[pair][q]['max']):>22}" for pair in result.differences))
+    if result.identity is not None:
+        print(identity.table(result.identity))
+        bad = identity.failures(result.identity)
         if bad:
             worst = ", ".join(f"{r['quantity']} {r['difference']:.3g} {r['unit']} > {r['limit']:.0e}" for r in bad)
             print(f"harness run: {case.name}: the t=0 identity check fails ({worst}): AFRC and JSBSim do not start from the same state and vehicle", file=sys.stderr)
@@ -152,30 +130,32 @@ def _bench(args) -> int:
     import tempfile
     import time
 
-    from harness.run import fly, write_outputs
+    from harness.pipeline import compare_flown, fly, provenance
+    from harness.sinks.files import write_outputs
 
     loaded = _load_or_complain("bench", args)
     if loaded is None:
         return EXIT_BAD_INPUT
     case, vehicle, names = loaded
-    best, frames = {}, {}
+    best, result = {}, None
     for _ in range(args.repeat):
-        flown = fly(case, vehicle, names)
-        if flown.failures:
-            print(f"harness bench: {case.name}: {'; '.join(f'{n}: {e}' for n, e in flown.failures.items())}", file=sys.stderr)
+        result = fly(case, vehicle, names)
+        if result.failures:
+            print(f"harness bench: {case.name}: {'; '.join(f'{n}: {e}' for n, e in result.failures.items())}", file=sys.stderr)
             return EXIT_RUN_FAILED
-        for name, timing in flown.timings.items():
+        for name, timing in result.timings.items():
             if name not in best or timing.seconds < best[name].seconds:
                 best[name] = timing
-        frames = flown.frames
     overhead_s = float("inf")
+    result.provenance = provenance(case)
     with tempfile.TemporaryDirectory() as tmp:
         for _ in range(max(2, args.repeat)):  # the first pays the one-time imports (rerun: ~0.3 s)
             t0 = time.perf_counter()
-            write_outputs(case, vehicle, frames, Path(tmp), recording=not args.no_recording)
+            compare_flown(result, vehicle)
+            write_outputs(result, Path(tmp), recording=not args.no_recording)
             overhead_s = min(overhead_s, time.perf_counter() - t0)
     simulation_s = sum(t.seconds for t in best.values())
-    result = {
+    report = {
         "case": case.name,
         "dt_s": case.dt_s,
         "steps": case.n_steps,
@@ -184,38 +164,55 @@ def _bench(args) -> int:
         "overhead_fraction": overhead_s / simulation_s if simulation_s else float("nan"),
     }
     if "afrc" in best and "jsbsim" in best:
-        result["afrc_over_jsbsim"] = best["afrc"].us_per_step / best["jsbsim"].us_per_step
+        report["afrc_over_jsbsim"] = best["afrc"].us_per_step / best["jsbsim"].us_per_step
     if args.json:
-        print(json.dumps(result))
+        print(json.dumps(report))
     else:
         print(f"{case.name}: {case.n_steps} steps of {case.dt_s:g} s, best of {args.repeat}")
-        for name, r in result["engines"].items():
+        for name, r in report["engines"].items():
             print(f"  {name:<10} {r['us_per_step']:9.1f} us/step  {r['evaluations']:7d} derivative evaluations  {r['seconds']:.3f} s")
-        if "afrc_over_jsbsim" in result:
-            print(f"  afrc / jsbsim per step: {result['afrc_over_jsbsim']:.2f}")
-        print(f"  harness overhead (compare, parquet, Rerun): {overhead_s:.3f} s = {100 * result['overhead_fraction']:.1f} % of the simulation time")
+        if "afrc_over_jsbsim" in report:
+            print(f"  afrc / jsbsim per step: {report['afrc_over_jsbsim']:.2f}")
+        print(f"  harness overhead (compare, parquet, Rerun): {overhead_s:.3f} s = {100 * report['overhead_fraction']:.1f} % of the simulation time")
     return EXIT_OK
 
 
-def _gate(args) -> int:
-    from harness import gate
+def _progress_bar(done: int, total: int, result, stream=sys.stderr) -> None:
+    width = 30
+    filled = round(width * done / total)
+    verdict = "error" if (result.error or result.failures) else "flown"
+    stream.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} {result.name}: {verdict}\033[K")
+    if done == total:
+        stream.write("\n")
+    stream.flush()
 
-    paths = gate.expand(args.cases)
+
+def _gate(args) -> int:
+    import time
+
+    from harness.pipeline import expand, fly_cases
+    from harness.sinks import gate
+
+    paths = expand(args.cases)
     if not paths:
         print("harness gate: no case files given", file=sys.stderr)
         return EXIT_BAD_INPUT
-    t0 = __import__("time").perf_counter()
-    results = gate.run_cases(paths, args.workers, gate.progress_bar)
-    bad = [r for r in results if r.bad_input]
+    t0 = time.perf_counter()
+    then = None
+    if args.report:
+        from harness.sinks.report import section as then
+    results = fly_cases(paths, args.workers, _progress_bar, then=then, keep_frames=False)
+    bad = [r for r in results if r.error]
     for r in bad:
         print(f"harness gate: {r.error}", file=sys.stderr)
     checks, failed = {}, False
     rows = []
     for r in results:
-        if r.error:
+        why = gate.failure(r)
+        if why:
             failed = True
-            if not r.bad_input:
-                rows.append((r.name or r.path, "flight", "", "", "", "", "", "", f"FAILED: {r.error}"))
+            if not r.error:
+                rows.append((r.name if r.case is not None else r.path, "flight", "", "", "", "", "", "", f"FAILED: {why}"))
             continue
         baseline = gate.load_baseline(Path(args.baseline), r.name) if args.baseline else None
         checks[r.path] = gate.judge(r, baseline)
@@ -230,13 +227,18 @@ def _gate(args) -> int:
     for row in [header] + rows:
         print("  ".join(f"{str(v):<{w}}" for v, w in zip(row, widths)) + "  " + str(row[-1]))
     if args.junit:
-        from harness.trajectory import _atomic
+        from harness.sinks.files import atomic_write
 
         text = gate.junit(results, checks)
-        _atomic(Path(args.junit), lambda tmp: Path(tmp).write_text(text))
+        atomic_write(Path(args.junit), lambda tmp: Path(tmp).write_text(text))
+    if args.report:
+        from harness.sinks import report
+
+        html_path, md_path = report.write_report(report.sections(results), Path(args.report))
+        print(f"wrote {html_path} and {md_path}")
     n_checks = sum(len(c) for c in checks.values())
     n_failed = sum(not c.passed for cs in checks.values() for c in cs)
-    print(f"{len(results)} cases, {n_checks} checks, {n_failed} failed, {sum(1 for r in results if r.error)} cases in error; {__import__('time').perf_counter() - t0:.1f} s")
+    print(f"{len(results)} cases, {n_checks} checks, {n_failed} failed, {sum(1 for r in results if gate.failure(r))} cases in error; {time.perf_counter() - t0:.1f} s")
     if bad:
         return EXIT_BAD_INPUT
     return EXIT_RUN_FAILED if failed else EXIT_OK
@@ -245,20 +247,22 @@ def _gate(args) -> int:
 def _report(args) -> int:
     import time
 
-    from harness import gate, report
+    from harness.pipeline import expand, fly_cases
+    from harness.sinks import report
 
-    paths = gate.expand(args.cases)
+    paths = expand(args.cases)
     if not paths:
         print("harness report: no case files given", file=sys.stderr)
         return EXIT_BAD_INPUT
     t0 = time.perf_counter()
-    results = report.run_cases(paths, args.workers, lambda done, total, r: gate.progress_bar(done, total, gate.CaseResult(r["path"], r["name"], error=r["error"])))
-    bad = [r for r in results if r["bad_input"]]
+    results = fly_cases(paths, args.workers, _progress_bar, then=report.section, keep_frames=False)
+    sections = report.sections(results)
+    bad = [r for r in sections if r["bad_input"]]
     for r in bad:
         print(f"harness report: {r['error']}", file=sys.stderr)
-    html_path, md_path = report.write_report(results, Path(args.out))
-    failed = any(r["error"] and not r["bad_input"] for r in results)
-    failed |= any(report.gate_verdict(r)[0] is False or report.identity_verdict(r)[0] is False for r in results if not r["bad_input"])
+    html_path, md_path = report.write_report(sections, Path(args.out))
+    failed = any(r["error"] and not r["bad_input"] for r in sections)
+    failed |= any(report.gate_verdict(r)[0] is False or report.identity_verdict(r)[0] is False for r in sections if not r["bad_input"])
     print(f"{len(results)} cases, {len(bad)} unusable; wrote {html_path} and {md_path}; {time.perf_counter() - t0:.1f} s")
     if bad:
         return EXIT_BAD_INPUT
@@ -266,7 +270,7 @@ def _report(args) -> int:
 
 
 def _view(args) -> int:
-    from harness.recording import view
+    from harness.sinks.recording import view
 
     path = Path(args.recording)
     if not path.is_file():
@@ -306,6 +310,7 @@ def build_parser() -> argparse.ArgumentParser:
     gate_p.add_argument("--update-baseline", metavar="DIR", help="store this run's metrics here")
     gate_p.add_argument("--junit", metavar="FILE", help="write JUnit XML")
     gate_p.add_argument("--workers", type=int, help="parallel processes (default: one per core)")
+    gate_p.add_argument("--report", metavar="DIR", help="also write the report of the same flights (DIR/report.html, report.md): each case flies once")
     gate_p.set_defaults(run=_gate)
     report_p = sub.add_parser("report", help="fly cases and write DIR/report.html (self-contained) and DIR/report.md")
     report_p.add_argument("cases", nargs="+", metavar="CASE", help="case files or folders of them")

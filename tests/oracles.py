@@ -31,7 +31,7 @@ def nearest_point_geodetic(x_ft, y_ft, z_ft, a_ft, b_ft):
     nearest point (a^2 w / (t + a^2), b^2 |z| / (t + b^2)).
 
     On the equatorial plane the convention of the harness applies (latitude
-    0, height w - a; see harness/geodesy.py): inside the evolute there the
+    0, height w - a; see harness/models/geodesy.py): inside the evolute there the
     nearest point is not unique."""
     x, y, z = mp.mpf(x_ft), mp.mpf(y_ft), mp.mpf(z_ft)
     a, b = mp.mpf(a_ft), mp.mpf(b_ft)

@@ -12,7 +12,9 @@ import sys
 import numpy as np
 import pytest
 
-from harness import gravity, planet, reference, rotations, trajectory
+from harness.models import gravity, planet, rotations
+from harness.engines import reference
+from harness.compare import trajectory
 from harness.afrc import conversions, derivc, integrator, state as S
 
 WGS84 = planet.preset("wgs84")
@@ -288,7 +290,7 @@ def test_derived_rates_against_finite_differences_of_the_trajectory(root):
     for number, column, rate, bound in checks:
         case = load_case(root / "cases" / f"nesc_atmos_{number:02d}.toml")
         case = dataclasses.replace(case, duration_s=1.0, output_dt_s=0.01, integrators=dataclasses.replace(case.integrators, afrc_method="rk4"))
-        frame = engines.run_afrc(case, load_vehicle(case.root, case.vehicle))
+        frame = engines.ENGINES["afrc"](case, load_vehicle(case.root, case.vehicle))
         f = frame[column].to_numpy()
         if column.startswith("euler"):
             f = np.unwrap(np.radians(f))

@@ -29,7 +29,7 @@ from harness import engines
 from harness.afrc import compiled, integrator
 from harness.afrc import state as S
 from harness.case import load_case
-from harness.flight import Timing
+from harness.engines.common import Timing
 from harness.vehicle import load_vehicle
 
 from test_vehicle import DATA, ROOT
@@ -59,7 +59,7 @@ def fly(name: str, method: str, rows: int):
     case = dataclasses.replace(case, duration_s=(rows - 1) * case.output_dt_s,
                                integrators=dataclasses.replace(case.integrators, afrc_method=method))
     timing = Timing()
-    frame = engines.run_afrc(case, load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs]), timing)
+    frame = engines.ENGINES["afrc"](case, load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs]), timing)
     return frame, timing, case
 
 
@@ -81,8 +81,16 @@ def test_compiled_trajectories_equal_the_pure_python_ones(name, method):
 
 
 def test_one_machine_code_for_every_case():
-    """Every case and method runs the same compiled loop: no per-run compilation."""
-    assert len(compiled.advance.signatures) == 1
+    """Every case and method runs the same compiled loop: no per-run
+    compilation (two vehicles, two methods, flown here so that the test
+    holds alone too)."""
+    from harness.vehicle import tape as vehicle_tape
+
+    for name, method in (("nesc_atmos_06", "tp_rk2"), ("hl10_boost", "rk4")):
+        case = load_case(ROOT / "cases" / f"{name}.toml")
+        case = dataclasses.replace(case, duration_s=case.output_dt_s, integrators=dataclasses.replace(case.integrators, afrc_method=method))
+        engines.ENGINES["afrc"](case, load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs]))
+    assert len(compiled.kernel(vehicle_tape.forces).advance.signatures) == 1
 
 
 def test_the_latitude_guard_stops_the_compiled_run():
@@ -91,7 +99,7 @@ def test_the_latitude_guard_stops_the_compiled_run():
     initial = dataclasses.replace(case.initial, lat_gd_deg=89.8, velocity_fps=(30000.0, 0.0, 0.0))
     case = dataclasses.replace(case, initial=initial, duration_s=3.0)
     with pytest.raises(integrator.LatitudeLimitError, match="beyond the TP's"):
-        engines.run_afrc(case, load_vehicle(case.root, case.vehicle))
+        engines.ENGINES["afrc"](case, load_vehicle(case.root, case.vehicle))
 
 
 def test_the_compiled_advance_with_warn_reports_the_limit_and_flies_on():
@@ -101,16 +109,18 @@ def test_the_compiled_advance_with_warn_reports_the_limit_and_flies_on():
     case = load_case(ROOT / "cases" / "nesc_atmos_06.toml")
     initial = dataclasses.replace(case.initial, lat_gd_deg=89.8, velocity_fps=(30000.0, 0.0, 0.0))
     case = dataclasses.replace(case, initial=initial)
-    from harness import vehicle_tape
+    from harness.vehicle import tape as vehicle_tape
     from harness.afrc import conversions
-    from harness.flight import ForceModel
+    from harness.engines.afrc import afrc_params
+    from harness.vehicle.forces import ForceModel
 
     vehicle = load_vehicle(case.root, case.vehicle)
-    p = engines.afrc_params(case, vehicle, ForceModel(case, vehicle))
+    p = afrc_params(case, vehicle, ForceModel(case, vehicle))
     ini = case.initial
     x = conversions.initial_state(ini.lat_gd_rad, ini.lon_rad, ini.alt_gd_ft, ini.euler_ned_rad, ini.velocity_frame,
                                   ini.velocity_fps, ini.rates_frame, ini.rates_rad_s, case.planet, p)
     model = (p.constants(), vehicle_tape.compile_vehicle(case, vehicle).tape)
-    x, _f_n, _n, beyond = compiled.advance(x, compiled.derivative(x, model), 2000, 0.001, integrator.TP_RK2, model, True)
+    kernel = compiled.kernel(vehicle_tape.forces)
+    x, _f_n, _n, beyond = kernel.advance(x, kernel.derivative(x, model), 2000, 0.001, integrator.TP_RK2, model, True)
     assert 89.9 < math.degrees(beyond) < 89.901
     assert 89.92 < math.degrees(x[S.LAT]) < 90.0

@@ -1,4 +1,4 @@
-"""The US 1976 atmosphere (harness.atmosphere) against the jsbsim wheel and
+"""The US 1976 atmosphere (harness.models.atmosphere) against the jsbsim wheel and
 against the standard's published values (NOAA-S/T 76-1562).
 
 Goal (the issue): T, P, rho and a equal to the wheel's to 1e-9 relative from
@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from harness import atmosphere as atm
+from harness.models import atmosphere as atm
 
 PROPS = ("atmosphere/T-R", "atmosphere/P-psf", "atmosphere/rho-slugs_ft3", "atmosphere/a-fps")
 NAMES = ("T", "P", "rho", "a")

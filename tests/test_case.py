@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 
 from harness import case as case_mod
-from harness import rotations
+from harness.models import rotations
 from harness.case import CaseError, load_case, parse_case, render_case
-from harness.units import DEG_PER_RAD
-from harness.vehicle_check import check_loads
+from harness.models.units import DEG_PER_RAD
+from harness.vehicle.check import check_loads
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = sorted((ROOT / "cases").glob("nesc_atmos_*.toml"))

@@ -13,8 +13,11 @@ import pandas as pd
 import pytest
 
 import oracles
-from harness import compare, engine_jsbsim, engines, planet, rotations
+from harness import compare, engines
+from harness.engines import jsbsim as engine_jsbsim
+from harness.models import planet, rotations
 from harness.case import load_case
+from harness.engines import pairs
 from harness.vehicle import load_vehicle
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -28,7 +31,7 @@ def j8_case_flown():
     case = load_case(ROOT / "cases" / "nesc_atmos_09.toml")
     case = dataclasses.replace(case, planet=WGS84, gravity="J8", duration_s=5.0)
     vehicle = load_vehicle(case.root, case.vehicle)
-    return case, engines.run_afrc(case, vehicle), engine_jsbsim.run_jsbsim(case)
+    return case, engines.ENGINES["afrc"](case, vehicle), engine_jsbsim.run_jsbsim(case)
 
 
 def _gradient(p, degree):
@@ -63,7 +66,7 @@ def test_deliberate_j8_vs_j2_shows_in_the_same_point_gravity():
 def test_j2_against_j2_same_point_difference_is_round_off():
     case = load_case(ROOT / "cases" / "nesc_atmos_09.toml")
     case = dataclasses.replace(case, duration_s=2.0)
-    afrc = engines.run_afrc(case, load_vehicle(case.root, case.vehicle))
+    afrc = engines.ENGINES["afrc"](case, load_vehicle(case.root, case.vehicle))
     model = compare.model_differences(afrc, case.planet)
     assert model["gravity/engine-J2_ftps2"].max() < 1e-13 * 32.2
     assert model["gravity/J2-jsbsim_ftps2"].max() < 1e-13 * 32.2  # one model, two formulas
@@ -71,7 +74,7 @@ def test_j2_against_j2_same_point_difference_is_round_off():
 
 
 def _frame(case):
-    return engines.run_reference(case, load_vehicle(case.root, case.vehicle))
+    return engines.ENGINES["reference"](case, load_vehicle(case.root, case.vehicle))
 
 
 @functools.cache
@@ -136,11 +139,11 @@ def test_metrics():
 
 
 def test_pairs_and_common_times():
-    assert compare.pairs_for(["afrc", "reference", "jsbsim"]) == [("afrc", "jsbsim"), ("afrc", "reference"), ("jsbsim", "reference")]
-    assert compare.pairs_for(["afrc"]) == []
-    assert compare.pairs_for(["afrc", "reference", "jsbsim", "flightpath"]) == [
+    assert pairs(["afrc", "reference", "jsbsim"]) == [("afrc", "jsbsim"), ("afrc", "reference"), ("jsbsim", "reference")]
+    assert pairs(["afrc"]) == []
+    assert pairs(["afrc", "reference", "jsbsim", "flightpath"]) == [
         ("afrc", "jsbsim"), ("afrc", "reference"), ("jsbsim", "reference"), ("flightpath", "reference"), ("afrc", "flightpath"), ("jsbsim", "flightpath")]
-    assert compare.pairs_for(["flightpath", "reference"]) == [("flightpath", "reference")]
+    assert pairs(["flightpath", "reference"]) == [("flightpath", "reference")]
     a = pd.DataFrame({"time": [0.0, 0.1, 0.2, 0.3]})
     b = pd.DataFrame({"time": [0.1 + 1e-12, 0.3, 0.5]})
     ca, cb = compare.common_times(a, b)

@@ -1,4 +1,4 @@
-"""Entry utilities (harness.entry) against independent calculations: vector
+"""Entry utilities (harness.models.entry) against independent calculations: vector
 geometry, a numerical optimiser, force balances and Sutton-Graves heating.
 Each seed typo is pinned by showing the literal formula fails the same check."""
 
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-from harness import entry, rotations
-from harness.planet import preset
+from harness.models import entry, rotations
+from harness.models.planet import preset
 
 RNG = np.random.default_rng(20261213)
 WGS84 = preset("wgs84")

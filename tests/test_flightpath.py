@@ -10,13 +10,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from harness import entry, flightpath, gravity, rotations
+from harness.models import entry, gravity, rotations
+from harness.engines import flightpath
 from harness.case import CaseError, load_case, parse_case
 from harness.compare import trajectory_differences
 from harness.engines import ENGINES
-from harness.flight import T_lv2b_point_mass
-from harness.planet import preset
-from harness.trajectory import with_entry_columns
+from harness.engines.common import T_lv2b_point_mass
+from harness.models.planet import preset
+from harness.compare.trajectory import with_entry_columns
 from harness.vehicle import load_vehicle
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -172,7 +173,7 @@ CASE_TEXT = (ROOT / "cases" / "afe_entry.toml").read_text()
 
 def test_point_mass_cases_refuse_the_six_dof_engines():
     text = CASE_TEXT.replace('engines = ["flightpath", "reference"]', 'engines = ["flightpath", "reference", "afrc"]')
-    with pytest.raises(CaseError, match="point_mass.*only flightpath and reference"):
+    with pytest.raises(CaseError, match="point_mass.*only reference and flightpath"):
         parse_case(text, ROOT / "cases" / "x.toml")
 
 

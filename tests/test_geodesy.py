@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import oracles
-from harness import geodesy, planet
+from harness.models import geodesy, planet
 
 WGS84 = planet.preset("wgs84")
 JSB = planet.preset("jsbsim")
@@ -112,7 +112,7 @@ def test_tp_root_is_the_smallest_real_root_of_eq48():
     "band_ft, lat_bound_rad, alt_bound_ft",
     [
         # Fukushima's single Halley step: its error grows with height.
-        # Measured (tests/accuracy_report.py): 2.2e-16, 2.1e-14, 5.2e-12 rad;
+        # Measured (tools/accuracy_report.py): 2.2e-16, 2.1e-14, 5.2e-12 rad;
         # heights 4.2e-9 ft everywhere (1 ulp of the radius).
         (1e5, 1e-15, 1e-8),
         (1e6, 1e-13, 1e-8),

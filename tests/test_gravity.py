@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import oracles
-from harness import geodesy, gravity, planet, rotations
+from harness.models import geodesy, gravity, planet, rotations
 
 WGS84 = planet.preset("wgs84")
 JSB = planet.preset("jsbsim")

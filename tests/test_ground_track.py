@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from harness.ground_track import downrange_crossrange
+from harness.models.ground_track import downrange_crossrange
 
 
 def _unit(lat, lon):

@@ -23,7 +23,8 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from harness import engines, rotations
+from harness import engines
+from harness.models import rotations
 from harness.case import load_case
 from harness.vehicle import load_vehicle
 from test_vehicle import RTOL, Wheel, rel, states
@@ -184,7 +185,7 @@ def _case():
 @functools.cache
 def _afrc(dt_s: float, output_dt_s: float):
     case = dataclasses.replace(_case(), dt_s=dt_s, output_dt_s=output_dt_s)
-    return engines.run_afrc(case, load_vehicle(case.root, case.vehicle, INPUTS))
+    return engines.ENGINES["afrc"](case, load_vehicle(case.root, case.vehicle, INPUTS))
 
 
 @functools.cache
@@ -196,7 +197,7 @@ def _reference():
     # of the AFRC difference at dt/2.
     case = _case()
     case = dataclasses.replace(case, output_dt_s=1.0, integrators=dataclasses.replace(case.integrators, reference_rtol=1e-10))
-    return engines.run_reference(case, load_vehicle(case.root, case.vehicle, INPUTS))
+    return engines.ENGINES["reference"](case, load_vehicle(case.root, case.vehicle, INPUTS))
 
 
 def _differences(a, r):

@@ -12,7 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from harness import engine_jsbsim, engines, identity, nesc
+from harness.engines import jsbsim as engine_jsbsim
+from harness import engines
+from harness.compare import identity, nesc
 from harness.case import load_case
 from harness.vehicle import load_vehicle
 
@@ -30,7 +32,7 @@ def _short(path, seconds=0.1):
 def test_identity_check_passes_on_every_shipped_case(path):
     case = _short(path)
     vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
-    rows = identity.check(case, vehicle, engines.run_afrc(case, vehicle), engine_jsbsim.run_jsbsim(case))
+    rows = identity.check(case, vehicle, engines.ENGINES["afrc"](case, vehicle), engine_jsbsim.run_jsbsim(case))
     assert identity.failures(rows) == [], identity.table(rows)
     # the inertial rates of NESC case 2 reach JSBSim through its Earth-relative
     # ic/p|q|r-rad_sec (docs/jsbsim.md): they must arrive exact
@@ -47,7 +49,7 @@ def test_identity_check_fails_on_a_mismatched_vehicle(tmp_path):
     (tmp_path / "aircraft" / "nesc_sphere" / "nesc_sphere.xml").write_text(text.replace("32.174049 </emptywt>", "32.81753 </emptywt>"))
     case = _short(ROOT / "cases" / "nesc_atmos_06.toml")
     vehicle = load_vehicle(case.root, case.vehicle)
-    rows = identity.check(case, vehicle, engines.run_afrc(case, vehicle), engine_jsbsim.run_jsbsim(dataclasses.replace(case, root=tmp_path)))
+    rows = identity.check(case, vehicle, engines.ENGINES["afrc"](case, vehicle), engine_jsbsim.run_jsbsim(dataclasses.replace(case, root=tmp_path)))
     failed = {r["quantity"] for r in identity.failures(rows)}
     assert "mass" in failed
     assert abs(next(r for r in rows if r["quantity"] == "mass")["difference"] - 0.02 / 1.02) < 1e-6
@@ -84,7 +86,7 @@ def test_jsbsim_t0_air_data_omit_the_wind():
     # run_ic computes the air data before the wind acts, its first step has it.
     case = _short(ROOT / "cases" / "nesc_atmos_07.toml", 0.2)
     j = engine_jsbsim.run_jsbsim(case)
-    a = engines.run_afrc(case, load_vehicle(case.root, case.vehicle))
+    a = engines.ENGINES["afrc"](case, load_vehicle(case.root, case.vehicle))
     assert j["trueAirspeed_ft_s"].iloc[0] == 0.0 and a["trueAirspeed_ft_s"].iloc[0] == pytest.approx(20.0, abs=1e-9)
     assert abs(j["trueAirspeed_ft_s"].iloc[1] - a["trueAirspeed_ft_s"].iloc[1]) < 1e-5
 
@@ -143,7 +145,7 @@ def test_jsbsim_flies_the_case_planet(number):
     # changes gravity by 0.2 %).
     case = load_case(ROOT / "cases" / f"nesc_atmos_{number:02d}.toml")
     j = engine_jsbsim.run_jsbsim(case)
-    a = engines.run_afrc(case, load_vehicle(case.root, case.vehicle))
+    a = engines.ENGINES["afrc"](case, load_vehicle(case.root, case.vehicle))
     assert abs(j["radius_ft"].iloc[0] - (20902254.5305 + 30000.0)) < 1e-6
     assert np.max(np.abs(j["altitudeMsl_ft"] - a["altitudeMsl_ft"])) < 1e-5
     assert np.max(np.abs(j["localGravity_ft_s2"] - a["localGravity_ft_s2"])) < 1e-12 * 32.2

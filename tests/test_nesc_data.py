@@ -1,4 +1,4 @@
-"""The shipped NESC reference trajectories (harness/nesc_data, harness.nesc).
+"""The shipped NESC reference trajectories (harness/nesc_data, harness.compare.nesc).
 
 Two kinds of checks: the trimmed copies equal the published files
 (NASA/TM-2015-218675 data: set HARNESS_NESC_SOURCE to the folder of the
@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from harness import nesc
+from harness.compare import nesc
 
 ROOT = Path(__file__).resolve().parent.parent
 SOURCE = os.environ.get("HARNESS_NESC_SOURCE")  # the published check-case data, if at hand

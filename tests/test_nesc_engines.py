@@ -5,7 +5,7 @@ Target (the issue): inside the spread of SIMs 4/5/6, which agree most
 closely.  Where the SIMs agree to round-off (latitude 1e-18 deg on an
 equatorial drop, a north velocity of 1e-16 ft/s), "inside the spread" is
 read with a floor in physical units, the round-off of the quantity itself
-(harness.nesc.FLOORS: 1e-6 ft on the ground for latitude and longitude,
+(harness.compare.nesc.FLOORS: 1e-6 ft on the ground for latitude and longitude,
 1e-6 ft of altitude, 1e-12 ft/s, 1e-10 deg and 1e-12 deg/s).
 """
 
@@ -18,7 +18,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from harness import engines, nesc, rotations
+from harness import engines
+from harness.compare import nesc
+from harness.models import rotations
 from harness.case import load_case
 from harness.vehicle import load_vehicle
 

@@ -6,7 +6,7 @@ import dataclasses
 
 import pytest
 
-from harness import planet
+from harness.models import planet
 
 FT = 0.3048  # m, exact
 

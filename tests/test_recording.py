@@ -1,4 +1,4 @@
-"""The Rerun recording (harness.recording), read back with rerun.chunk.RrdReader.
+"""The Rerun recording (harness.sinks.recording), read back with rerun.chunk.RrdReader.
 
 Inputs are real engine runs (AFRC and the reference on NESC case 6, cut to
 2 s); the difference frames are made here (the compare module is not this
@@ -11,6 +11,7 @@ import dataclasses
 import re
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
@@ -21,10 +22,21 @@ rr = pytest.importorskip("rerun")
 from rerun.chunk import RrdReader  # noqa: E402
 from scipy.spatial.transform import Rotation  # noqa: E402
 
-from harness import engines, rotations  # noqa: E402
+from harness import engines  # noqa: E402
+from harness.models import rotations  # noqa: E402
 from harness.case import load_case  # noqa: E402
-from harness.recording import ENGINE_COLORS, LiveView, view, write_recording  # noqa: E402
+from harness.sinks.recording import ENGINE_COLORS, LiveView, view  # noqa: E402
+from harness.sinks.recording import write_recording as _write_result  # noqa: E402
 from harness.vehicle import load_vehicle  # noqa: E402
+
+
+def _result(case, frames, differences, model, provenance):
+    """What the recording reads of a harness.pipeline.Result."""
+    return SimpleNamespace(case=case, frames=frames, differences=differences, model=model, provenance=provenance)
+
+
+def write_recording(path, case, frames, differences, model, provenance):
+    _write_result(path, _result(case, frames, differences, model, provenance))
 
 ROOT = Path(__file__).resolve().parent.parent
 DURATION_S = 2.0
@@ -46,7 +58,7 @@ def strict_rerun():
 
 def _fly(case):
     vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
-    return {"afrc": engines.run_afrc(case, vehicle), "reference": engines.run_reference(case, vehicle)}
+    return {"afrc": engines.ENGINES["afrc"](case, vehicle), "reference": engines.ENGINES["reference"](case, vehicle)}
 
 
 @pytest.fixture(scope="module")
@@ -304,7 +316,7 @@ def test_vehicle_attitude_and_local_position(tmp_path, case):
     euler_deg = (10.0, 20.0, 30.0)  # roll, pitch, yaw
     tilted = dataclasses.replace(case, initial=dataclasses.replace(case.initial, roll_deg=euler_deg[0], pitch_deg=euler_deg[1], yaw_deg=euler_deg[2]))
     vehicle = load_vehicle(tilted.root, tilted.vehicle, [s.property for s in tilted.inputs])
-    frames = {"afrc": engines.run_afrc(tilted, vehicle)}
+    frames = {"afrc": engines.ENGINES["afrc"](tilted, vehicle)}
     path = tmp_path / "tilted.rrd"
     write_recording(path, tilted, frames, {}, None, {})
     rec = Recording(path)
@@ -361,7 +373,7 @@ def test_live_view_streams_each_engine_before_the_run_ends(tmp_path, case, traje
     assert np.array_equal(v[:, 0], trajectories[first]["altitudeMsl_ft"].to_numpy())  # bit for bit
     memory = rec.memory_recording()  # a second sink: it receives what follows
     live.engine(second, trajectories[second])
-    live.finish(trajectories, differences, model_differences, PROPERTIES)
+    live.finish(_result(case, trajectories, differences, model_differences, PROPERTIES))
     late = _received(memory, tmp_path, "late.rrd")
     pair = next(iter(differences))
     assert any(e.startswith(f"/{second}/") for e in late.entities)

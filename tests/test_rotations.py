@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from harness import geodesy, planet, rotations as R
+from harness.models import geodesy, planet, rotations as R
 
 EPS = np.finfo(float).eps
 WGS84 = planet.preset("wgs84")

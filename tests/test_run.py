@@ -12,7 +12,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from harness import flight, trajectory, vehicle
+from harness.engines import common as flight
+from harness import vehicle
+from harness.models.air_data import AIR_PROPERTIES, AirData
+from harness.sinks.files import write_parquet
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -97,12 +100,17 @@ def test_bench_json():
 def test_atomic_write_leaves_nothing_on_failure(tmp_path):
     frame = pd.DataFrame({"time": [0.0], "bad": [object()]})  # pyarrow cannot write an object
     with pytest.raises(ValueError):  # pyarrow's ArrowInvalid
-        trajectory.write_parquet(frame, tmp_path / "x.parquet")
+        write_parquet(frame, tmp_path / "x.parquet")
     assert list(tmp_path.iterdir()) == []
 
 
-def test_engines_supply_exactly_the_properties_the_vehicle_reader_expects():
-    assert set(flight.AIR_PROPERTIES) == set(vehicle.ENGINE_PROPERTIES)
+def test_every_air_data_field_is_supplied_to_exactly_one_property():
+    """The one list of air-data properties (harness.models.air_data) maps
+    each field of AirData once: a field no property carries, or two
+    properties on one field, would feed the vehicle a wrong value."""
+    probe = AirData(*range(len(AirData._fields)))
+    assert sorted(get(probe) for get in AIR_PROPERTIES.values()) == list(range(len(AirData._fields)))
+    assert vehicle.ENGINE_PROPERTIES == tuple(AIR_PROPERTIES)
 
 
 def test_view_without_a_display_is_a_clear_error(tmp_path):
@@ -133,7 +141,7 @@ def test_a_point_mass_case_refuses_the_six_dof_engines_on_the_command_line(tmp_p
 
 @pytest.mark.parametrize("name", ["afrc", "reference", "flightpath"])
 def test_engines_hand_out_their_rows_while_they_fly(monkeypatch, name):
-    """What a live viewer gets mid-flight (harness.flight.RowStream) are the
+    """What a live viewer gets mid-flight (harness.engines.common.RowStream) are the
     finished trajectory's rows, in order, and streaming changes no value."""
     from harness.case import load_case
     from harness.engines import ENGINES

@@ -1,4 +1,4 @@
-"""harness.vehicle_tape against the closures of harness.vehicle (which
+"""harness.vehicle.tape against the closures of harness.vehicle (which
 tests/test_vehicle.py holds against the jsbsim wheel): the tape must give
 the same forces and moments, bit for bit, on every shipped vehicle, the
 lifting-body fixture and the axis-system variants, at random air data,
@@ -12,10 +12,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from harness import vehicle_tape
+from harness.vehicle import tape as vehicle_tape
 from harness.afrc.derivc import AirData
 from harness.case import InputSchedule, load_case
-from harness.flight import ForceModel
+from harness.vehicle.forces import ForceModel
 from harness.vehicle import VehicleError, load_vehicle
 
 from test_vehicle import AXIS_VARIANTS, DATA, LIFTING_BODY_INPUTS, ROOT, variant_root  # noqa: F401 (fixture)

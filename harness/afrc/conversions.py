@@ -9,10 +9,10 @@ import math
 
 import numpy as np
 
-from harness import geodesy, rotations
+from harness.models import geodesy, rotations
 from harness.afrc import state as S
 from harness.afrc.derivc import Params, derivc
-from harness.planet import Planet
+from harness.models.planet import Planet
 
 
 def initial_state(
@@ -60,7 +60,7 @@ def initial_state(
 
 
 def physical_state(x: np.ndarray, p: Params) -> dict:
-    """The state in the common frames of harness.trajectory.row: ECEF
+    """The state in the common frames of harness.compare.trajectory.row: ECEF
     position, inertial velocity (ECI axes), Earth-relative velocity (ECEF
     axes), ECEF->body matrix, inertial body rates, gravitation (ECEF), Earth
     angle, air data and the force model's total force and moment."""

@@ -18,38 +18,16 @@ TP typos met here (each pinned by tests/test_afrc.py):
 from __future__ import annotations
 
 import math
-from typing import Callable, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 
 from harness.afrc.state import DR
-from harness.atmosphere import us1976
-from harness.geodesy import tp_geodetic_scalar
-from harness.gravity import gravity_lv_kernel
+from harness.models.atmosphere import us1976
+from harness.models.geodesy import tp_geodetic_scalar
+from harness.models.gravity import gravity_lv_kernel
 from harness.jit import njit, shared
-
-
-class AirData(NamedTuple):
-    """What the vehicle's force model is given (JSBSim property names in
-    brackets: the vehicle reader maps them)."""
-
-    t_s: float  # [simulation/sim-time-sec]
-    qbar_psf: float  # [aero/qbar-psf], eq. (23)
-    alpha_rad: float  # [aero/alpha-rad], eq. (19)
-    beta_rad: float  # [aero/beta-rad], eq. (199)
-    vt_fps: float  # [velocities/vt-fps], eq. (18)
-    mach: float  # [velocities/mach], eq. (22)
-    p_aero_rad_s: float  # [velocities/p-aero-rad_sec]: body rate relative to the air mass
-    q_aero_rad_s: float  # [velocities/q-aero-rad_sec]
-    r_aero_rad_s: float  # [velocities/r-aero-rad_sec]
-    rho_slug_ft3: float  # [atmosphere/rho-slugs_ft3]
-    h_ft: float  # [position/h-sl-ft]: the TP's h of eq. (8)
-    temperature_R: float  # [atmosphere/T-R]
-    pressure_psf: float  # [atmosphere/P-psf]
-    sound_fps: float  # [atmosphere/a-fps]
-
-
-ForceModel = Callable[[AirData], tuple]  # -> (Fx, Fy, Fz lbf, L, M, N ft lbf), body axes, about the CG
+from harness.models.air_data import AirData, ForceFunction
 
 
 class Params(NamedTuple):
@@ -70,7 +48,7 @@ class Params(NamedTuple):
     iyz: float
     wind_ned_fps: tuple  # steady wind, geodetic NED
     wind_shear_ned_per_s: tuple  # d(wind)/d(alt_gd), (ft/s)/ft
-    force_model: ForceModel
+    force_model: ForceFunction
 
     def constants(self) -> "Constants":
         """As the compiled kernel takes them: zonal a float array, the wind
@@ -122,7 +100,7 @@ def wind_lv(lat_gc: float, r_ft: float, c: Constants) -> tuple[float, float, flo
     wn, we, wd = wn + sn * alt_gd, we + se * alt_gd, wd + sd * alt_gd
     delta = lat_gd - lat_gc
     cos_d, sin_d = math.cos(delta), math.sin(delta)
-    # lv = R_y(delta) ned (harness.rotations.T_ned2lv)
+    # lv = R_y(delta) ned (harness.models.rotations.T_ned2lv)
     return cos_d * wn - sin_d * wd, we, sin_d * wn + cos_d * wd
 
 

@@ -1,0 +1,57 @@
+"""A case's [tolerances] judged on its metrics (harness.compare.metrics),
+and, given a baseline of earlier metrics, the regression check.
+
+A check passes when the metric (max, final or RMS of the pair's
+difference) is within the tolerance's limit, and, with a baseline, when it
+has not grown beyond the baseline by more than the tolerance's `regression`
+fraction (plus a floor of 1e-6 of the limit, so that round-off far below
+the limit is not called a regression).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass
+class Check:
+    case: str
+    name: str
+    pair: str
+    quantity: str
+    metric: str
+    value: float
+    limit: float
+    reason: str
+    baseline: float | None = None
+    passed: bool = True
+    why: str = ""
+
+
+def metric_value(metrics: dict, pair: str, quantity: str, metric: str) -> float:
+    """metrics[pair][quantity][metric]; `final` as its magnitude."""
+    m = metrics[pair][quantity]
+    return abs(m["final"]) if metric == "final" else m[metric]
+
+
+def judge(case, metrics: dict, baseline: dict | None = None) -> list[Check]:
+    """The checks of one flown case (KeyError: a tolerance names a pair or
+    quantity the metrics have not got)."""
+    checks = []
+    for t in case.tolerances:
+        pair = "-".join(t.pair)
+        value = metric_value(metrics, pair, t.quantity, t.metric)
+        check = Check(case.name, t.name, pair, t.quantity, t.metric, value, t.limit, t.reason)
+        if value > t.limit:
+            check.passed, check.why = False, f"{value:.3g} exceeds the limit {t.limit:.3g}"
+        if baseline is not None:
+            try:
+                old = metric_value(baseline, pair, t.quantity, t.metric)
+            except KeyError:
+                old = None
+            check.baseline = old
+            if old is not None and value > old * (1.0 + t.regression) + 1e-6 * t.limit:
+                check.passed = False
+                check.why = (check.why + "; " if check.why else "") + f"grew from the baseline {old:.3g} by more than {100 * t.regression:g} %"
+        checks.append(check)
+    return checks

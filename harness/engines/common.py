@@ -1,0 +1,113 @@
+"""What every Python engine shares for one case: the vehicle's force model
+fed with the engine's air data and the case's open-loop inputs, the initial
+state in common frames, and the output times."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from harness.models import geodesy, rotations
+from harness.compare import trajectory
+from harness.case import Case
+from harness.vehicle.forces import ForceModel
+
+def path_angles(v_lv_fps) -> tuple[float, float, float]:
+    """(V, gamma, psi) of a velocity in a north-east-down frame: speed,
+    flight-path angle (up positive) and azimuth (clockwise from north), the
+    angles of seed 001."""
+    vn, ve, vd = (float(c) for c in v_lv_fps)
+    horizontal = math.hypot(vn, ve)
+    return math.hypot(horizontal, vd), math.atan2(-vd, horizontal), math.atan2(ve, vn)
+
+
+def T_lv2b_point_mass(gamma_rad: float, psi_rad: float, bank_rad: float, alpha_rad: float) -> np.ndarray:
+    """The body attitude a point-mass case prescribes, relative to the
+    geocentric lv-frame: heading psi and flight-path angle gamma of the
+    air-relative velocity, then the bank about it, then the angle of attack
+    about the body y axis (zero sideslip).  Seed 002 eqs. (6) and (8) (with
+    sigma = 0), written with seed 001's azimuth psi = chi + pi/2 from north.
+    The bank is seed 001's: from the vertical plane through the velocity,
+    positive for a right turn."""
+    return rotations.rot_y(alpha_rad) @ rotations.rot_x(bank_rad) @ rotations.rot_y(gamma_rad) @ rotations.rot_z(psi_rad)
+
+
+def initial_physical(case: Case) -> dict:
+    """The case's initial state in common frames, straight from the case
+    (independent of the AFRC initialisation): ECEF position, Earth-relative
+    velocity (ECEF axes), ECEF->body matrix, body rate relative to ECI."""
+    ini, planet = case.initial, case.planet
+    r_ecef = geodesy.geodetic_to_ecef(ini.lat_gd_rad, ini.lon_rad, ini.alt_gd_ft, planet)
+    T_ecef2ned = rotations.T_ecef2ned(ini.lat_gd_rad, ini.lon_rad)
+    T_ned2b = rotations.dcm_from_euler(*ini.euler_ned_rad)
+    T_ecef2b = T_ned2b @ T_ecef2ned
+    v = np.array(ini.velocity_fps)
+    v_ecef = T_ecef2b.T @ v if ini.velocity_frame == "body" else T_ecef2ned.T @ v
+    w = np.array(ini.rates_rad_s)
+    if ini.rates_frame == "ecef":
+        w = w + T_ecef2b @ np.array([0.0, 0.0, planet.rotation_rad_s])
+    return {"r_ecef_ft": r_ecef, "v_ecef_rel_fps": v_ecef, "T_ecef2b": T_ecef2b, "w_ib_b_rad_s": w}
+
+
+def output_steps(case: Case) -> int:
+    """Integration steps between two output times."""
+    return round(case.output_dt_s / case.dt_s)
+
+
+def output_times(case: Case) -> np.ndarray:
+    n = round(case.duration_s / case.output_dt_s)
+    return np.arange(n + 1) * case.output_dt_s
+
+
+# How often an engine hands its new rows to a live viewer: often enough to
+# watch, rarely enough that logging them costs little.
+STREAM_INTERVAL_S = 0.5
+
+
+class RowStream:
+    """Hands an engine's new output rows to `callback(first_index, rows)`
+    while it flies, at most every `interval_s` (default STREAM_INTERVAL_S)
+    of wall time: what a live viewer shows (harness run --spawn).  Without
+    a callback, nothing.  The rows after the last hand-over come with the
+    engine's finished trajectory."""
+
+    def __init__(self, callback=None, interval_s: float | None = None):
+        self.callback = callback
+        self.interval_s = STREAM_INTERVAL_S if interval_s is None else interval_s
+        self.sent = 0
+        self.last = time.perf_counter()
+
+    def offer(self, rows: list) -> None:
+        if self.callback is None:
+            return
+        now = time.perf_counter()
+        if now - self.last >= self.interval_s and len(rows) > self.sent:
+            self.callback(self.sent, rows[self.sent :])
+            self.sent = len(rows)
+            self.last = time.perf_counter()
+
+
+def trajectory_row(case: Case, forces: ForceModel, ps: dict) -> dict:
+    """The trajectory columns (harness.compare.trajectory.row) of an engine's
+    physical state `ps`, with the vehicle's loads at its air data."""
+    loads = forces.loads(ps["air"])
+    return trajectory.row(
+        ps["t_s"], ps["r_ecef_ft"], ps["v_eci_fps"], ps["v_ecef_rel_fps"], ps["T_ecef2b"], ps["w_ib_b_rad_s"],
+        ps["g_ecef_ftps2"], ps["earth_angle_rad"], ps["air"], loads.F_aero_body_lbf, loads.M_aero_body_ftlbf, case.planet,
+        loads.F_external_body_lbf, loads.M_external_body_ftlbf,
+    )
+
+
+class Timing:
+    """Wall time of the integration alone (outputs excluded)."""
+
+    def __init__(self):
+        self.seconds = 0.0
+        self.steps = 0
+        self.evaluations = 0
+
+    @property
+    def us_per_step(self) -> float:
+        return 1e6 * self.seconds / self.steps if self.steps else float("nan")

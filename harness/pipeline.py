@@ -1,0 +1,237 @@
+"""One case from its file to its result: load the case and its vehicle,
+fly the engines, difference every pair, evaluate the models at the same
+points, check the t = 0 identity, judge the tolerances.  Every command is
+this plus sinks (harness.sinks): `run` writes a result, `gate` judges it,
+`report` renders it.  This is also the Python API:
+
+    from harness.pipeline import fly_case
+    result = fly_case("cases/nesc_atmos_06.toml")
+    result.frames["afrc"]                         # a trajectory, pandas
+    result.differences["afrc-jsbsim"]             # a pair's differences
+    result.metrics["afrc-jsbsim"]["altitude_ft"]  # {max, t_max, final, rms}
+
+`fly_cases` flies many in parallel processes.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import subprocess
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from importlib import metadata
+from pathlib import Path
+
+import pandas as pd
+
+from harness import compare
+from harness.case import Case, CaseError, load_case
+from harness.compare import identity, tolerances
+from harness.compare.trajectory import with_entry_columns
+from harness.engines import ENGINES, POINT_MASS_ENGINES, pairs
+from harness.engines.common import Timing
+from harness.vehicle import Vehicle, VehicleError, load_vehicle
+
+
+class BadInput(ValueError):
+    """A case, vehicle or engine list that cannot be flown, in one line
+    naming the file and the field."""
+
+
+@dataclass
+class Result:
+    """Everything one case gives.  `error` is set (and nothing flown) when
+    the input is unusable; `failures` names the engines that failed (the
+    others flew)."""
+
+    path: str
+    case: Case | None = None
+    engines: tuple[str, ...] = ()  # asked for, in order
+    frames: dict[str, pd.DataFrame] = field(default_factory=dict)  # engine -> trajectory
+    timings: dict[str, Timing] = field(default_factory=dict)
+    failures: dict[str, str] = field(default_factory=dict)  # engine -> its error
+    differences: dict[str, pd.DataFrame] = field(default_factory=dict)  # "a-b" -> a - b
+    model_engine: str | None = None  # the trajectory the model differences are evaluated along
+    model: pd.DataFrame | None = None  # same-point model differences
+    metrics: dict = field(default_factory=dict)  # "a-b" -> quantity -> {max, t_max, final, rms}
+    model_metrics: dict = field(default_factory=dict)
+    identity: list[dict] | None = None  # the t = 0 identity rows, when afrc and jsbsim flew
+    checks: list[tolerances.Check] = field(default_factory=list)  # the case's tolerances judged
+    checks_error: str | None = None  # a tolerance on a pair that did not fly
+    provenance: dict = field(default_factory=dict)
+    error: str | None = None  # unusable input
+    seconds: float = 0.0  # wall time of the whole case
+    extra: object = None  # what a sink computed beside the flight (fly_cases `then`)
+
+    @property
+    def name(self) -> str:
+        return self.case.name if self.case is not None else Path(self.path).stem
+
+    @property
+    def flown(self) -> bool:
+        return self.error is None
+
+    def metrics_json(self) -> dict:
+        """metrics.json: the pairs' and the model differences' metrics and
+        the identity rows."""
+        out = {"case": self.name, "pairs": {}, "model": {}}
+        if self.model is not None:
+            out = {"case": self.name, "model_engine": self.model_engine, "model": self.model_metrics, "pairs": self.metrics}
+        if self.identity is not None:
+            out["identity"] = self.identity
+        return out
+
+
+def load(path, engines=None) -> tuple[Case, Vehicle, list[str]]:
+    """The case, its vehicle and the engines to fly (`engines`: names, or
+    None for the case's own); BadInput on any problem."""
+    try:
+        case = path if isinstance(path, Case) else load_case(Path(path))
+        vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
+    except (CaseError, VehicleError) as exc:
+        raise BadInput(str(exc)) from None
+    if engines is None:
+        return case, vehicle, list(case.engines)
+    names = list(engines)
+    unknown = [e for e in names if e not in ENGINES]
+    if unknown:
+        raise BadInput(f"--engines: {', '.join(unknown)} not available (available: {', '.join(ENGINES)})")
+    attitude = [e for e in names if e not in POINT_MASS_ENGINES]
+    if case.point_mass is not None and attitude:
+        raise BadInput(f"--engines: {case.path} prescribes the attitude of a point mass ([point_mass]), which only "
+                       f"{' and '.join(POINT_MASS_ENGINES)} fly; {', '.join(attitude)} cannot")
+    return case, vehicle, names
+
+
+def fly(case: Case, vehicle: Vehicle, names, on_engine=None, on_rows=None, result: Result | None = None) -> Result:
+    """Fly `names` into `result` (a new one by default); one engine failing
+    does not stop the others.  `on_engine(name, frame_or_None, timing,
+    error_or_None)` reports progress; `on_rows(name, first_index, rows)`
+    receives an engine's output rows while it flies, where it can."""
+    result = result or Result(str(case.path), case, tuple(names))
+    for name in names:
+        timing = Timing()
+        if on_engine:
+            on_engine(name, None, None, None)
+        try:
+            rows_of = (lambda first, rows, name=name: on_rows(name, first, rows)) if on_rows else None
+            frame = ENGINES[name].fly(case, vehicle, timing, on_rows=rows_of)
+        except Exception as exc:  # an engine's failure is reported, not raised
+            result.failures[name] = f"{type(exc).__name__}: {exc}"
+            if on_engine:
+                on_engine(name, None, timing, result.failures[name])
+            continue
+        frame = with_entry_columns(frame, case, vehicle.mass_slug)
+        result.frames[name] = frame
+        result.timings[name] = timing
+        if on_engine:
+            on_engine(name, frame, timing, None)
+    return result
+
+
+def compare_flown(result: Result, vehicle: Vehicle) -> Result:
+    """The pairs' differences and metrics, the model differences along the
+    first 6-DOF trajectory (afrc's where it flew), the identity check and
+    the tolerances, from the trajectories in `result`."""
+    case, frames = result.case, result.frames
+    if not frames:
+        return result
+    result.differences = {f"{a}-{b}": compare.trajectory_differences(frames[a], frames[b], case.planet) for a, b in pairs(frames)}
+    result.metrics = {p: compare.metrics(d) for p, d in result.differences.items()}
+    result.model_engine = "afrc" if "afrc" in frames else next(iter(frames))
+    result.model = compare.model_differences(frames[result.model_engine], case.planet)
+    result.model_metrics = compare.metrics(result.model)
+    if "afrc" in frames and "jsbsim" in frames:
+        result.identity = identity.check(case, vehicle, frames["afrc"], frames["jsbsim"])
+    try:
+        result.checks = tolerances.judge(case, result.metrics)
+    except KeyError as exc:  # a tolerance on a pair that did not fly
+        result.checks, result.checks_error = [], f"a tolerance names pair or quantity {exc} that this run has not got"
+    return result
+
+
+def fly_case(case, engines=None, on_engine=None, on_rows=None) -> Result:
+    """Load (a path or a Case), fly and compare one case.  Unusable input
+    gives a result with `error` set, never an exception."""
+    t0 = time.perf_counter()
+    path = str(case.path if isinstance(case, Case) else case)
+    try:
+        case, vehicle, names = load(case, engines)
+        unknown = [t.quantity for t in case.tolerances if t.quantity not in compare.DIFFERENCE_QUANTITIES]
+        if unknown:
+            raise BadInput(f"{path}: tolerances: unknown quantity {', '.join(unknown)} (known: {', '.join(compare.DIFFERENCE_QUANTITIES)})")
+    except BadInput as exc:
+        return Result(path, error=str(exc), seconds=time.perf_counter() - t0)
+    result = Result(path, case, tuple(names), provenance=provenance(case))
+    fly(case, vehicle, names, on_engine, on_rows, result)
+    compare_flown(result, vehicle)
+    result.seconds = time.perf_counter() - t0
+    return result
+
+
+def provenance(case: Case) -> dict[str, str]:
+    """File hashes, package versions and the git revision, for the record."""
+    props = {"case": case.name}
+    for label, path in (("case_file", case.path), ("aircraft_file", case.vehicle_xml)):
+        props[f"{label}_sha256"] = hashlib.sha256(Path(path).read_bytes()).hexdigest()
+        props[label] = str(path)
+    for package in ("harness", "jsbsim", "numpy", "pandas", "scipy", "rerun-sdk"):
+        try:
+            props[f"version_{package}"] = metadata.version(package)
+        except metadata.PackageNotFoundError:
+            props[f"version_{package}"] = "not installed"
+    try:
+        rev = subprocess.run(["git", "rev-parse", "HEAD"], cwd=case.root, capture_output=True, text=True, timeout=10)
+        props["git_revision"] = rev.stdout.strip() if rev.returncode == 0 else "unknown"
+    except (OSError, subprocess.TimeoutExpired):
+        props["git_revision"] = "unknown"
+    props["python"] = sys.version.split()[0]
+    return props
+
+
+# --------------------------------------------------------------------------
+# Many cases
+
+
+def expand(paths) -> list[str]:
+    """Case files and folders (every *.toml inside) in order."""
+    out = []
+    for p in paths:
+        p = Path(p)
+        out += [str(f) for f in sorted(p.glob("*.toml"))] if p.is_dir() else [str(p)]
+    return out
+
+
+def _fly_in_worker(path: str, then=None, keep_frames: bool = True) -> Result:
+    result = fly_case(path)
+    if then is not None and result.flown:
+        result.extra = then(result)
+    if not keep_frames:  # what the caller does not need does not cross the process boundary
+        result.frames, result.differences, result.model = {}, {}, None
+    return result
+
+
+def fly_cases(paths, workers: int | None = None, progress=None, then=None, keep_frames: bool = True) -> list[Result]:
+    """fly_case for every path in parallel processes, results in the given
+    order.  `then(result)` (a module-level function) runs in the worker
+    after a case has flown and its return value is the result's `extra`
+    (a report's plots are drawn there, in parallel); without `keep_frames`
+    the trajectories and differences stay in the worker.  A worker that
+    dies (JSBSim aborting the process) fails its case, and the others still
+    run.  `progress(done, total, result)` after each case."""
+    workers = max(1, workers or min(len(paths), os.cpu_count() or 1))
+    results = {}
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        futures = {pool.submit(_fly_in_worker, p, then, keep_frames): p for p in paths}
+        for future in as_completed(futures):
+            path = futures[future]
+            try:
+                results[path] = future.result()
+            except Exception as exc:  # a worker that died
+                results[path] = Result(path, failures={"worker": f"{type(exc).__name__}: {exc}"})
+            if progress:
+                progress(len(results), len(paths), results[path])
+    return [results[p] for p in paths]

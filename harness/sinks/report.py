@@ -1,0 +1,518 @@
+"""The human-readable report of a set of cases: `harness report CASE|FOLDER...
+--out DIR` writes DIR/report.html (self-contained: every plot embedded as a
+base64 PNG, no external file or URL) and DIR/report.md (the same content,
+the plots as PNG files in DIR/plots/).
+
+Per case (a harness.pipeline.Result; `section` draws it, in the worker
+process that flew it): what it verifies, the engines and their settings,
+the t = 0 identity table (harness.compare.identity), the metrics of every
+engine pair (harness.compare) with the case's tolerances judged
+(harness.compare.tolerances), the NESC SIMs' comparison where the data exist
+(harness.compare.nesc), and plots: the engines overlaid (altitude, ground track,
+Euler angles) and the differences (position and attitude per pair,
+same-point gravity models, same-point geodesy methods).  A summary table
+heads the report, one row per case.
+
+A bad case file is one line on stderr naming the file (exit 2); the other
+cases are still reported.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from harness.compare import identity, nesc
+from harness.engines import ENGINES
+from harness.models.rotations import wrap_deg
+from harness.sinks.files import atomic_write
+
+_FIG = (6.0, 3.0)  # inches; small, to keep the report light
+_DPI = 80
+
+
+# --------------------------------------------------------------------------
+# Evaluation (one case, in a worker process): plain data and PNG bytes
+
+
+def _settings(case) -> dict:
+    p = case.planet
+    return {
+        "vehicle": case.vehicle,
+        "planet": p.name,
+        "a_ft": p.semimajor_ft,
+        "b_ft": p.semiminor_ft,
+        "gm_ft3_s2": p.gm_ft3_s2,
+        "omega_rad_s": p.rotation_rad_s,
+        "gravity": case.gravity,
+        "dt_s": case.dt_s,
+        "output_dt_s": case.output_dt_s,
+        "duration_s": case.duration_s,
+        "steps": case.n_steps,
+        "integrators": {e: ENGINES[e].settings(case) for e in case.engines},
+    }
+
+
+def _nesc_number(name: str):
+
+    if not name.startswith("nesc_atmos_"):
+        return None
+    try:
+        number = int(name[len("nesc_atmos_"):])
+    except ValueError:
+        return None
+    return number if number in nesc.available_cases() else None
+
+
+def _nesc_rows(frame, number: int):
+    """nesc.compare against every SIM of the case; a run shorter than the
+    NESC 30 s is compared over the times it flew (a note says so)."""
+
+    n = len(frame)
+    sims = nesc.sims(number)
+    if n == nesc.N_TIMES:
+        return nesc.compare(frame, number, sims=sims), None
+    t = frame["time"].to_numpy()
+    if n > nesc.N_TIMES or np.max(np.abs(t - nesc.grid()[:n])) > nesc.GRID_TOL_S:
+        return None, "the output times are not the NESC 0.1 s grid; no comparison"
+    rows = []
+    for q in nesc.COMPARED:
+        chosen = nesc.logged(number, q)
+        if not chosen or q not in frame:
+            continue
+        _, lo, hi, median = nesc.spread(number, q, chosen)
+        mine = frame[q].to_numpy(dtype=float)
+
+        def worst(ref, q=q, mine=mine):
+            d = mine - np.asarray(ref[:n], dtype=float)
+            return float(np.max(np.abs(wrap_deg(d) if q.startswith("eulerAngle_deg_") else d)))
+
+        rows.append({"quantity": q, "vs_median": worst(median), "spread": float(np.max(hi[:n] - lo[:n])), "vs_sim": {s: worst(nesc.load(number, s)[q]) for s in chosen}})
+    return rows, f"this run flies {t[-1]:g} s of the NESC 30 s: the SIMs are compared over 0 to {t[-1]:g} s only"
+
+
+HEAT_RATE = "heatRateChapman_BTU_ft2_s"
+
+
+def _entry_rows(frames) -> list[dict]:
+    """Per engine of an entry case (one with a heat-rate column): the peaks
+    of heat rate and load factor, the heat load and the final ranges."""
+    from scipy.integrate import trapezoid
+
+    rows = []
+    for name, f in frames.items():
+        if HEAT_RATE not in f.columns:
+            continue
+        t = f["time"].to_numpy()
+        q = f[HEAT_RATE].to_numpy()
+        k, j = int(np.argmax(q)), int(np.argmax(f["loadFactor_total"].to_numpy()))
+        rows.append({
+            "engine": name, "peak_heat_rate": float(q[k]), "t_peak_heat_rate": float(t[k]),
+            "heat_load": float(trapezoid(q, t)), "peak_load_factor": float(f["loadFactor_total"].iloc[j]), "t_peak_load_factor": float(t[j]),
+            "downrange_ft": float(f["downrange_ft"].iloc[-1]), "crossrange_ft": float(f["crossrange_ft"].iloc[-1]),
+        })
+    return rows
+
+
+def _png(fig) -> bytes:
+    import matplotlib.pyplot as plt
+
+    buf = io.BytesIO()
+    fig.tight_layout()
+    fig.savefig(buf, format="png", dpi=_DPI)
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def _positive(v):
+    v = np.abs(np.asarray(v, dtype=float))
+    return np.where(v > 0.0, v, np.nan)  # zeros cannot be drawn on a log scale
+
+
+def _log_lines(title, ylabel, series):
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=_FIG)
+    drawn = False
+    for label, t, v in series:
+        v = _positive(v)
+        if np.isfinite(v).any():
+            ax.plot(t, v, label=label, lw=1)
+            drawn = True
+    if drawn:
+        ax.set_yscale("log")
+        ax.legend(fontsize=7)
+    else:
+        ax.text(0.5, 0.5, "identically zero", ha="center", va="center", transform=ax.transAxes)
+    ax.set(title=title, xlabel="time, s", ylabel=ylabel)
+    ax.title.set_fontsize(9)
+    ax.grid(True, alpha=0.3)
+    return _png(fig)
+
+
+def _plots(frames, differences, model) -> list[tuple[str, str, bytes]]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    plots = []
+    if frames:
+        fig, ax = plt.subplots(figsize=_FIG)
+        for name, f in frames.items():
+            ax.plot(f["time"], f["altitudeMsl_ft"], label=name, lw=1)
+        ax.set(title="Altitude above the ellipsoid", xlabel="time, s", ylabel="ft")
+        ax.legend(fontsize=7), ax.grid(True, alpha=0.3)
+        plots.append(("altitude", "Engines overlaid: altitude vs time", _png(fig)))
+        fig, ax = plt.subplots(figsize=_FIG)
+        for name, f in frames.items():
+            ax.plot(f["longitude_deg"], f["latitude_deg"], label=name, lw=1)
+        ax.set(title="Ground track", xlabel="longitude, deg", ylabel="geodetic latitude, deg")
+        ax.ticklabel_format(useOffset=False)
+        ax.legend(fontsize=7), ax.grid(True, alpha=0.3)
+        plots.append(("ground_track", "Engines overlaid: ground track", _png(fig)))
+        fig, axes = plt.subplots(1, 3, figsize=(9.0, 3.0))
+        for ax, axis in zip(axes, ("Roll", "Pitch", "Yaw")):
+            for name, f in frames.items():
+                ax.plot(f["time"], f[f"eulerAngle_deg_{axis}"], label=name, lw=1)
+            ax.set(title=f"{axis} (NED), deg", xlabel="time, s")
+            ax.title.set_fontsize(9)
+            ax.grid(True, alpha=0.3)
+        axes[0].legend(fontsize=7)
+        plots.append(("euler", "Engines overlaid: Euler angles vs time", _png(fig)))
+    entry_frames = {name: f for name, f in frames.items() if HEAT_RATE in f.columns}
+    if entry_frames:
+        fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.0))
+        for name, f in entry_frames.items():
+            axes[0].plot(f["time"], f[HEAT_RATE], label=name, lw=1)
+            for kind, style in (("total", "-"), ("axial", "--"), ("normal", ":")):
+                axes[1].plot(f["time"], f[f"loadFactor_{kind}"], style, label=f"{name} {kind}", lw=1)
+        axes[0].set(title="Chapman stagnation-point heat rate", xlabel="time, s", ylabel="BTU/(ft^2 s)")
+        axes[1].set(title="load factors (W = m g0)", xlabel="time, s", ylabel="g")
+        for ax in axes:
+            ax.title.set_fontsize(9)
+            ax.legend(fontsize=7), ax.grid(True, alpha=0.3)
+        plots.append(("entry", "Entry: heat rate and load factors", _png(fig)))
+    if differences:
+        plots.append(("position_error", "Position error per pair", _log_lines("|position difference|", "ft", [(p, d["time"], d["position_error_ft"]) for p, d in differences.items()])))
+        plots.append(("attitude_error", "Attitude error per pair", _log_lines("attitude difference (rotation angle)", "rad", [(p, d["time"], d["attitude_error_rad"]) for p, d in differences.items()])))
+    if model is not None:
+        cols = [c for c in model.columns if c.startswith("gravity/") and c.endswith("_ftps2") and "_ecef_" not in c]
+        plots.append(("gravity_models", "Same-point gravity model differences", _log_lines("same-point gravitation differences", "ft/s^2", [(c[len("gravity/"):-len("_ftps2")], model["time"], model[c]) for c in cols])))
+        import matplotlib.pyplot as plt
+
+        fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.0))
+        for ax, suffix, unit in ((axes[0], "_lat_error_rad", "latitude error, rad"), (axes[1], "_alt_error_ft", "altitude error, ft")):
+            drawn = False
+            for c in model.columns:
+                if c.startswith("geodesy/") and c.endswith(suffix):
+                    v = _positive(model[c])
+                    if np.isfinite(v).any():
+                        ax.plot(model["time"], v, label=c[len("geodesy/"):-len(suffix)], lw=1)
+                        drawn = True
+            if drawn:
+                ax.set_yscale("log")
+                ax.legend(fontsize=7)
+            ax.set(title=f"geodesy vs the oracle: {unit}", xlabel="time, s")
+            ax.title.set_fontsize(9)
+            ax.grid(True, alpha=0.3)
+        plots.append(("geodesy", "Same-point geodesy errors (vs the bisection oracle)", _png(fig)))
+    return plots
+
+
+def section(result) -> dict:
+    """Everything a case's report section shows, from its flown result
+    (plain data and PNG bytes: it crosses process boundaries)."""
+    t0 = time.perf_counter()
+    r = {"path": result.path, "name": result.name, "error": result.error, "bad_input": result.error is not None}
+    case = result.case
+    if case is None:
+        if result.failures:  # its worker died
+            r["error"] = "; ".join(f"{n}: {e}" for n, e in result.failures.items())
+        return r
+    frames = result.frames
+    r.update(title=case.title, verifies=list(case.verifies), engines=list(case.engines), settings=_settings(case))
+    r["failures"] = dict(result.failures)
+    if result.failures:
+        r["error"] = "; ".join(f"{n}: {e}" for n, e in result.failures.items())
+    r["metrics"] = result.metrics
+    if frames:
+        r["model_engine"] = result.model_engine
+    r["identity"] = result.identity
+    r["checks"], r["checks_error"] = result.checks, result.checks_error
+    number = _nesc_number(case.name)
+    r["nesc"] = None
+    if number is not None and frames:
+        per_engine, note = {}, None
+        for name, frame in frames.items():
+            rows, note = _nesc_rows(frame, number)
+            if rows is not None:
+                per_engine[name] = rows
+        r["nesc"] = {"number": number, "sims": list(nesc.sims(number)), "engines": per_engine, "note": note}
+    r["entry"] = _entry_rows(frames)
+    r["plots"] = _plots(frames, result.differences, result.model)
+    r["seconds"] = result.seconds + time.perf_counter() - t0
+    return r
+
+
+def sections(results) -> list[dict]:
+    """The sections of results flown by harness.pipeline.fly_cases, those
+    drawn in its workers (`then=section`) as they are."""
+    return [r.extra if isinstance(r.extra, dict) else section(r) for r in results]
+
+
+# --------------------------------------------------------------------------
+# Verdicts
+
+
+def gate_verdict(r) -> tuple[bool | None, str]:
+    if r.get("checks_error"):
+        return False, r["checks_error"]
+    checks = r.get("checks")
+    if checks is None:
+        return None, "not judged"
+    if not checks:
+        return None, "no tolerances"
+    failed = [c.name for c in checks if not c.passed]
+    if failed:
+        return False, f"{len(failed)} of {len(checks)} fail: {', '.join(failed)}"
+    return True, f"all {len(checks)} tolerances pass"
+
+
+def identity_verdict(r) -> tuple[bool | None, str]:
+
+    rows = r.get("identity")
+    if rows is None:
+        return None, "n/a (needs afrc and jsbsim)"
+    bad = identity.failures(rows)
+    if bad:
+        return False, "fails: " + ", ".join(x["quantity"] for x in bad)
+    expected = [x["quantity"] for x in rows if not x["passed"]]
+    return True, "pass" + (f" (expected: {', '.join(expected)})" if expected else "")
+
+
+def nesc_verdict(r) -> tuple[bool | None, str]:
+    n = r.get("nesc")
+    if not n or not n["engines"]:
+        return None, "no NESC data" if not n else "not compared"
+    parts, ok = [], True
+    for engine, rows in n["engines"].items():
+        inside = sum(nesc.inside(x) for x in rows)
+        ok &= inside == len(rows)
+        parts.append(f"{engine} {inside}/{len(rows)}")
+    return ok, "within the SIMs' spread: " + ", ".join(parts)
+
+
+def _worst(r, quantity):
+    m = (r.get("metrics") or {}).get("afrc-jsbsim", {}).get(quantity)
+    return None if m is None else m["max"]
+
+
+def _g(x, digits=3):
+    if x is None:
+        return ""
+    return "n/a" if math.isnan(x) else f"{x:.{digits}g}"  # NaN: a quantity one engine has not got
+
+
+# --------------------------------------------------------------------------
+# Content as (kind, payload) blocks, rendered to HTML and to markdown
+
+
+def _summary(results):
+    header = ["case", "title", "engines", "gate", "t=0 identity", "afrc-jsbsim max position, ft", "afrc-jsbsim max attitude, rad", "NESC"]
+    rows = []
+    for r in results:
+        if r.get("bad_input"):
+            rows.append([(r["name"], None), (f"unusable input: {r['error']}", False), ("", None), ("", None), ("", None), ("", None), ("", None), ("", None)])
+            continue
+        g, i, n = gate_verdict(r), identity_verdict(r), nesc_verdict(r)
+        if r.get("error"):
+            g = (False, f"{g[1]}; engine failed: {r['error']}")
+        rows.append([(r["name"], None), (r.get("title", ""), None), (", ".join(r.get("engines", [])), None), (g[1], g[0]), (i[1], i[0]), (_g(_worst(r, "position_error_ft")), None), (_g(_worst(r, "attitude_error_rad")), None), (n[1], n[0])])
+    return header, rows
+
+
+def _case_blocks(r):
+    """[(kind, payload)]: ("h3", text), ("p", text), ("table", (caption, header, rows)), ("plot", (key, title, png))."""
+    out = []
+    if r.get("bad_input"):
+        return [("p", f"Unusable input: {r['error']}")]
+    s = r["settings"]
+    out.append(("p", f"{r.get('title', '')}.  Verifies: {', '.join(r['verifies'])}."))
+    if r.get("error"):
+        out.append(("p", f"Engine failure: {r['error']} (the other engines are reported)."))
+    out.append(("h3", "Engines and settings"))
+    rows = [[(k, None), (v, None)] for k, v in s["integrators"].items()]
+    out.append(("table", ("Integrators", ["engine", "integrators"], rows)))
+    rows = [
+        ["vehicle", s["vehicle"]], ["planet preset", s["planet"]], ["semi-major axis a, ft", f"{s['a_ft']:.10g}"], ["semi-minor axis b, ft", f"{s['b_ft']:.10g}"],
+        ["GM, ft^3/s^2", f"{s['gm_ft3_s2']:.12g}"], ["omega, rad/s", f"{s['omega_rad_s']:.10g}"], ["gravity model", s["gravity"]],
+        ["dt, s", f"{s['dt_s']:g} ({s['steps']} steps)"], ["output dt, s", f"{s['output_dt_s']:g}"], ["duration, s", f"{s['duration_s']:g}"],
+    ]  # fmt: skip
+    out.append(("table", ("Planet and timing", ["setting", "value"], [[(a, None), (b, None)] for a, b in rows])))
+    out.append(("h3", "t = 0 identity (afrc - jsbsim)"))
+    if r.get("identity") is None:
+        out.append(("p", "Not checked: the case does not fly both afrc and jsbsim."))
+    else:
+        rows = []
+        for x in r["identity"]:
+            verdict = ("ok", True) if x["passed"] else ((f"expected: {x['expected']}", True) if x["expected"] else ("FAILS", False))
+            rows.append([(x["quantity"], None), (f"{x['difference']:.3g}", None), (f"{x['limit']:.0e}", None), (x["unit"], None), verdict])
+        out.append(("table", ("t=0 identity", ["quantity", "afrc - jsbsim", "limit", "unit", "verdict"], rows)))
+    out.append(("h3", "Metrics per pair"))
+    checks = {(c.pair, c.quantity, c.metric): c for c in r.get("checks", [])}
+    if r.get("checks_error"):
+        out.append(("p", f"Tolerances not judged: {r['checks_error']}"))
+    for pair, m in (r.get("metrics") or {}).items():
+        rows = []
+        for q, v in m.items():
+            tol = [c for (p, qq, _), c in checks.items() if p == pair and qq == q]
+            row = [(q, None), (_g(v["max"]), None), (_g(v["t_max"]), None), (_g(v["final"]), None), (_g(v["rms"]), None)]
+            if tol:
+                c = tol[0]
+                row += [(f"{c.metric} <= {c.limit:.3g}", None), ("pass" if c.passed else f"FAIL: {c.why}", c.passed)]
+            else:
+                row += [("", None), ("", None)]
+            rows.append(row)
+        out.append(("table", (f"metrics {pair}", [f"{pair}: quantity", "max |value|", "t of max, s", "final", "RMS", "tolerance", "verdict"], rows)))
+        for c in r.get("checks", []):
+            if c.pair == pair:
+                out.append(("p", f"Tolerance {c.name} ({c.quantity} {c.metric} <= {c.limit:.3g}): {c.reason}"))
+    n = r.get("nesc")
+    if n:
+        out.append(("h3", f"NESC check case {n['number']}: each engine against the SIMs"))
+        out.append(("p", f"Worst |difference| over the run from the median of SIMs {', '.join(f'{s:02d}' for s in n['sims'])} and from each SIM; "
+                         "the SIMs' spread (worst max - min across them) is the scale: an engine inside it agrees as well as the SIMs agree with each other "
+                         "(or, where the SIMs agree to round-off, within a round-off floor: 1e-6 ft of position, 1e-12 ft/s, 1e-10 deg, 1e-12 deg/s)."))  # fmt: skip
+        if n["note"]:
+            out.append(("p", f"Note: {n['note']}."))
+        for engine, rows_in in n["engines"].items():
+            header = ["quantity", "SIMs' spread", "vs median", *[f"vs SIM {s:02d}" for s in n["sims"]], "verdict"]
+            rows = []
+            for x in rows_in:
+                inside = nesc.inside(x)
+                rows.append([(x["quantity"], None), (_g(x["spread"]), None), (_g(x["vs_median"]), None),
+                             *[(_g(x["vs_sim"].get(s)) if s in x["vs_sim"] else "not logged", None) for s in n["sims"]],
+                             ("inside the spread" if inside else "outside the spread", inside)])  # fmt: skip
+            out.append(("table", (f"NESC {engine}", [f"{engine}: {header[0]}", *header[1:]], rows)))
+    if r.get("entry"):
+        out.append(("h3", "Entry: heating and loads"))
+        out.append(("p", "Chapman's stagnation-point heat rate and the load factors of seed 001 (harness.models.entry); heat load: the heat rate integrated over the run "
+                         "(trapezoids on the output times); ranges from the engine's own start point and azimuth, crossrange positive left."))  # fmt: skip
+        header = ["engine", "peak heat rate, BTU/(ft^2 s)", "at, s", "heat load, BTU/ft^2", "peak load factor, g", "at, s", "downrange, ft", "crossrange, ft"]
+        rows = [[(x["engine"], None), (_g(x["peak_heat_rate"], 4), None), (_g(x["t_peak_heat_rate"]), None), (_g(x["heat_load"], 4), None),
+                 (_g(x["peak_load_factor"], 4), None), (_g(x["t_peak_load_factor"]), None), (_g(x["downrange_ft"], 7), None), (_g(x["crossrange_ft"], 5), None)]
+                for x in r["entry"]]  # fmt: skip
+        out.append(("table", ("entry", header, rows)))
+    if r.get("plots"):
+        out.append(("h3", "Plots"))
+        for key, title, png in r["plots"]:
+            out.append(("plot", (key, title, png)))
+    return out
+
+
+_CSS = """
+body { font-family: sans-serif; font-size: 13px; margin: 1.5em; color: #222; }
+table { border-collapse: collapse; margin: 0.5em 0 1em 0; }
+th, td { border: 1px solid #bbb; padding: 2px 6px; text-align: left; vertical-align: top; }
+th { background: #eee; }
+td.pass { background: #dff3df; } td.fail { background: #f8d7d7; }
+h2 { border-top: 2px solid #888; padding-top: 0.5em; margin-top: 2em; }
+img { display: inline-block; margin: 2px; border: 1px solid #ddd; }
+.plot { display: inline-block; vertical-align: top; }
+"""
+
+
+def _html_table(header, rows, cls=""):
+    e = html.escape
+    lines = [f'<table class="{cls}">', "<tr>" + "".join(f"<th>{e(str(h))}</th>" for h in header) + "</tr>"]
+    for row in rows:
+        cells = []
+        for text, ok in row:
+            klass = "" if ok is None else (' class="pass"' if ok else ' class="fail"')
+            cells.append(f"<td{klass}>{e(str(text))}</td>")
+        lines.append("<tr>" + "".join(cells) + "</tr>")
+    lines.append("</table>")
+    return "\n".join(lines)
+
+
+def _anchor(name):
+    return "case-" + "".join(c if c.isalnum() or c in "-_" else "-" for c in name)
+
+
+def render_html(results, title="harness report") -> str:
+    e = html.escape
+    parts = [f"<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{e(title)}</title><style>{_CSS}</style></head><body>"]
+    parts.append(f"<h1>{e(title)}</h1>")
+    parts.append('<h2 id="summary">Summary</h2>')
+    header, rows = _summary(results)
+    parts.append(_html_table(header, rows, "summary"))
+    for r in results:
+        parts.append(f'<h2 id="{_anchor(r["name"])}">{e(r["name"])}</h2>')
+        for kind, payload in _case_blocks(r):
+            if kind == "h3":
+                parts.append(f"<h3>{e(payload)}</h3>")
+            elif kind == "p":
+                parts.append(f"<p>{e(payload)}</p>")
+            elif kind == "table":
+                caption, header, rows = payload
+                parts.append(_html_table(header, rows, caption.split()[0].replace("=", "")))
+            elif kind == "plot":
+                key, ptitle, png = payload
+                b64 = base64.b64encode(png).decode("ascii")
+                parts.append(f'<div class="plot"><img alt="{e(ptitle)}" title="{e(ptitle)}" src="data:image/png;base64,{b64}"></div>')
+    parts.append("</body></html>\n")
+    return "\n".join(parts)
+
+
+def _md_cell(text, ok):
+    text = str(text).replace("|", "\\|").replace("\n", " ")
+    if ok is False and text:
+        return f"**{text}**"
+    return text
+
+
+def _md_table(header, rows):
+    lines = ["| " + " | ".join(str(h).replace("|", "\\|") for h in header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(_md_cell(t, ok) for t, ok in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def render_markdown(results, plots_dir: Path, title="harness report") -> str:
+    """The markdown report; writes the plots into plots_dir (relative links)."""
+    plots_dir.mkdir(parents=True, exist_ok=True)
+    parts = [f"# {title}", "", "## Summary", ""]
+    header, rows = _summary(results)
+    parts += [_md_table(header, rows), ""]
+    for r in results:
+        parts += [f"## {r['name']}", ""]
+        for kind, payload in _case_blocks(r):
+            if kind == "h3":
+                parts += [f"### {payload}", ""]
+            elif kind == "p":
+                parts += [payload, ""]
+            elif kind == "table":
+                _, header, rows = payload
+                parts += [_md_table(header, rows), ""]
+            elif kind == "plot":
+                key, ptitle, png = payload
+                name = f"{r['name']}_{key}.png"
+                (plots_dir / name).write_bytes(png)
+                parts += [f"![{ptitle}]({plots_dir.name}/{name})", ""]
+    return "\n".join(parts)
+
+
+def write_report(results, out: Path) -> tuple[Path, Path]:
+
+    out.mkdir(parents=True, exist_ok=True)
+    html_text = render_html(results)
+    md_text = render_markdown(results, out / "plots")
+    atomic_write(out / "report.html", lambda tmp: Path(tmp).write_text(html_text, encoding="utf-8"))
+    atomic_write(out / "report.md", lambda tmp: Path(tmp).write_text(md_text, encoding="utf-8"))
+    return out / "report.html", out / "report.md"
