@@ -348,6 +348,18 @@ class Case:
     def n_steps(self) -> int:
         return round(self.duration_s / self.dt_s)
 
+    @property
+    def steps_per_output(self) -> int:
+        """Integration steps between two output times."""
+        return round(self.output_dt_s / self.dt_s)
+
+    def output_times(self):
+        """The output times, s: 0, output_dt_s, ... duration_s (numpy)."""
+        import numpy as np  # only the engines and sinks need it: `harness check` does not
+
+        n = round(self.duration_s / self.output_dt_s)
+        return np.arange(n + 1) * self.output_dt_s
+
 
 # --------------------------------------------------------------------------
 # Sections

@@ -31,7 +31,7 @@ from harness import compare
 from harness.case import Case, CaseError, load_case
 from harness.compare import identity, tolerances
 from harness.compare.trajectory import with_entry_columns
-from harness.engines import ENGINES, POINT_MASS_ENGINES, pairs
+from harness.engines import ENGINES, IDENTITY_PAIR, POINT_MASS_ENGINES, model_engine, pairs
 from harness.engines.common import Timing
 from harness.vehicle import Vehicle, VehicleError, load_vehicle
 
@@ -133,19 +133,20 @@ def fly(case: Case, vehicle: Vehicle, names, on_engine=None, on_rows=None, resul
 
 
 def compare_flown(result: Result, vehicle: Vehicle) -> Result:
-    """The pairs' differences and metrics, the model differences along the
-    first 6-DOF trajectory (afrc's where it flew), the identity check and
-    the tolerances, from the trajectories in `result`."""
+    """The pairs' differences and metrics, the model differences along one
+    trajectory (harness.engines.model_engine), the identity check and the
+    tolerances, from the trajectories in `result`."""
     case, frames = result.case, result.frames
     if not frames:
         return result
     result.differences = {f"{a}-{b}": compare.trajectory_differences(frames[a], frames[b], case.planet) for a, b in pairs(frames)}
     result.metrics = {p: compare.metrics(d) for p, d in result.differences.items()}
-    result.model_engine = "afrc" if "afrc" in frames else next(iter(frames))
+    result.model_engine = model_engine(frames)
     result.model = compare.model_differences(frames[result.model_engine], case.planet)
     result.model_metrics = compare.metrics(result.model)
-    if "afrc" in frames and "jsbsim" in frames:
-        result.identity = identity.check(case, vehicle, frames["afrc"], frames["jsbsim"])
+    a, j = IDENTITY_PAIR
+    if a in frames and j in frames:
+        result.identity = identity.check(case, vehicle, frames[a], frames[j])
     try:
         result.checks = tolerances.judge(case, result.metrics)
     except KeyError as exc:  # a tolerance on a pair that did not fly

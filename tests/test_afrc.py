@@ -6,8 +6,6 @@ the rotational equations."""
 from __future__ import annotations
 
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -16,6 +14,8 @@ from harness.models import gravity, planet, rotations
 from harness.engines import reference
 from harness.compare import trajectory
 from harness.afrc import conversions, derivc, integrator, state as S
+
+pytestmark = pytest.mark.kernel  # the pure models against their oracles: no JSBSim, seconds
 
 WGS84 = planet.preset("wgs84")
 ROUND = WGS84.replace(semiminor_ft=WGS84.semimajor_ft, rotation_rad_s=0.0)
@@ -39,16 +39,6 @@ def fly(x0, p, dt, n, method):
     for _ in range(n):
         x = integ.step(x)
     return x, integ
-
-
-def test_kernel_imports_nothing_but_numbers():
-    code = (
-        "import sys, harness.afrc.derivc, harness.afrc.integrator, harness.afrc.conversions, harness.afrc.state\n"
-        "bad = [m for m in ('pandas', 'tomllib', 'xml', 'xml.etree', 'rerun', 'jsbsim', 'harness.case', 'harness.vehicle') if m in sys.modules]\n"
-        "print(','.join(bad))"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
-    assert out == "", f"the AFRC kernel imports {out}"
 
 
 # -- circular Kepler orbit ----------------------------------------------------

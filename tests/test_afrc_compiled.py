@@ -32,7 +32,7 @@ from harness.case import load_case
 from harness.engines.common import Timing
 from harness.vehicle import load_vehicle
 
-from test_vehicle import DATA, ROOT
+from test_vehicle_against_jsbsim import DATA, ROOT
 
 STORED = np.load(DATA / "afrc_python_trajectories.npz")
 RUNS = sorted({tuple(k.split("/")[:2]) for k in STORED.files})

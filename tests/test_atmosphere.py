@@ -14,6 +14,8 @@ import pytest
 
 from harness.models import atmosphere as atm
 
+pytestmark = pytest.mark.kernel  # the pure models against their oracles: no JSBSim, seconds
+
 PROPS = ("atmosphere/T-R", "atmosphere/P-psf", "atmosphere/rho-slugs_ft3", "atmosphere/a-fps")
 NAMES = ("T", "P", "rho", "a")
 

@@ -20,6 +20,8 @@ from harness.case import CaseError, load_case, parse_case, render_case
 from harness.models.units import DEG_PER_RAD
 from harness.vehicle.check import check_loads
 
+pytestmark = pytest.mark.jsbsim  # these run JSBSim
+
 ROOT = Path(__file__).resolve().parent.parent
 CASES = sorted((ROOT / "cases").glob("nesc_atmos_*.toml"))
 ALL_CASES = sorted((ROOT / "cases").glob("*.toml"))

@@ -20,6 +20,8 @@ from harness.case import load_case
 from harness.engines import pairs
 from harness.vehicle import load_vehicle
 
+pytestmark = pytest.mark.jsbsim  # these run JSBSim
+
 ROOT = Path(__file__).resolve().parent.parent
 WGS84 = planet.preset("wgs84")
 

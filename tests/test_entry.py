@@ -11,6 +11,8 @@ from scipy.optimize import minimize_scalar
 from harness.models import entry, rotations
 from harness.models.planet import preset
 
+pytestmark = pytest.mark.kernel  # the pure models against their oracles: no JSBSim, seconds
+
 RNG = np.random.default_rng(20261213)
 WGS84 = preset("wgs84")
 

@@ -113,6 +113,7 @@ def test_flightpath_flies_the_nesc_sphere_cases_like_the_reference(name, limit_f
     assert frames["flightpath"]["quatEcefToBody_0"].isna().all()
 
 
+@pytest.mark.slow  # the whole 340 s pass, both engines (7.6 s here)
 def test_afe_entry_flightpath_vs_reference_and_the_sensitivity_of_the_pass():
     case = load_case(ROOT / "cases" / "afe_entry.toml")
     frames, vehicle = _fly(case)

@@ -13,6 +13,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.jsbsim  # these run JSBSim
+
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -32,14 +34,23 @@ def project(tmp_path):
     return tmp_path
 
 
-def test_gate_passes_and_writes_junit(project):
-    junit = project / "gate.xml"
-    proc = run_cli("gate", str(project / "cases"), "--junit", str(junit))
+def test_gate_passes_and_writes_junit_and_the_report_of_the_same_flights(project):
+    """With --report the gate's table and the report come from one flight
+    of each case (harness.pipeline.fly_cases, the report's sections drawn
+    in the workers): every check the gate passed is in the report, passed."""
+    junit, out = project / "gate.xml", project / "report"
+    proc = run_cli("gate", str(project / "cases"), "--junit", str(junit), "--report", str(out))
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "2 cases, 11 checks, 0 failed" in proc.stdout
     suites = ET.parse(junit).getroot().findall("testsuite")
     assert [s.get("name") for s in suites] == ["nesc_atmos_01", "nesc_atmos_09"]
     assert all(s.get("failures") == "0" for s in suites) and sum(len(s.findall("testcase")) for s in suites) == 11
+    md = (out / "report.md").read_text()
+    checks = re.findall(r"^nesc_atmos_\d\d\s+(\S+)\s+.*\sok$", proc.stdout, flags=re.M)
+    assert len(checks) == 11, proc.stdout
+    for check in checks:
+        assert f"Tolerance {check} (" in md
+    assert len(re.findall(r"\| \w+ <= [^|]+ \| pass \|", md)) == 11  # the tolerance rows, each passed
 
 
 def test_a_tightened_tolerance_fails(project):
@@ -83,3 +94,4 @@ def test_an_unknown_tolerance_quantity_is_unusable_input(project):
     path.write_text(path.read_text().replace('quantity = "position_error_ft"', 'quantity = "position_err_ft"', 1))
     proc = run_cli("gate", str(path))
     assert proc.returncode == 2 and "unknown quantity position_err_ft" in proc.stderr
+

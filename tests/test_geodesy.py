@@ -19,6 +19,8 @@ from hypothesis import strategies as st
 import oracles
 from harness.models import geodesy, planet
 
+pytestmark = pytest.mark.kernel  # the pure models against their oracles: no JSBSim, seconds
+
 WGS84 = planet.preset("wgs84")
 JSB = planet.preset("jsbsim")
 A_FT, B_FT = WGS84.semimajor_ft, WGS84.semiminor_ft

@@ -12,6 +12,8 @@ import pytest
 import oracles
 from harness.models import geodesy, gravity, planet, rotations
 
+pytestmark = pytest.mark.kernel  # the pure models against their oracles: no JSBSim, seconds
+
 WGS84 = planet.preset("wgs84")
 JSB = planet.preset("jsbsim")
 

@@ -11,6 +11,8 @@ from hypothesis import strategies as st
 
 from harness.models.ground_track import downrange_crossrange
 
+pytestmark = pytest.mark.kernel  # the pure models against their oracles: no JSBSim, seconds
+
 
 def _unit(lat, lon):
     return np.array([math.cos(lat) * math.cos(lon), math.cos(lat) * math.sin(lon), math.sin(lat)])

@@ -27,7 +27,9 @@ from harness import engines
 from harness.models import rotations
 from harness.case import load_case
 from harness.vehicle import load_vehicle
-from test_vehicle import RTOL, Wheel, rel, states
+from test_vehicle_against_jsbsim import RTOL, Wheel, rel, states
+
+pytestmark = pytest.mark.jsbsim  # these run JSBSim
 
 ROOT = Path(__file__).resolve().parent.parent
 CASE = ROOT / "cases" / "hl10_boost.toml"

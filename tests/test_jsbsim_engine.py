@@ -18,6 +18,8 @@ from harness.compare import identity, nesc
 from harness.case import load_case
 from harness.vehicle import load_vehicle
 
+pytestmark = pytest.mark.jsbsim  # these run JSBSim
+
 ROOT = Path(__file__).resolve().parent.parent
 CASES = sorted((ROOT / "cases").glob("*.toml"))
 HIGHER_ORDER = {"rate_rotational": "ab4", "rate_translational": "ab4", "position_rotational": "buss1", "position_translational": "ab4"}
@@ -114,8 +116,8 @@ def test_jsbsim_translation_against_the_sims(number):
     # With JSBSim's defaults (rect-Euler, AB2, rect-Euler, AB3): inside the
     # spread of all the SIMs; measured just outside SIMs 4/5/6 on one
     # quantity (case 3 vertical speed, 2.7e-7 vs 2.2e-7 ft/s).  Floors as in
-    # test_nesc_engines.py (round-off of each quantity).
-    import test_nesc_engines as t
+    # test_against_nesc.py (round-off of each quantity).
+    import test_against_nesc as t
 
     translation = ("altitude", "latitude", "longitude", "feVelocity")
     for higher_order, sims in [(True, (4, 5, 6)), (False, nesc.sims(number))]:

@@ -23,6 +23,8 @@ import pytest
 
 from harness.compare import nesc
 
+pytestmark = pytest.mark.kernel  # the shipped NESC data against its manifest and the published files: no JSBSim, seconds
+
 ROOT = Path(__file__).resolve().parent.parent
 SOURCE = os.environ.get("HARNESS_NESC_SOURCE")  # the published check-case data, if at hand
 MANIFEST = ROOT / "harness" / "nesc_data" / "SOURCE.sha256"

@@ -8,6 +8,8 @@ import pytest
 
 from harness.models import planet
 
+pytestmark = pytest.mark.kernel  # the pure models against their oracles: no JSBSim, seconds
+
 FT = 0.3048  # m, exact
 
 

@@ -29,6 +29,8 @@ from harness.sinks.recording import ENGINE_COLORS, LiveView, view  # noqa: E402
 from harness.sinks.recording import write_recording as _write_result  # noqa: E402
 from harness.vehicle import load_vehicle  # noqa: E402
 
+pytestmark = pytest.mark.jsbsim  # these run JSBSim
+
 
 def _result(case, frames, differences, model, provenance):
     """What the recording reads of a harness.pipeline.Result."""

@@ -11,6 +11,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.jsbsim  # these run JSBSim
+
 ROOT = Path(__file__).resolve().parent.parent
 CASES = ("nesc_atmos_01", "nesc_atmos_09")
 

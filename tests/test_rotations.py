@@ -13,6 +13,8 @@ from hypothesis import strategies as st
 
 from harness.models import geodesy, planet, rotations as R
 
+pytestmark = pytest.mark.kernel  # the pure models against their oracles: no JSBSim, seconds
+
 EPS = np.finfo(float).eps
 WGS84 = planet.preset("wgs84")
 

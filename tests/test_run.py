@@ -17,6 +17,8 @@ from harness import vehicle
 from harness.models.air_data import AIR_PROPERTIES, AirData
 from harness.sinks.files import write_parquet
 
+pytestmark = pytest.mark.jsbsim  # these run JSBSim
+
 ROOT = Path(__file__).resolve().parent.parent
 
 

@@ -1,5 +1,5 @@
 """harness.vehicle.tape against the closures of harness.vehicle (which
-tests/test_vehicle.py holds against the jsbsim wheel): the tape must give
+tests/test_vehicle_against_jsbsim.py holds against the jsbsim wheel): the tape must give
 the same forces and moments, bit for bit, on every shipped vehicle, the
 lifting-body fixture and the axis-system variants, at random air data,
 declared values and input schedules."""
@@ -18,7 +18,7 @@ from harness.case import InputSchedule, load_case
 from harness.vehicle.forces import ForceModel
 from harness.vehicle import VehicleError, load_vehicle
 
-from test_vehicle import AXIS_VARIANTS, DATA, LIFTING_BODY_INPUTS, ROOT, variant_root  # noqa: F401 (fixture)
+from test_vehicle_against_jsbsim import AXIS_VARIANTS, DATA, LIFTING_BODY_INPUTS, ROOT, variant_root  # noqa: F401 (fixture)
 
 SHIPPED = sorted(p.name for p in (ROOT / "aircraft").iterdir() if (p / f"{p.name}.xml").exists())
 CASES = [("root", n) for n in SHIPPED] + [("data", "lifting_body")] + [("variants", n) for n in AXIS_VARIANTS]

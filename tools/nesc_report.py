@@ -1,6 +1,6 @@
 """Print each Python engine's worst difference from the NESC SIMs per
 quantity, next to the SIMs' own spread (SIMs 4/5/6 and all SIMs): the table
-quoted in notes.  The assertions live in test_nesc_engines.py.
+quoted in notes.  The assertions live in test_against_nesc.py.
 
     .venv/bin/python tools/nesc_report.py [afrc,reference,jsbsim]
 
@@ -14,7 +14,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))  # the oracles and flights it prints
 
-import test_nesc_engines as t  # noqa: E402
+import test_against_nesc as t  # noqa: E402
 from harness.compare import nesc  # noqa: E402
 
 

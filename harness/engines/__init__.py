@@ -5,6 +5,6 @@ harness.afrc), `reference` (ECI truth), `jsbsim` (JSBSim itself, in a child
 process) and `flightpath` (the point-mass flight-path equations).  Light on
 purpose: importing the package imports no engine."""
 
-from harness.engines.registry import ENGINES, POINT_MASS_ENGINES, Engine, pairs
+from harness.engines.registry import ENGINES, IDENTITY_PAIR, POINT_MASS_ENGINES, Engine, model_engine, pairs
 
-__all__ = ["ENGINES", "POINT_MASS_ENGINES", "Engine", "pairs"]
+__all__ = ["ENGINES", "IDENTITY_PAIR", "POINT_MASS_ENGINES", "Engine", "model_engine", "pairs"]

@@ -15,7 +15,7 @@ from harness.models import gravity
 from harness.vehicle import tape as vehicle_tape
 from harness.afrc import compiled, conversions, derivc, integrator
 from harness.case import Case
-from harness.engines.common import RowStream, Timing, output_steps, output_times, trajectory_row
+from harness.engines.common import RowStream, Timing, trajectory_row
 from harness.vehicle import Vehicle
 from harness.vehicle.forces import ForceModel
 
@@ -52,7 +52,7 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows
         ini.rates_frame, ini.rates_rad_s, case.planet, p,
     )
     method = integrator.method_code(case.integrators.afrc_method)
-    every = output_steps(case)
+    every = case.steps_per_output
     rows, states = [], []
 
     def record(x):
@@ -69,7 +69,7 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows
         f_n = kernel.derivative(x, model) if method == integrator.TP_RK2 else np.zeros_like(x)
         evaluations = 1 if method == integrator.TP_RK2 else 0
         kernel.advance(x, f_n, 0, case.dt_s, method, model, False)
-        for _ in range(len(output_times(case)) - 1):
+        for _ in range(len(case.output_times()) - 1):
             t0 = time.perf_counter()
             x, f_n, n, beyond = kernel.advance(x, f_n, every, case.dt_s, method, model, False)
             timing.seconds += time.perf_counter() - t0
@@ -83,6 +83,6 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows
         raise compiled_vehicle.error(exc) from None
     timing.evaluations = evaluations
     frame = pd.DataFrame(rows)
-    frame["time"] = output_times(case)
+    frame["time"] = case.output_times()
     tp = pd.DataFrame(np.array(states), columns=list(TP_COLUMNS))
     return pd.concat([frame, tp], axis=1)

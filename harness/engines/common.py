@@ -1,6 +1,6 @@
-"""What every Python engine shares for one case: the vehicle's force model
-fed with the engine's air data and the case's open-loop inputs, the initial
-state in common frames, and the output times."""
+"""What every engine shares for one case: the initial state in common
+frames, the prescribed attitude of a point mass, the trajectory row of a
+physical state, the hand-over of rows to a live viewer, and the timing."""
 
 from __future__ import annotations
 
@@ -49,16 +49,6 @@ def initial_physical(case: Case) -> dict:
     if ini.rates_frame == "ecef":
         w = w + T_ecef2b @ np.array([0.0, 0.0, planet.rotation_rad_s])
     return {"r_ecef_ft": r_ecef, "v_ecef_rel_fps": v_ecef, "T_ecef2b": T_ecef2b, "w_ib_b_rad_s": w}
-
-
-def output_steps(case: Case) -> int:
-    """Integration steps between two output times."""
-    return round(case.output_dt_s / case.dt_s)
-
-
-def output_times(case: Case) -> np.ndarray:
-    n = round(case.duration_s / case.output_dt_s)
-    return np.arange(n + 1) * case.output_dt_s
 
 
 # How often an engine hands its new rows to a live viewer: often enough to

@@ -48,7 +48,7 @@ from harness.models import geodesy, gravity, rotations
 from harness.models.air_data import AirData
 from harness.models.atmosphere import us1976
 from harness.case import Case
-from harness.engines.common import RowStream, T_lv2b_point_mass, Timing, initial_physical, output_steps, output_times, path_angles, trajectory_row
+from harness.engines.common import RowStream, T_lv2b_point_mass, Timing, initial_physical, path_angles, trajectory_row
 from harness.vehicle import Vehicle
 from harness.vehicle.forces import ForceModel
 from harness.vehicle.frames import tw2b
@@ -223,8 +223,8 @@ def run_flightpath(case: Case, vehicle: Vehicle, timing=None, on_rows=None) -> p
     model = FlightPathModel(case, vehicle, forces)
     y = initial_state(case)
     check_point_mass(model, y)
-    every = output_steps(case)
-    times = output_times(case)
+    every = case.steps_per_output
+    times = case.output_times()
     timing = timing or Timing()
     rows = [trajectory_row(case, forces, model.physical(0.0, y))]
     stream = RowStream(on_rows)

@@ -42,7 +42,7 @@ from harness.compare import trajectory
 from harness.models.air_data import AirData
 from harness.case import JSBSIM_INTEGRATORS, Case
 from harness.childio import last_words, stdout_to_stderr
-from harness.engines.common import initial_physical, output_steps, output_times
+from harness.engines.common import initial_physical
 
 _TIMEOUT_S = 3600.0
 INTEGRATOR_PROPERTIES = {
@@ -174,8 +174,8 @@ def fly(case: Case) -> tuple:
         "jsbsim_version": jsbsim.__version__,
     }
     rows = [_row(fdm, case)]
-    every = output_steps(case)
-    times = output_times(case)
+    every = case.steps_per_output
+    times = case.output_times()
     seconds = 0.0
     # run_ic clears the wind: set it again; a steady wind then stays, a
     # sheared one follows the height before every step

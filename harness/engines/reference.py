@@ -31,7 +31,7 @@ from harness.models import geodesy, gravity, rotations
 from harness.models.air_data import AirData, ForceFunction
 from harness.models.atmosphere import us1976
 from harness.case import Case, PointMass
-from harness.engines.common import RowStream, T_lv2b_point_mass, Timing, initial_physical, output_times, path_angles, trajectory_row
+from harness.engines.common import RowStream, T_lv2b_point_mass, Timing, initial_physical, path_angles, trajectory_row
 from harness.models.planet import Planet
 from harness.vehicle import Vehicle
 from harness.vehicle.forces import ForceModel
@@ -155,7 +155,7 @@ def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None, on
     y0 = initial_state(start["r_ecef_ft"], start["v_ecef_rel_fps"], start["T_ecef2b"], start["w_ib_b_rad_s"], case.planet)
     if pm is not None:
         y0 = y0[:6]  # translation only: the case prescribes the attitude
-    times = output_times(case)
+    times = case.output_times()
     schedules = list(case.inputs) + ([pm.bank_deg] if pm is not None else [])
     breaks = sorted({t for s in schedules for t in s.time_s})
     counting = _Counting(model)

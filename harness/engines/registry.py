@@ -68,3 +68,17 @@ def pairs(flown) -> list[tuple[str, str]]:
     flown = list(flown)
     judges = sorted((ENGINES[j] for j in flown if ENGINES[j].judge is not None), key=lambda e: e.judge)
     return [(a, j.name) for j in judges for a in flown if j.name in ENGINES[a].compared_with]
+
+
+# The pair the t = 0 identity check holds to one state and vehicle
+# (harness.compare.identity): the reimplementation and the simulation under
+# test.
+IDENTITY_PAIR = ("afrc", "jsbsim")
+
+
+def model_engine(flown) -> str:
+    """The trajectory the same-point model differences are evaluated along:
+    afrc's where it flew (its positions are the TP's), else the first
+    flown."""
+    flown = list(flown)
+    return IDENTITY_PAIR[0] if IDENTITY_PAIR[0] in flown else flown[0]

@@ -537,10 +537,8 @@ class LiveView:
     caller's (tests use a memory sink) instead of a spawned viewer."""
 
     def __init__(self, case, rec=None):
-        from harness.engines.common import output_times
-
         self.case = case
-        self._times = output_times(case)
+        self._times = case.output_times()
         self._streamed: dict[str, tuple[int, set]] = {}  # engine -> (rows sent, their columns)
         self._owned = rec is None  # the caller's stream is the caller's to close
         if rec is None:

@@ -9,7 +9,7 @@ properties the engine supplies (a dict of JSBSim property name -> float).
 
 Every rule below is JSBSim 1.3.3's, read from its source (file and function
 cited at each place) and held against the jsbsim wheel by
-tests/test_vehicle.py.  Anything this reader does not reproduce exactly --
+tests/test_vehicle_against_jsbsim.py.  Anything this reader does not reproduce exactly --
 an unknown element, attribute, operator, axis, frame or unit, a property no
 one supplies, a reference JSBSim would resolve to the previous frame's value
 -- raises `VehicleError` naming the file, the element and its line: never a
@@ -235,12 +235,10 @@ def _read_external(r: Reader, ext: El, mass_cg):
     return items
 
 
-def load_vehicle(root: Path, name: str, extra_properties: Iterable[str] = ()) -> Vehicle:
-    """Read aircraft/<name>/<name>.xml under `root`.  `extra_properties` are
-    the properties the case supplies besides the engines' own
-    (ENGINE_PROPERTIES): its open-loop inputs (fcs/..., ...).  A property the
-    file reads that is none of these, nor defined or declared by the file,
-    nor a metrics/ or inertia/ constant, is an error."""
+def _read_document(root: Path, name: str):
+    """The file's path, its reader, its root element and its sections
+    (FGFDMExec::LoadModel: which sections JSBSim needs, which the harness
+    models)."""
     root = Path(root)
     if not re.fullmatch(r"[A-Za-z0-9_][A-Za-z0-9_.-]*", name) or name in (".", ".."):
         raise VehicleError(root / "aircraft", f"{name!r} is not the name of a folder directly under aircraft/")
@@ -272,29 +270,23 @@ def load_vehicle(root: Path, name: str, extra_properties: Iterable[str] = ()) ->
             r.attrs(section, ())
             if section.children or section.lines:
                 r.fail(section, f"<{tag}> must be empty: {'contacts' if tag == 'ground_reactions' else 'engines and tanks'} are not modelled by the harness")
+    return path, r, doc, sections
 
-    declared: dict[str, float] = {}
-    declared_where: dict[str, int] = {}
-    declare = _declarations(r, declared, declared_where)
 
-    metrics, aerorp_in = _read_metrics(r, sections["metrics"], declare)
-    empty_lbs, base_cg, base_J, pms = read_mass_balance(r, sections["mass_balance"], declare)
-    try:
-        weight, mass, cg, J = mass_properties(empty_lbs, base_cg, base_J, pms)
-    except ValueError:
-        r.fail(sections["mass_balance"], "the vehicle weighs nothing")
-    inertia = {
+def _inertia_constants(mass, weight, empty_lbs, cg, J) -> dict:
+    """The inertia/ properties FGMassBalance binds."""
+    return {
         "inertia/mass-slugs": mass, "inertia/weight-lbs": weight, "inertia/empty-weight-lbs": empty_lbs,
         "inertia/cg-x-in": cg[0], "inertia/cg-y-in": cg[1], "inertia/cg-z-in": cg[2],
         "inertia/ixx-slugs_ft2": J[0], "inertia/iyy-slugs_ft2": J[4], "inertia/izz-slugs_ft2": J[8],
         # FGMassBalance::GetIxy, GetIxz, GetIyz: -J(1,2), +J(1,3), -J(2,3)
         "inertia/ixy-slugs_ft2": -J[1], "inertia/ixz-slugs_ft2": J[2], "inertia/iyz-slugs_ft2": -J[5],
     }
-    constants = {**metrics, **inertia}
 
-    # The model sections in JSBSim's load order (external_reactions before
-    # aerodynamics), their declarations, then the functions.
-    aero, ext = sections["aerodynamics"], sections["external_reactions"]
+
+def _open_models(r: Reader, aero: El | None, ext: El | None, declare) -> None:
+    """The model sections in JSBSim's load order (external_reactions before
+    aerodynamics): their elements checked, their declarations made."""
     if ext is not None:
         r.attrs(ext, ("name",))
         r.children(ext, ("property", "function", "force", "moment", "description"))
@@ -310,44 +302,48 @@ def load_vehicle(root: Path, name: str, extra_properties: Iterable[str] = ()) ->
         r.no_text(aero)
         declare(aero)
 
-    supplied = frozenset(ENGINE_PROPERTIES) | frozenset(extra_properties)
-    comp = Compiler(r, constants, declared, supplied, metrics)
 
-    # Evaluation order (FGAerodynamics::Run, then FGExternalReactions::Run).
-    order: list[tuple[str, El]] = []
-    aero_pre = aero_post = ext_pre = ext_post = []
-    force_frame, moment_frame = "wind", "body"
-    funcs, funcs_cg = {k: [] for k in range(6)}, {k: [] for k in range(3)}
-    if aero is not None:
-        aero_pre, aero_post = _model_functions(r, aero)
-        force_frame, moment_frame, funcs, funcs_cg = _read_axes(r, aero)
-        order += [("aero-pre", f) for f in aero_pre]
-        for k in range(3):
-            order += [(f"force-{k}", f) for f in funcs[k]]
-            order += [(f"force-cg-{k}", f) for f in funcs_cg[k]]
-        for k in range(3, 6):
-            order += [(f"moment-{k}", f) for f in funcs[k]]
-        order += [("aero-post", f) for f in aero_post]
-    ext_raw = []
-    if ext is not None:
-        ext_pre, ext_post = _model_functions(r, ext)
-        ext_raw = _read_external(r, ext, cg)
-        order += [("ext-pre", f) for f in ext_pre]
-        for item in ext_raw:
-            fel = r.once(item[3], "function")
-            order.append(("ext-item", fel if fel is not None else item[3]))
-        order += [("ext-post", f) for f in ext_post]
+class _Order:
+    """Every function of the model sections in evaluation order
+    (FGAerodynamics::Run, then FGExternalReactions::Run): `items` are
+    (kind, element), with the aerodynamic axes and the external items
+    they came from."""
 
-    # Pass 1: what the file defines.
-    for i, (kind, el) in enumerate(order):
+    def __init__(self, r: Reader, aero: El | None, ext: El | None, cg):
+        self.items: list[tuple[str, El]] = []
+        self.force_frame, self.moment_frame = "wind", "body"
+        self.funcs, self.funcs_cg = {k: [] for k in range(6)}, {k: [] for k in range(3)}
+        if aero is not None:
+            aero_pre, aero_post = _model_functions(r, aero)
+            self.force_frame, self.moment_frame, self.funcs, self.funcs_cg = _read_axes(r, aero)
+            self.items += [("aero-pre", f) for f in aero_pre]
+            for k in range(3):
+                self.items += [(f"force-{k}", f) for f in self.funcs[k]]
+                self.items += [(f"force-cg-{k}", f) for f in self.funcs_cg[k]]
+            for k in range(3, 6):
+                self.items += [(f"moment-{k}", f) for f in self.funcs[k]]
+            self.items += [("aero-post", f) for f in aero_post]
+        self.ext_raw = []
+        if ext is not None:
+            ext_pre, ext_post = _model_functions(r, ext)
+            self.ext_raw = _read_external(r, ext, cg)
+            self.items += [("ext-pre", f) for f in ext_pre]
+            for item in self.ext_raw:
+                fel = r.once(item[3], "function")
+                self.items.append(("ext-item", fel if fel is not None else item[3]))
+            self.items += [("ext-post", f) for f in ext_post]
+
+
+def _compile(r: Reader, comp: Compiler, order: _Order, supplied) -> dict[str, list]:
+    """Two passes over the functions in order: what the file defines, then
+    each compiled; the compiled nodes by kind, in order."""
+    for i, (kind, el) in enumerate(order.items):
         if el.tag == "function":
             if "name" in el.attrib:
                 comp.define(el, el.attrib["name"], "live" if kind == "ext-item" else "cached", i)
             comp.collect_tables(el)
-
-    # Pass 2: compile in order.
     compiled: dict[int, object] = {}
-    for i, (kind, el) in enumerate(order):
+    for i, (kind, el) in enumerate(order.items):
         comp.current = i
         comp.dep_stack = [-1]
         comp.in_aero_pre = kind == "aero-pre"
@@ -366,28 +362,32 @@ def load_vehicle(root: Path, name: str, extra_properties: Iterable[str] = ()) ->
             extra = ("apply_at_cg",) if kind.startswith("force") or kind.startswith("moment") else ("type",)
             node = comp.top_function(el, extra_attrs=extra)
             compiled[i] = named_top(node, el.attrib.get("name"))
-
     by_kind: dict[str, list] = {}
-    for i, (kind, _el) in enumerate(order):
+    for i, (kind, _el) in enumerate(order.items):
         by_kind.setdefault(kind, []).append(compiled[i])
-    ext_nodes = by_kind.get("ext-item", [])
+    return by_kind
+
+
+def _plan(order: _Order, by_kind: dict, aero: El | None, declared: dict, readers: dict, aerorp_in, cg) -> Plan:
+    """The force plan Vehicle evaluates; `readers` gains the wind and
+    stability transforms' angles where they are read."""
     ext_items = tuple(
         ExternalItem(kind, nm, frame, node, d, rb)
-        for (kind, nm, frame, _el, d, rb), node in zip(ext_raw, ext_nodes)
+        for (kind, nm, frame, _el, d, rb), node in zip(order.ext_raw, by_kind.get("ext-item", []))
     )
+    funcs, funcs_cg, force_frame, moment_frame = order.funcs, order.funcs_cg, order.force_frame, order.moment_frame
     has_forces = any(funcs[k] or funcs_cg[k] for k in range(3))
     needs_ab = (has_forces and force_frame in ("wind", "stability")) or (moment_frame != "body" and any(funcs[k] for k in range(3, 6))) \
         or any(item.frame == "wind" for item in ext_items)
     if aero is not None and moment_frame != "body" and not any(funcs[k] for k in range(3, 6)):
         moment_frame = "body"  # no moment functions: nothing to transform
-    readers = dict(comp.inputs)
     if needs_ab:  # the wind and stability transforms read the angles
         axes = [c for c in aero.children if c.tag == "axis"] if aero is not None else []
-        wind_items = [item[3] for item in ext_raw if item[2] == "wind"]
+        wind_items = [item[3] for item in order.ext_raw if item[2] == "wind"]
         ab_el = (axes or wind_items)[0]
         for prop in ("aero/alpha-rad", "aero/beta-rad"):
             readers.setdefault(prop, (ab_el.tag, ab_el.line))
-    plan = Plan(
+    return Plan(
         defaults=MappingProxyType(dict(declared)),
         aero_pre=tuple(by_kind.get("aero-pre", [])),
         force_axes=tuple(tuple(by_kind.get(f"force-{k}", [])) for k in range(3)),
@@ -402,10 +402,40 @@ def load_vehicle(root: Path, name: str, extra_properties: Iterable[str] = ()) ->
         ext_post=tuple(by_kind.get("ext-post", [])),
         rp_body_ft=structural_to_body_ft(aerorp_in, cg),
     )
+
+
+def load_vehicle(root: Path, name: str, extra_properties: Iterable[str] = ()) -> Vehicle:
+    """Read aircraft/<name>/<name>.xml under `root`.  `extra_properties` are
+    the properties the case supplies besides the engines' own
+    (ENGINE_PROPERTIES): its open-loop inputs (fcs/..., ...).  A property the
+    file reads that is none of these, nor defined or declared by the file,
+    nor a metrics/ or inertia/ constant, is an error."""
+    path, r, doc, sections = _read_document(root, name)
+    declared: dict[str, float] = {}
+    declared_where: dict[str, int] = {}
+    declare = _declarations(r, declared, declared_where)
+
+    metrics, aerorp_in = _read_metrics(r, sections["metrics"], declare)
+    empty_lbs, base_cg, base_J, pms = read_mass_balance(r, sections["mass_balance"], declare)
+    try:
+        weight, mass, cg, J = mass_properties(empty_lbs, base_cg, base_J, pms)
+    except ValueError:
+        r.fail(sections["mass_balance"], "the vehicle weighs nothing")
+    constants = {**metrics, **_inertia_constants(mass, weight, empty_lbs, cg, J)}
+
+    aero, ext = sections["aerodynamics"], sections["external_reactions"]
+    _open_models(r, aero, ext, declare)
+    supplied = frozenset(ENGINE_PROPERTIES) | frozenset(extra_properties)
+    comp = Compiler(r, constants, declared, supplied, metrics)
+    order = _Order(r, aero, ext, cg)
+    by_kind = _compile(r, comp, order, supplied)
+    readers = dict(comp.inputs)
+    plan = _plan(order, by_kind, aero, declared, readers, aerorp_in, cg)
     # every property the live items define, compiled for loads().values
+    # (after the readers are taken: the force plan does not read them)
     for nm in comp.live:
         if nm not in comp.live_compiled:
-            comp.current = len(order)
+            comp.current = len(order.items)
             comp.dep_stack = [-1]
             comp.in_aero_pre = False
             comp.compile_live(nm)

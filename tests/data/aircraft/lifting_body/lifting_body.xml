@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <?xml-stylesheet type="text/xsl" href="JSBSim.xsl"?>
 <!--
-  Test fixture for tests/test_vehicle.py (harness project, not a real
+  Test fixture for tests/test_vehicle_against_jsbsim.py (harness project, not a real
   vehicle): a lifting body exercising what harness.vehicle reads, each part
   held against the jsbsim wheel itself.
     - units: M2, M, IN, DEG, FT2, FT, KG, SLUG, N, LBS, SLUG*FT2, KG*M2;

@@ -16,6 +16,8 @@ import pytest
 
 from harness.vehicle import ENGINE_PROPERTIES, VehicleError, load_vehicle
 
+pytestmark = pytest.mark.jsbsim  # these run JSBSim
+
 ROOT = Path(__file__).resolve().parent.parent
 DATA = Path(__file__).resolve().parent / "data"
 NESC = ("nesc_sphere", "nesc_sphere_cd0", "nesc_brick", "nesc_brick_damped")
