@@ -151,3 +151,39 @@ def test_jsbsim_flies_the_case_planet(number):
     assert abs(j["radius_ft"].iloc[0] - (20902254.5305 + 30000.0)) < 1e-6
     assert np.max(np.abs(j["altitudeMsl_ft"] - a["altitudeMsl_ft"])) < 1e-5
     assert np.max(np.abs(j["localGravity_ft_s2"] - a["localGravity_ft_s2"])) < 1e-12 * 32.2
+
+
+def test_jsbsim_computes_each_frame_with_the_inputs_of_its_own_time():
+    """JSBSim's Run() advances the clock and propagates first, then computes
+    the forces at the new state and time (FGFDMExec::Run: IncrTime, then the
+    models from Propagate to Accelerations; FGScript sets its properties
+    after IncrTime).  The inputs set before run() therefore act at t + dt.
+    Bug found 2026-12-15 by `harness explain` on hl10_boost: the driver set
+    u(t) before the frame that computes t + dt, so every input reached
+    JSBSim one step late (5.7 ft of its 10.8 ft gap to the truth).
+    Independent check: at every output time, the aerodynamic pitching
+    moment JSBSim reports equals the vehicle file evaluated by the harness
+    (held to the jsbsim wheel by test_vehicle_against_jsbsim) at JSBSim's
+    own air data and the inputs of that time."""
+    from harness.models import rotations
+    from harness.models.air_data import AirData
+    from harness.vehicle.forces import ForceModel
+
+    case = dataclasses.replace(load_case(ROOT / "cases" / "hl10_boost.toml"), duration_s=3.0)  # the elevator ramp: -0.02 rad/s
+    vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
+    frame = engine_jsbsim.run_jsbsim(case)
+    forces = ForceModel(case, vehicle)
+    worst = 0.0
+    for _, row in frame.iloc[1:].iterrows():
+        q = np.array([row[f"quatEcefToBody_{k}"] for k in range(4)])
+        w_ib = np.radians([row[f"bodyAngularRateWrtEi_deg_s_{a}"] for a in ("Roll", "Pitch", "Yaw")])
+        w_eb = w_ib - rotations.dcm_from_quat(q) @ np.array([0.0, 0.0, case.planet.rotation_rad_s])  # no wind: the air rates
+        air = AirData(row["time"], row["dynamicPressure_lbf_ft2"], np.radians(row["alpha_deg"]), np.radians(row["beta_deg"]),
+                      row["trueAirspeed_ft_s"], row["mach"], *w_eb, row["airDensity_slug_ft3"], row["altitudeRadial_ft"],
+                      row["ambientTemperature_dgR"], row["ambientPressure_lbf_ft2"], row["speedOfSound_ft_s"])
+        mine = forces.loads(air).M_aero_body_ftlbf[1]
+        worst = max(worst, abs(mine - row["aero_bodyMoment_ftlbf_M"]) / abs(row["aero_bodyMoment_ftlbf_M"]))
+    # the columns carry JSBSim's doubles; the air data pass through degrees
+    # and back (a few ulp): 1e-9 relative is the identity check's limit, and
+    # one step of the ramp (1e-4 rad of elevator) moves the moment ~1e-3
+    assert worst < 1e-9

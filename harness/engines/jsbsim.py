@@ -19,8 +19,12 @@ What the case sets, and how (docs/jsbsim.md):
   (the IC trap of docs/jsbsim.md), Euler angles from geodetic NED,
   Earth-relative velocity, and body rates relative to ECEF (ic/p-rad_sec is
   Earth-relative: inertial case rates are converted).
-* wind and [[inputs]]: set before every step from the state and time at the
-  start of the step.
+* [[inputs]]: set before every step to their values at the end of the step,
+  the time whose forces that step computes (run() advances the clock and
+  propagates first, then runs the models: FGFDMExec::Run).
+* a sheared wind: set before every step from the height at the start of
+  the step, so it acts one step late (JSBSim's winds have no shear with
+  height; `[models] wind_sampling = "held"` flies the same in afrc).
 """
 
 from __future__ import annotations
@@ -186,7 +190,10 @@ def fly(case: Case) -> tuple:
         for j in range(every):
             if sheared:
                 _set_wind(fdm, case)
-            _set_inputs(fdm, case, (k * every + j) * case.dt_s)
+            # run() advances the clock and propagates first, then computes the
+            # forces at the new state and time (FGFDMExec::Run): the inputs set
+            # now act at the end of this step, as FGScript's would
+            _set_inputs(fdm, case, (k * every + j + 1) * case.dt_s)
             fdm.run()
         seconds += time.perf_counter() - t0
         rows.append(_row(fdm, case))
