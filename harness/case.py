@@ -26,7 +26,10 @@ from harness.models.units import RAD_PER_DEG
 ENGINES = tuple(_REGISTRY)
 GRAVITY_MODELS = ("point", "J2", "J4", "J8")
 DEFAULT_GRAVITY = {"wgs84": "J8", "jsbsim": "J2", "nesc": "J2"}
-AFRC_METHODS = ("tp_rk2", "rk2", "rk4")
+# "jsbsim": JSBSim's arrangement of per-state-group multistep integrators
+# (the case's [integrator.jsbsim] methods) on the TP's states
+# (harness.afrc.multistep), for `harness explain`.
+AFRC_METHODS = ("tp_rk2", "rk2", "rk4", "jsbsim")
 # JSBSim 1.3 FGPropagate integrator enum (docs/jsbsim.md), by value.
 JSBSIM_INTEGRATORS = (
     "none",
@@ -304,6 +307,31 @@ class Integrators:
     jsbsim: dict  # the four JSBSim integrator properties -> name
     reference_rtol: float
     reference_atol_ft: float
+    reference_method: str = "dop853"  # "jsbsim": JSBSim's integrators at dt_s on the ECI states (harness explain)
+
+
+@dataclass(frozen=True)
+class Models:
+    """The modelling choices of the Python engines that another simulation
+    may make differently, one switch each ([models]; `harness explain`
+    swaps them one at a time).  The defaults are the TP's."""
+
+    gravity_formula: str = "tp"  # "tp": TP eqs. (104)-(110); "jsbsim": FGInertial::GetGravityJ2's J2 in ECEF
+    atmosphere_height: str = "radial"  # the height the atmosphere is read at: "radial" (TP eq. (8), JSBSim's h-sl-ft) or "geodetic"
+    wind_frame: str = "geodetic"  # the case's NED wind: "geodetic" (rotated into lv) or "geocentric" (taken as lv, as the TP does)
+    geodesy: str = "tp"  # the reported geodetic latitude and altitude: "tp" (the exact quartic) or "fukushima" (JSBSim's)
+    input_sampling: str = "continuous"  # "held": each input at its value at the last multiple of dt_s
+    wind_sampling: str = "continuous"  # "held": the wind of the height at the last step point before (JSBSim's driver)
+
+
+MODEL_CHOICES = {
+    "gravity_formula": ("tp", "jsbsim"),
+    "atmosphere_height": ("radial", "geodetic"),
+    "wind_frame": ("geodetic", "geocentric"),
+    "geodesy": ("tp", "fukushima"),
+    "input_sampling": ("continuous", "held"),
+    "wind_sampling": ("continuous", "held"),
+}
 
 
 @dataclass(frozen=True)
@@ -339,6 +367,7 @@ class Case:
     identity: dict = field(default_factory=dict)  # quantity -> why a t = 0 difference is expected
     point_mass: PointMass | None = None  # the prescribed attitude of a point-mass case
     entry: Entry | None = None
+    models: Models = Models()
 
     @property
     def vehicle_xml(self) -> Path:
@@ -431,7 +460,9 @@ _ENTRY_SPEC = {
 }
 _AFRC_SPEC = {"method": _Text(default="tp_rk2", choices=AFRC_METHODS)}
 _JSBSIM_SPEC = {k: _Text(default=v, choices=JSBSIM_INTEGRATORS) for k, v in JSBSIM_DEFAULT_INTEGRATORS.items()}
+_MODELS_SPEC = {k: _Text(default=getattr(Models(), k), choices=v) for k, v in MODEL_CHOICES.items()}
 _REFERENCE_SPEC = {
+    "method": _Text(default="dop853", choices=("dop853", "jsbsim")),
     "rtol": _Num(default=1e-12, lo=0.0, lo_open=True, hi=1e-3),
     "atol_ft": _Num(default=1e-9, lo=0.0, lo_open=True, hi=1.0),
 }
@@ -445,7 +476,7 @@ _TOLERANCE_SPEC = {
     "regression": _Num(default=0.1, lo=0.0, hi=1e6),
 }
 
-_TOP_SECTIONS = ("case", "planet", "initial", "wind", "inputs", "point_mass", "entry", "integrator", "tolerances", "identity")
+_TOP_SECTIONS = ("case", "planet", "initial", "wind", "inputs", "point_mass", "entry", "integrator", "models", "tolerances", "identity")
 # harness.compare.identity.QUANTITIES: what the t = 0 identity check compares
 IDENTITY_QUANTITIES = ("position", "velocity", "attitude", "rates", "mass", "cg", "inertia", "aero_force", "aero_moment", "external_force", "external_moment")
 
@@ -533,7 +564,7 @@ def _resolve_integrators(raw, where: _Where) -> Integrators:
         if name in JSBSIM_ATTITUDE_ONLY and key != "position_rotational":
             jsb_where.child(key).fail(f"{name!r} is only available for position_rotational (the attitude integrator)")
     reference = _fields(raw.get("reference", {}), where.child("reference"), _REFERENCE_SPEC)
-    return Integrators(afrc["method"], jsbsim, reference["rtol"], reference["atol_ft"])
+    return Integrators(afrc["method"], jsbsim, reference["rtol"], reference["atol_ft"], reference["method"])
 
 
 def _resolve_tolerances(raw, where: _Where, engines: tuple[str, ...]) -> tuple[Tolerance, ...]:
@@ -612,6 +643,7 @@ def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
     if "point_mass" in raw:
         point_mass = _resolve_point_mass(raw["point_mass"], top.child("point_mass"), duration, meta["engines"])
     entry = Entry(**_fields(raw["entry"], top.child("entry"), _ENTRY_SPEC)) if "entry" in raw else None
+    models = Models(**_fields(raw.get("models", {}), top.child("models"), _MODELS_SPEC))
     vehicle, root = _resolve_vehicle(meta["vehicle"], Path(path), root, where_case.child("vehicle"))
     return Case(
         path=Path(path),
@@ -634,6 +666,7 @@ def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
         identity=identity,
         point_mass=point_mass,
         entry=entry,
+        models=models,
     )
 
 
@@ -744,9 +777,12 @@ def render_case(case: Case) -> str:
         (k, v, "JSBSim default" if JSBSIM_DEFAULT_INTEGRATORS[k] == v else "") for k, v in ints.jsbsim.items()
     ])
     lines += _toml_table("integrator.reference", [
+        ("method", ints.reference_method, "the truth" if ints.reference_method == "dop853" else "JSBSim's integrators on the ECI states"),
         ("rtol", ints.reference_rtol, "scipy DOP853"),
         ("atol_ft", ints.reference_atol_ft, ""),
     ])
+    lines += _toml_table("models", [(k, getattr(case.models, k), "" if getattr(case.models, k) == getattr(Models(), k) else "not the TP's")
+                                     for k in MODEL_CHOICES])
     if case.identity:
         lines += _toml_table("identity", [(q, reason, "expected t=0 difference") for q, reason in case.identity.items()])
     for t in case.tolerances:

@@ -1,4 +1,4 @@
-"""Command line: `harness check | run | bench | gate | report | view`.
+"""Command line: `harness check | run | bench | gate | report | explain | view`.
 
 Exit codes: 0 all good, 1 a run failed, 2 unusable input (one line on
 stderr naming the file, the field and what is wrong; never a traceback).
@@ -257,6 +257,16 @@ def _report(args) -> int:
     t0 = time.perf_counter()
     results = fly_cases(paths, args.workers, _progress_bar, then=report.section, keep_frames=False)
     sections = report.sections(results)
+    if args.explain:
+        from harness.explain import ExplainError, explain
+
+        for r, section in zip(results, sections):
+            if r.error or r.failures or not {"afrc", "jsbsim"} <= set(r.engines):
+                continue
+            try:
+                section["explain"] = explain(r.path, cache=Path(args.out) / "explain-cache", workers=args.workers, progress=_progress_line)
+            except ExplainError as exc:
+                section["error"] = f"explain: {exc}"
     bad = [r for r in sections if r["bad_input"]]
     for r in bad:
         print(f"harness report: {r['error']}", file=sys.stderr)
@@ -267,6 +277,42 @@ def _report(args) -> int:
     if bad:
         return EXIT_BAD_INPUT
     return EXIT_RUN_FAILED if failed else EXIT_OK
+
+
+def _explain(args) -> int:
+    from harness.explain import ExplainError, explain
+    from harness.pipeline import BadInput
+    from harness.sinks import explanation
+
+    pair = tuple(args.pair.split("-"))
+    if len(pair) != 2:
+        print(f"harness explain: --pair {args.pair}: expected two engines, as afrc-jsbsim", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    cache = Path(args.cache) if args.cache else (Path(args.out) / "cache" if args.out else Path("out") / "explain-cache")
+    try:
+        result = explain(args.case, pair, cache=cache, workers=args.workers, progress=_progress_line)
+    except BadInput as exc:
+        print(f"harness explain: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except ExplainError as exc:  # a flight failed
+        print(f"harness explain: {exc}", file=sys.stderr)
+        return EXIT_RUN_FAILED
+    print(explanation.table(result))
+    out = Path(args.out) if args.out else Path("out") / result["case"] / "explain"
+    try:
+        files = explanation.write(result, out, rrd=not args.no_recording)
+    except RuntimeError as exc:
+        print(f"harness explain: {exc}", file=sys.stderr)
+        return EXIT_RUN_FAILED
+    print(f"wrote {', '.join(files)} in {out}")
+    return EXIT_OK
+
+
+def _progress_line(done: int, total: int, label: str, stream=sys.stderr) -> None:
+    """k/N on one line that rewrites itself on a terminal, one line a step in a log."""
+    end = "\n" if done == total or not stream.isatty() else ""
+    stream.write(("\r\033[K" if stream.isatty() else "") + f"[{done}/{total}] {label}" + end)
+    stream.flush()
 
 
 def _view(args) -> int:
@@ -316,7 +362,16 @@ def build_parser() -> argparse.ArgumentParser:
     report_p.add_argument("cases", nargs="+", metavar="CASE", help="case files or folders of them")
     report_p.add_argument("--out", metavar="DIR", required=True, help="output folder (report.html, report.md, plots/)")
     report_p.add_argument("--workers", type=int, help="parallel processes (default: one per core)")
+    report_p.add_argument("--explain", action="store_true", help="also explain each afrc-jsbsim gap (harness explain: about a minute a case)")
     report_p.set_defaults(run=_report)
+    explain_p = sub.add_parser("explain", help="attribute a pair's disagreement to its causes: convergence in dt and one model switch at a time")
+    explain_p.add_argument("case", metavar="CASE", help="case file (cases/*.toml)")
+    explain_p.add_argument("--pair", default="afrc-jsbsim", help="the two engines (default afrc-jsbsim)")
+    explain_p.add_argument("--out", metavar="DIR", help="output folder (default out/<case name>/explain)")
+    explain_p.add_argument("--cache", metavar="DIR", help="where each flight is kept by its content hash (default DIR/cache, or out/explain-cache)")
+    explain_p.add_argument("--workers", type=int, help="parallel processes (default: one per core)")
+    explain_p.add_argument("--no-recording", action="store_true", help="skip explain.rrd")
+    explain_p.set_defaults(run=_explain)
     view = sub.add_parser("view", help="open a recording (DIR/run.rrd) in the Rerun viewer")
     view.add_argument("recording", metavar="RRD")
     view.set_defaults(run=_view)

@@ -26,6 +26,7 @@ LAYERS = (
     ("harness.compare",),
     ("harness.engines",),
     ("harness.pipeline",),
+    ("harness.explain",),
     ("harness.sinks",),
     ("harness.cli", "harness.__main__"),
 )
@@ -106,11 +107,12 @@ def test_the_afrc_kernel_imports_only_numbers():
 def test_engine_names_live_in_the_registry_alone():
     """Adding an engine touches the registry and its own module: no module
     outside harness/engines/ spells an engine's name in its code, except
-    the case schema's per-engine integrator tables (harness.case) and the
-    bench's headline afrc / jsbsim ratio (harness.cli)."""
+    the case schema's per-engine integrator tables (harness.case), the
+    bench's headline afrc / jsbsim ratio (harness.cli) and the attribution,
+    which knows the modelling choices of afrc and jsbsim (harness.explain)."""
     from harness.engines import ENGINES
 
-    allowed = {"harness.case", "harness.cli"}
+    allowed = {"harness.case", "harness.cli", "harness.explain"}
     for module, path in MODULES.items():
         if module.startswith("harness.engines") or module in allowed:
             continue

@@ -25,7 +25,7 @@ import numpy as np
 from harness.afrc.state import DR
 from harness.models.atmosphere import us1976
 from harness.models.geodesy import tp_geodetic_scalar
-from harness.models.gravity import gravity_lv_kernel
+from harness.models.gravity import gravity_lv_jsbsim, gravity_lv_kernel
 from harness.jit import njit, shared
 from harness.models.air_data import AirData, ForceFunction
 
@@ -49,6 +49,12 @@ class Params(NamedTuple):
     wind_ned_fps: tuple  # steady wind, geodetic NED
     wind_shear_ned_per_s: tuple  # d(wind)/d(alt_gd), (ft/s)/ft
     force_model: ForceFunction
+    # The model switches of a case's [models] (harness.case.Models), as the
+    # compiled kernel reads them; the defaults are the TP's.
+    gravity_jsbsim: int = 0  # 1: JSBSim's J2 formula (gravity_lv_jsbsim), J2 alone
+    atmosphere_geodetic: int = 0  # 1: the atmosphere at the geodetic height, not the TP's h
+    wind_geocentric: int = 0  # 1: the NED wind taken as lv components (the TP's simplification)
+    hold_dt_s: float = 0.0  # > 0: the force model sees the time of the last multiple of it (held inputs)
 
     def constants(self) -> "Constants":
         """As the compiled kernel takes them: zonal a float array, the wind
@@ -98,6 +104,8 @@ def wind_lv(lat_gc: float, r_ft: float, c: Constants) -> tuple[float, float, flo
         return 0.0, 0.0, 0.0
     lat_gd, alt_gd, _ = tp_geodetic_scalar(r_ft, lat_gc, c.semimajor_ft, c.semiminor_ft)
     wn, we, wd = wn + sn * alt_gd, we + se * alt_gd, wd + sd * alt_gd
+    if c.wind_geocentric:
+        return wn, we, wd
     delta = lat_gd - lat_gc
     cos_d, sin_d = math.cos(delta), math.sin(delta)
     # lv = R_y(delta) ned (harness.models.rotations.T_ned2lv)
@@ -132,13 +140,17 @@ def airmass(x, c: Constants):
     vt = math.sqrt(uw2 + vb * vb)  # eq. (18)
     alpha = math.atan2(wb, ub) if uw2 > 0.0 else 0.0  # eq. (19)
     beta = math.atan2(vb, math.sqrt(uw2)) if vt > 0.0 else 0.0  # eq. (199), the atan2 form of eq. (20)
-    temperature, pressure, rho, sound = us1976(h_ft)
+    h_atmosphere = tp_geodetic_scalar(r_ft, lam, c.semimajor_ft, c.semiminor_ft)[1] if c.atmosphere_geodetic else h_ft
+    temperature, pressure, rho, sound = us1976(h_atmosphere)
     mach = vt / sound  # eq. (22)
     qbar = 0.5 * rho * vt * vt  # eq. (23)
     # Body rate relative to the air mass (which turns with the Earth): the
     # inertial rate less the Earth rate, whose lv components are eq. (175).
     we_b = _mul(D, (c.omega_rad_s * cos_lam, 0.0, -c.omega_rad_s * sin_lam))
-    air = (t, qbar, alpha, beta, vt, mach, pb - we_b[0], qb - we_b[1], rb - we_b[2], rho, h_ft, temperature, pressure, sound)
+    # held inputs: the force model's clock stops at the last multiple of
+    # hold_dt_s (1e-6 of a step absorbs the round-off of the summed time)
+    t_forces = c.hold_dt_s * math.floor(t / c.hold_dt_s + 1e-6) if c.hold_dt_s > 0.0 else t
+    air = (t_forces, qbar, alpha, beta, vt, mach, pb - we_b[0], qb - we_b[1], rb - we_b[2], rho, h_ft, temperature, pressure, sound)
     return air, (r_ft, r_local, cos_lam, sin_lam, u_h, cos_psih, sin_psih, u_lv, v_lv, w_lv, D)
 
 
@@ -155,7 +167,10 @@ def rates(x, c: Constants, geometry, loads):
     fx, fy, fz, mx, my, mz = loads
     m = c.mass_slug
     a_b = (fx / m, fy / m, fz / m)  # eq. (28)
-    g_north, g_down = gravity_lv_kernel(r_ft, lam, c.gm_ft3_s2, c.semimajor_ft, c.zonal)
+    if c.gravity_jsbsim:
+        g_north, g_down = gravity_lv_jsbsim(r_ft, lam, c.gm_ft3_s2, c.semimajor_ft, c.zonal[0] if len(c.zonal) else 0.0)
+    else:
+        g_north, g_down = gravity_lv_kernel(r_ft, lam, c.gm_ft3_s2, c.semimajor_ft, c.zonal)
     a_lv_f = _mul_t(D, a_b)
     a_lv = (a_lv_f[0] + g_north, a_lv_f[1], a_lv_f[2] + g_down)  # eq. (29)
     a_xh = cos_psih * a_lv[0] + sin_psih * a_lv[1]  # eq. (30)

@@ -101,3 +101,14 @@ class Timing:
     @property
     def us_per_step(self) -> float:
         return 1e6 * self.seconds / self.steps if self.steps else float("nan")
+
+
+def reported_geodesy(frame, case: Case):
+    """The frame's geodetic latitude and altitude by the method the case's
+    [models] geodesy names: the TP's exact quartic (as computed) or
+    JSBSim's Fukushima step, from the frame's own ECEF positions."""
+    if case.models.geodesy == "fukushima":
+        r = frame[[f"gePosition_ft_{a}" for a in "XYZ"]].to_numpy()
+        lat, _, alt = geodesy.ecef_to_geodetic(r, case.planet, "fukushima")
+        frame["latitude_deg"], frame["altitudeMsl_ft"] = np.degrees(lat), alt
+    return frame

@@ -27,11 +27,12 @@ import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
 
+from harness.afrc import multistep
 from harness.models import geodesy, gravity, rotations
 from harness.models.air_data import AirData, ForceFunction
 from harness.models.atmosphere import us1976
 from harness.case import Case, PointMass
-from harness.engines.common import RowStream, T_lv2b_point_mass, Timing, initial_physical, path_angles, trajectory_row
+from harness.engines.common import RowStream, T_lv2b_point_mass, Timing, initial_physical, path_angles, reported_geodesy, trajectory_row
 from harness.models.planet import Planet
 from harness.vehicle import Vehicle
 from harness.vehicle.forces import ForceModel
@@ -147,10 +148,49 @@ def integrate(model: ReferenceModel, y0: np.ndarray, times_s, rtol: float, atol_
     return [states[float(t)] for t in times_s]
 
 
+def integrate_multistep(model, y0: np.ndarray, case: Case, on_state) -> None:
+    """JSBSim's integrators (the case's [integrator.jsbsim]) at the case's
+    dt_s on these ECI states, which are JSBSim's own (FGPropagate: ECI
+    position and velocity, ECI->body quaternion, body rates relative to
+    ECI): what JSBSim's integration does to the truth model.  As the JSBSim
+    engine flies: inputs at the time of each derivative, a held wind
+    ([models] wind_sampling = "held") one step late (none in the t = 0
+    derivative, which JSBSim's run_ic computes before the engine sets the
+    wind; then the wind of the height of the step point before); the
+    quaternion normalised as FGQuaternion::Normalize does, once
+    |q| is off 1 by 1e-10."""
+    groups = multistep.ECI_GROUPS if len(y0) > 6 else {k: v for k, v in multistep.ECI_GROUPS.items() if v.stop <= 6}
+    methods = {k: v for k, v in case.integrators.jsbsim.items() if k in groups}
+    steps = multistep.Multistep(methods, groups)
+    held = case.models.wind_sampling == "held"
+    inner = model.model if isinstance(model, _Counting) else model
+    every = case.steps_per_output
+    y = y0.copy()
+    on_state(0.0, y.copy())
+    height_ft = None
+    for n in range(case.n_steps):
+        t = n * case.dt_s
+        if held:  # one step late: none at t = 0 (run_ic), then the height of the step point before
+            state = inner.evaluate(t, y)
+            here = float(geodesy.ecef_to_geodetic(state["r_ecef_ft"], inner.planet, "tp")[2])
+            inner.wind = np.zeros(3) if height_ft is None else np.asarray(case.wind.ned_fps(height_ft), dtype=float)
+            inner.shear = np.zeros(3)
+            height_ft = here
+        y = steps.step(y, model.rhs(t, y), case.dt_s)
+        if len(y) > 6:
+            norm = np.linalg.norm(y[6:10])
+            if abs(norm - 1.0) >= 1e-10:
+                y[6:10] /= norm
+        if (n + 1) % every == 0:
+            on_state((n + 1) // every * case.output_dt_s, y.copy())
+
+
 def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows=None) -> pd.DataFrame:
     forces = ForceModel(case, vehicle)
     pm = case.point_mass
-    model = ReferenceModel(case.planet, case.gravity, vehicle.mass_slug, vehicle.inertia_slug_ft2, forces, case.wind.steady_fps, case.wind.shear_fps_per_ft, pm)
+    # [models] gravity_formula = "jsbsim": JSBSim's J2 formula (J2 alone, as JSBSim has it)
+    gravity_model = "jsbsim" if case.models.gravity_formula == "jsbsim" and case.gravity != "point" else case.gravity
+    model = ReferenceModel(case.planet, gravity_model, vehicle.mass_slug, vehicle.inertia_slug_ft2, forces, case.wind.steady_fps, case.wind.shear_fps_per_ft, pm)
     start = initial_physical(case)
     y0 = initial_state(start["r_ecef_ft"], start["v_ecef_rel_fps"], start["T_ecef2b"], start["w_ib_b_rad_s"], case.planet)
     if pm is not None:
@@ -170,12 +210,16 @@ def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None, on
         output_s += time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    integrate(counting, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft, breaks, on_state)
+    if case.integrators.reference_method == "jsbsim":
+        integrate_multistep(counting, y0, case, on_state)
+    else:
+        integrate(counting, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft, breaks, on_state)
     timing = timing or Timing()
     timing.seconds += time.perf_counter() - t0 - output_s
     timing.steps += round(case.duration_s / case.dt_s)
     timing.evaluations = counting.calls
-    return pd.DataFrame(rows)
+    return reported_geodesy(pd.DataFrame(rows), case)
+
 
 class _Counting:
     """Counts right-hand-side evaluations of a ReferenceModel."""

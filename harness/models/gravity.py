@@ -155,6 +155,26 @@ def gravity_lv_kernel(r_ft: float, lat_gc_rad: float, gm_ft3_s2: float, semimajo
     return north, down
 
 
+@njit
+def gravity_lv_jsbsim(r_ft: float, lat_gc_rad: float, gm_ft3_s2: float, semimajor_ft: float, j2: float) -> tuple[float, float]:
+    """(north, down) in the geocentric lv-frame of JSBSim's J2 formula
+    (FGInertial::GetGravityJ2, as gravity_ecef_jsbsim) at the point of
+    radius R and geocentric latitude lam on the meridian through the ECEF
+    X axis (a zonal field is the same on every meridian), rotated into lv
+    with TP eqs. (108), (110): the AFRC kernel's `gravity_formula =
+    "jsbsim"`.  The same field as gravity_lv_kernel with (J2,) in other
+    arithmetic: they differ by round-off (tests/test_gravity.py)."""
+    s = math.sin(lat_gc_rad)
+    c = math.cos(lat_gc_rad)
+    x, z = r_ft * c, r_ft * s
+    adivr = semimajor_ft / r_ft
+    pre_common = 1.5 * j2 * adivr * adivr
+    gm_over_r2 = gm_ft3_s2 / (r_ft * r_ft)
+    gx = -gm_over_r2 * ((1.0 + pre_common * (1.0 - 5.0 * (s * s))) * x / r_ft)
+    gz = -gm_over_r2 * ((1.0 + pre_common * (3.0 - 5.0 * (s * s))) * z / r_ft)
+    return -gx * s + gz * c, -gx * c - gz * s
+
+
 def gravity_lv_scalar(r_ft: float, lat_gc_rad: float, gm_ft3_s2: float, semimajor_ft: float, zonal) -> tuple[float, float]:
     """`gravity_lv_kernel` with `zonal` as any sequence, () for point mass."""
     return gravity_lv_kernel(r_ft, lat_gc_rad, gm_ft3_s2, semimajor_ft, np.asarray(zonal, dtype=float))

@@ -193,7 +193,7 @@ def time_ns(times) -> np.ndarray:
     return np.rint(np.asarray(times, dtype=np.float64) * 1e9).astype(np.int64)
 
 
-def _time_column(frame: pd.DataFrame):
+def time_column(frame: pd.DataFrame):
     import rerun as rr
 
     if "time" not in frame.columns:
@@ -416,7 +416,7 @@ class _Scene:
                 transform = rr.Transform3D.columns(translation=p.astype(np.float32), quaternion=q_xyzw.astype(np.float32))
             else:
                 transform = rr.Transform3D.columns(translation=p.astype(np.float32))
-            rec.send_columns(vehicle, indexes=[_time_column(self.flown[engine])], columns=transform)
+            rec.send_columns(vehicle, indexes=[time_column(self.flown[engine])], columns=transform)
 
 
 # --------------------------------------------------------------------------
@@ -584,7 +584,7 @@ def _log_quantities(rec, engine: str, frame: pd.DataFrame, quantities, columns: 
     (`columns`: frame's, when the caller has them already)."""
     if not len(frame) or not quantities:
         return
-    index = _time_column(frame)
+    index = time_column(frame)
     columns = columns or _Columns(frame)
     for group, q in quantities:
         _send_scalars(rec, entity_path(engine, group, q.name), index, columns, q, engine, engine_color(engine))
@@ -598,11 +598,11 @@ def _log_results(rec, case, trajectories, differences, model_differences, proper
         frame = differences[pair]
         if not len(frame):
             continue
-        index = _time_column(frame)
+        index = time_column(frame)
         for q in quantities:
             _send_scalars(rec, entity_path("diff", pair, q.name), index, plan.columns[("diff", pair)], q, pair, pair_color(pair))
     if plan.model and len(model_differences):
-        index = _time_column(model_differences)
+        index = time_column(model_differences)
         for group, q in plan.model:
             _send_scalars(rec, entity_path("model", *group, q.name), index, plan.columns[("model", None)], q, "/".join((*group, q.name)), MODEL_COLOR)
     scene.log(rec, case.planet)

@@ -414,6 +414,27 @@ def _case_blocks(r):
         out.append(("h3", "Plots"))
         for key, title, png in r["plots"]:
             out.append(("plot", (key, title, png)))
+    if r.get("explain"):
+        out += explain_blocks(r["explain"])
+    return out
+
+
+def explain_blocks(e) -> list:
+    """`harness report --explain`: the attribution table (forward order),
+    the waterfall chart and the convergence plots (harness.explain)."""
+    from harness.sinks import explanation
+
+    a = e["attribution"]
+    units = explanation.UNITS
+    out = [("h3", f"Why {a['pair']} differ (harness explain)"),
+           ("p", "From the first engine as flown, one modelling choice at a time switched to the second's and flown; "
+                 f"the residual is what is left.  Residual / gap: {', '.join(f'{q} {_g(v)}' for q, v in a['residual_fraction'].items())}.")]
+    rows = [[("gap as flown", None), *((_g(a["gap"][q]["max"]), None) for q in units), ("", None)]]
+    rows += [[(f"- {r['cause']}", None), *((_g(r["moves"][q]["max"]), None) for q in units), (r["why"], None)] for r in a["forward"]]
+    rows.append([("= residual", None), *((_g(a["residual"][q]["max"]), None) for q in units), ("", None)])
+    out.append(("table", ("explain", ["cause", *units, "what changes"], rows)))
+    out.append(("plot", ("waterfall", "The gap and what each cause moves", explanation.waterfall_png(e))))
+    out.append(("plot", ("convergence", "Convergence of each fixed-step engine in dt", explanation.convergence_png(e))))
     return out
 
 
