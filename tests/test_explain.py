@@ -122,9 +122,14 @@ def test_explain_attributes_the_wind_of_case_8_and_caches_its_flights(tmp_path):
     path = tmp_path / "cases" / "nesc_atmos_08.toml"
     path.write_text(text)
     out = tmp_path / "explain"
-    done = subprocess.run([sys.executable, "-m", "harness", "explain", str(path), "--out", str(out), "--no-recording"],
+    done = subprocess.run([sys.executable, "-m", "harness", "explain", str(path), "--out", str(out)],
                           capture_output=True, text=True, cwd=ROOT, timeout=600)
     assert done.returncode == 0, done.stderr
+    # explain.rrd: the gap after every switch, three quantities, both orders
+    from test_recording import Recording
+
+    entities = {e for e in Recording(out / "explain.rrd").entities if e.startswith("/explain/")}
+    assert len(entities) == 2 * 4 * 3, sorted(entities)
     result = json.loads((out / "explain.json").read_text())
     a = result["attribution"]
     forward = {r["cause"]: r for r in a["forward"]}
