@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -289,6 +290,15 @@ def _explain(args) -> int:
         print(f"harness explain: --pair {args.pair}: expected two engines, as afrc-jsbsim", file=sys.stderr)
         return EXIT_BAD_INPUT
     cache = Path(args.cache) if args.cache else (Path(args.out) / "cache" if args.out else Path("out") / "explain-cache")
+    for option, folder in (("--out", Path(args.out) if args.out else None), ("--cache", cache)):
+        try:  # before anything flies
+            if folder is not None:
+                folder.mkdir(parents=True, exist_ok=True)
+                if not os.access(folder, os.W_OK):
+                    raise PermissionError(f"{folder}: not writable")
+        except OSError as exc:
+            print(f"harness explain: {option} {folder}: {exc.strerror or exc}", file=sys.stderr)
+            return EXIT_BAD_INPUT
     try:
         result = explain(args.case, pair, cache=cache, workers=args.workers, progress=_progress_line)
     except BadInput as exc:
@@ -301,7 +311,7 @@ def _explain(args) -> int:
     out = Path(args.out) if args.out else Path("out") / result["case"] / "explain"
     try:
         files = explanation.write(result, out, rrd=not args.no_recording)
-    except RuntimeError as exc:
+    except (RuntimeError, OSError) as exc:
         print(f"harness explain: {exc}", file=sys.stderr)
         return EXIT_RUN_FAILED
     print(f"wrote {', '.join(files)} in {out}")

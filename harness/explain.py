@@ -43,6 +43,7 @@ import numpy as np
 import pandas as pd
 
 from harness import compare
+from harness.afrc import multistep
 from harness.afrc.multistep import ORDERS as MULTISTEP_ORDERS
 from harness.case import Case, render_case
 from harness.pipeline import BadInput, fly, load
@@ -77,10 +78,13 @@ class Flight:
     engine: str
 
     def key(self) -> str:
-        """The content hash: the resolved case, the engine, the aircraft
-        file and the harness source."""
+        """The content hash of what reaches the engine: the resolved case
+        without its path, title, claims and tolerances, the engine, the
+        aircraft file, the harness source and the versions of the packages
+        that fly it."""
+        flown = dataclasses.replace(self.case, path=Path("case.toml"), title="", verifies=(), tolerances=(), identity={})
         h = hashlib.sha256()
-        h.update(render_case(self.case).encode())
+        h.update("\n".join(render_case(flown).splitlines()[1:]).encode())  # the first line names the file
         h.update(self.engine.encode())
         h.update(Path(self.case.vehicle_xml).read_bytes())
         h.update(_source_hash().encode())
@@ -93,9 +97,13 @@ _SOURCE_HASH: str | None = None
 def _source_hash() -> str:
     global _SOURCE_HASH
     if _SOURCE_HASH is None:
+        from importlib import metadata
+
         h = hashlib.sha256()
         for path in sorted(Path(__file__).resolve().parent.rglob("*.py")):
             h.update(path.read_bytes())
+        for package in ("jsbsim", "numpy", "scipy", "numba"):
+            h.update(f"{package} {metadata.version(package)}".encode())
         _SOURCE_HASH = h.hexdigest()
     return _SOURCE_HASH
 
@@ -103,7 +111,10 @@ def _source_hash() -> str:
 def _fly_one(flight: Flight, cache: Path | None) -> pd.DataFrame:
     path = cache / f"{flight.key()}.parquet" if cache is not None else None
     if path is not None and path.is_file():
-        return pd.read_parquet(path)
+        try:
+            return pd.read_parquet(path)
+        except Exception:  # a damaged cache file (an interrupted copy, a full disk): fly it again
+            path.unlink(missing_ok=True)
     case, vehicle, names = load(flight.case, [flight.engine])
     result = fly(case, vehicle, names)
     if result.failures:
@@ -119,14 +130,19 @@ def _fly_one(flight: Flight, cache: Path | None) -> pd.DataFrame:
 
 def fly_all(flights: list[Flight], cache: Path | None, workers: int | None = None, progress=None) -> dict[str, pd.DataFrame]:
     """Every flight (its label -> trajectory), in parallel processes."""
+    by_key: dict[str, list[Flight]] = {}
+    for f in flights:  # the same flight under two labels flies once
+        by_key.setdefault(f.key(), []).append(f)
     out = {}
-    workers = max(1, workers or min(len(flights), os.cpu_count() or 1))
+    workers = max(1, workers or min(len(by_key), os.cpu_count() or 1))
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        futures = {pool.submit(_fly_one, f, cache): f for f in flights}
-        for future in as_completed(futures):
-            out[futures[future].label] = future.result()
+        futures = {pool.submit(_fly_one, same[0], cache): same for same in by_key.values()}
+        for done, future in enumerate(as_completed(futures), 1):
+            frame = future.result()
+            for f in futures[future]:
+                out[f.label] = frame
             if progress:
-                progress(len(out), len(flights), futures[future].label)
+                progress(done, len(futures), futures[future][0].label)
     return out
 
 
@@ -190,31 +206,36 @@ def convergence(case: Case, frames: dict[str, pd.DataFrame]) -> list[dict]:
         entry = {"engine": name, "dt_s": dts, "theoretical_order": theory, "quantities": {}}
         for q in QUANTITIES:
             d = [s[q] for s in successive]
-            orders = [math.log2(d[i] / d[i + 1]) if d[i + 1] > 0 and d[i] > 0 else math.nan for i in range(len(d) - 1)]
             walk = math.sqrt(case.n_steps * LADDER[-1])
             floor = (ULP_UNIT if q == "attitude_error_rad" else ULP_AT_EARTH_RADIUS_FT) * walk
-            asymptotic = len(orders) >= 2 and all(math.isfinite(o) for o in orders) and abs(orders[-1] - orders[-2]) <= ASYMPTOTIC_TOLERANCE
-            round_off = bool(d) and max(d) < floor
-            asymptotic = asymptotic and not round_off
-            entry["quantities"][q] = {
+            # an order is read only from two successive differences above the round-off floor
+            orders = [math.log2(d[i] / d[i + 1]) if d[i] > floor and d[i + 1] > floor else math.nan for i in range(len(d) - 1)]
+            round_off = bool(d) and min(d) <= floor
+            finite = [o for o in orders if math.isfinite(o)]
+            asymptotic = len(finite) >= 2 and finite[-1] > 0 and abs(finite[-1] - finite[-2]) <= ASYMPTOTIC_TOLERANCE
+            info = {
                 "successive_differences": d, "observed_orders": orders, "asymptotic": asymptotic,
                 "round_off": round_off, "round_off_floor": floor,
                 "vs_truth": [worst_difference(r, truth, planet)[q] for r in rungs],
+                # Richardson with this quantity's own order, where the ladder is in the asymptotic range
+                "order_used": finite[-1] if asymptotic else math.nan,
+                "integration_error_at_dt": math.nan,
+                "model_difference": math.nan,
             }
-        p = entry["quantities"]["position_error_ft"]
-        order = p["observed_orders"][-1] if p["asymptotic"] else theory
-        entry["order_used"] = order
-        limit = _extrapolate(rungs[-1], rungs[-2], order)
-        entry["integration_error_at_dt"] = worst_difference(rungs[0], limit, planet)
-        entry["model_difference"] = worst_difference(limit, truth, planet)
+            if asymptotic:
+                limit = _extrapolate(rungs[-1], rungs[-2], info["order_used"])
+                info["integration_error_at_dt"] = worst_difference(rungs[0], limit, planet)[q]
+                info["model_difference"] = worst_difference(limit, truth, planet)[q]
+            entry["quantities"][q] = info
         out.append(entry)
     truth_error = worst_difference(truth, truth_loose, planet)
     return out, truth_error
 
 
 def convergence_flights(case: Case) -> list[Flight]:
-    flights = [Flight("truth", case, "reference"),
-               Flight("truth rtol x100", variant(case, rtol=min(1e-3, case.integrators.reference_rtol * 100)), "reference")]
+    truth = variant(case, reference_method="dop853")  # the truth whatever the case flies its reference with
+    flights = [Flight("truth", truth, "reference"),
+               Flight("truth rtol x100", variant(truth, rtol=min(1e-3, case.integrators.reference_rtol * 100)), "reference")]
     for name, engine, c, _theory in _ladder_engines(case):
         flights += [Flight(f"{name} dt/{k}", variant(c, dt_s=case.dt_s / k), engine) for k in LADDER]
     return flights
@@ -308,8 +329,9 @@ def explain(path, pair=("afrc", "jsbsim"), cache: Path | None = None, workers: i
         raise BadInput(f"--pair {'-'.join(pair)}: {case.path} flies {', '.join(case.engines)}")
     try:
         _switches(case, pair)  # an unknown pair fails before anything flies
-    except ExplainError as exc:
-        raise BadInput(str(exc)) from None
+        multistep.check_methods(case.integrators.jsbsim)  # the integration switch emulates them
+    except (ExplainError, multistep.EmulationError) as exc:
+        raise BadInput(f"{case.path}: {exc}") from None
     flights = convergence_flights(case) + attribution_flights(case, pair)
     frames = fly_all(flights, cache, workers, progress)
     ladders, truth_error = convergence(case, frames)

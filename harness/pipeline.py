@@ -226,13 +226,13 @@ def fly_cases(paths, workers: int | None = None, progress=None, then=None, keep_
     workers = max(1, workers or min(len(paths), os.cpu_count() or 1))
     results = {}
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        futures = {pool.submit(_fly_in_worker, p, then, keep_frames): p for p in paths}
+        futures = {pool.submit(_fly_in_worker, p, then, keep_frames): k for k, p in enumerate(paths)}
         for future in as_completed(futures):
-            path = futures[future]
+            k = futures[future]
             try:
-                results[path] = future.result()
+                results[k] = future.result()
             except Exception as exc:  # a worker that died
-                results[path] = Result(path, failures={"worker": f"{type(exc).__name__}: {exc}"})
+                results[k] = Result(paths[k], failures={"worker": f"{type(exc).__name__}: {exc}"})
             if progress:
-                progress(len(results), len(paths), results[path])
-    return [results[p] for p in paths]
+                progress(len(results), len(paths), results[k])
+    return [results[k] for k in range(len(paths))]

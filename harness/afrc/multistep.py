@@ -71,7 +71,7 @@ def check_methods(methods: dict) -> None:
     for group, name in methods.items():
         if name in COEFFICIENTS or (name == "buss1" and group == "position_rotational"):
             continue
-        raise EmulationError(f"[integrator.jsbsim] {group} = {name!r} is not emulated on the TP's states "
+        raise EmulationError(f"[integrator.jsbsim] {group} = {name!r} is not emulated "
                              f"(emulated: {', '.join(COEFFICIENTS)}, and buss1 for position_rotational)")
 
 

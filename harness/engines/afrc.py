@@ -116,7 +116,9 @@ def _stepped(case: Case, kernel, model):
     derivatives one step late, as the JSBSim engine sets it before each
     step: the multistep derivative at x_n sees the wind of the height of
     x_(n-1), and none at x_0 (JSBSim's run_ic computes it before the wind
-    is set); a mid-step evaluation sees the height at the step's start."""
+    is set).  That is exact only for a multistep method, whose derivatives
+    are all at step points: a one-step method sees the wind of the height
+    at each step's start, JSBSim's lag having no one-step equivalent."""
     c, tape = model
     held = case.models.wind_sampling == "held"
     emulate = case.integrators.afrc_method == "jsbsim"
@@ -137,7 +139,7 @@ def _stepped(case: Case, kernel, model):
     def advance(x, n):
         evaluations = 0
         for _ in range(n):
-            if not emulate:
+            if not emulate:  # a one-step method: the wind of its step's start height
                 state["height_ft"] = height(x)
             m = (constants_at(state["height_ft"]), tape)
             if emulate:

@@ -57,15 +57,16 @@ def markdown(explanation: dict, plots: dict[str, str]) -> str:
             "|---|---|---|---|---|---|---|"]
     for e in explanation["convergence"]:
         p = e["quantities"]["position_error_ft"]
-        note = "round-off" if p["round_off"] else ("yes" if p["asymptotic"] else "no")
+        note = "yes" if p["asymptotic"] else ("no: round-off" if p["round_off"] else "no")
         out.append(f"| {e['engine']} | {e['theoretical_order']} | {', '.join(_g(o) for o in p['observed_orders'])} | {note} | "
-                   f"{_g(e['integration_error_at_dt']['position_error_ft'])} | {_g(e['model_difference']['position_error_ft'])} | "
+                   f"{_g(p['integration_error_at_dt'])} | {_g(p['model_difference'])} | "
                    f"{', '.join(_g(d) for d in p['successive_differences'])} |")
-    out += ["", "| engine | observed orders (attitude) | integration error at dt, rad | model difference, rad |", "|---|---|---|---|"]
+    out += ["", "n/a: the ladder is not in its asymptotic range (or is round-off): no limit is extrapolated from it.", "",
+            "| engine | observed orders (attitude) | integration error at dt, rad | model difference, rad |", "|---|---|---|---|"]
     for e in explanation["convergence"]:
         q = e["quantities"]["attitude_error_rad"]
-        out.append(f"| {e['engine']} | {', '.join(_g(o) for o in q['observed_orders'])} | {_g(e['integration_error_at_dt']['attitude_error_rad'])} | "
-                   f"{_g(e['model_difference']['attitude_error_rad'])} |")
+        out.append(f"| {e['engine']} | {', '.join(_g(o) for o in q['observed_orders'])} | {_g(q['integration_error_at_dt'])} | "
+                   f"{_g(q['model_difference'])} |")
     out.append("")
     for key, title in (("waterfall", "The gap and its causes"), ("convergence", "Convergence")):
         if key in plots:
@@ -172,9 +173,23 @@ def recording(path: Path, explanation: dict) -> None:
         tmp.unlink(missing_ok=True)
 
 
+FILES = ("explain.json", "waterfall.png", "convergence.png", "explain.md", "explain.rrd")
+
+
 def write(explanation: dict, out: Path, rrd: bool = True) -> list[str]:
-    """Every file into `out`; the names written."""
+    """Every file into `out`; the names written.  The files an earlier
+    explanation left there are removed first, so the folder never mixes
+    two; RuntimeError before anything is written when Rerun is off."""
+    if rrd:
+        import uuid
+
+        import rerun as rr
+
+        if not rr.is_enabled(rr.RecordingStream("harness", recording_id=uuid.uuid4())):
+            raise RuntimeError("Rerun logging is disabled (RERUN=off in the environment): use --no-recording")
     out.mkdir(parents=True, exist_ok=True)
+    for name in FILES:
+        (out / name).unlink(missing_ok=True)
     written = []
     plain = {k: v for k, v in explanation.items() if k != "attribution"}
     plain["attribution"] = {k: v for k, v in explanation["attribution"].items() if k != "gap_series"}
