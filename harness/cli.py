@@ -58,7 +58,7 @@ def _load_or_complain(command: str, args):
 
 def _run(args) -> int:
     from harness.compare import identity
-    from harness.pipeline import Result, compare_flown, fly, provenance
+    from harness.pipeline import fly_loaded
     from harness.sinks.files import write_outputs
 
     loaded = _load_or_complain("run", args)
@@ -91,9 +91,7 @@ def _run(args) -> int:
             if live is not None:
                 live.engine(name, frame)  # the rest of it, while the next engine flies
 
-    result = Result(str(case.path), case, tuple(names), provenance=provenance(case))
-    fly(case, vehicle, names, progress, on_rows=live.rows if live is not None else None, result=result)
-    compare_flown(result, vehicle)
+    result = fly_loaded(case, vehicle, names, progress, on_rows=live.rows if live is not None else None)
     if result.failures:
         status = EXIT_RUN_FAILED
     try:
@@ -142,7 +140,7 @@ def _bench(args) -> int:
     for _ in range(args.repeat):
         result = fly(case, vehicle, names)
         if result.failures:
-            print(f"harness bench: {case.name}: {'; '.join(f'{n}: {e}' for n, e in result.failures.items())}", file=sys.stderr)
+            print(f"harness bench: {case.name}: {result.failure}", file=sys.stderr)
             return EXIT_RUN_FAILED
         for name, timing in result.timings.items():
             if name not in best or timing.seconds < best[name].seconds:
@@ -209,7 +207,7 @@ def _gate(args) -> int:
     checks, failed = {}, False
     rows = []
     for r in results:
-        why = gate.failure(r)
+        why = r.failure
         if why:
             failed = True
             if not r.error:
@@ -239,7 +237,7 @@ def _gate(args) -> int:
         print(f"wrote {html_path} and {md_path}")
     n_checks = sum(len(c) for c in checks.values())
     n_failed = sum(not c.passed for cs in checks.values() for c in cs)
-    print(f"{len(results)} cases, {n_checks} checks, {n_failed} failed, {sum(1 for r in results if gate.failure(r))} cases in error; {time.perf_counter() - t0:.1f} s")
+    print(f"{len(results)} cases, {n_checks} checks, {n_failed} failed, {sum(1 for r in results if r.failure)} cases in error; {time.perf_counter() - t0:.1f} s")
     if bad:
         return EXIT_BAD_INPUT
     return EXIT_RUN_FAILED if failed else EXIT_OK

@@ -74,6 +74,16 @@ class Result:
     def flown(self) -> bool:
         return self.error is None
 
+    @property
+    def failure(self) -> str | None:
+        """Why the case cannot be judged: unusable input, or the engines
+        (or the worker) that failed."""
+        if self.error:
+            return self.error
+        if self.failures:
+            return "; ".join(f"{n}: {e}" for n, e in self.failures.items())
+        return None
+
     def metrics_json(self) -> dict:
         """metrics.json: the pairs' and the model differences' metrics and
         the identity rows."""
@@ -166,11 +176,16 @@ def fly_case(case, engines=None, on_engine=None, on_rows=None) -> Result:
             raise BadInput(f"{path}: tolerances: unknown quantity {', '.join(unknown)} (known: {', '.join(compare.DIFFERENCE_QUANTITIES)})")
     except BadInput as exc:
         return Result(path, error=str(exc), seconds=time.perf_counter() - t0)
-    result = Result(path, case, tuple(names), provenance=provenance(case))
-    fly(case, vehicle, names, on_engine, on_rows, result)
-    compare_flown(result, vehicle)
+    result = fly_loaded(case, vehicle, names, on_engine, on_rows)
     result.seconds = time.perf_counter() - t0
     return result
+
+
+def fly_loaded(case: Case, vehicle: Vehicle, names, on_engine=None, on_rows=None) -> Result:
+    """Fly and compare a case already loaded (harness.pipeline.load)."""
+    result = Result(str(case.path), case, tuple(names), provenance=provenance(case))
+    fly(case, vehicle, names, on_engine, on_rows, result)
+    return compare_flown(result, vehicle)
 
 
 def provenance(case: Case) -> dict[str, str]:

@@ -139,9 +139,9 @@ def _stepped(case: Case, kernel, model):
     def advance(x, n):
         evaluations = 0
         for _ in range(n):
-            if not emulate:  # a one-step method: the wind of its step's start height
-                state["height_ft"] = height(x)
-            m = (constants_at(state["height_ft"]), tape)
+            start_ft = height(x) if held else None
+            # a multistep derivative: the height one step before; a one-step method: its step's start
+            m = (constants_at(state["height_ft"] if emulate else start_ft), tape)
             if emulate:
                 f = kernel.derivative(x, m)
                 x_next = multi.step(x, f, case.dt_s)
@@ -156,7 +156,7 @@ def _stepped(case: Case, kernel, model):
                 evaluations += k
                 if not math.isnan(beyond):
                     return x_next, evaluations, beyond
-            state["height_ft"] = height(x)  # the height this step started at: the next derivative's wind
+            state["height_ft"] = start_ft  # the next multistep derivative's wind
             x = x_next
         return x, evaluations, math.nan
 

@@ -14,6 +14,7 @@ from harness.compare import trajectory
 from harness.case import Case
 from harness.vehicle.forces import ForceModel
 
+
 def path_angles(v_lv_fps) -> tuple[float, float, float]:
     """(V, gamma, psi) of a velocity in a north-east-down frame: speed,
     flight-path angle (up positive) and azimuth (clockwise from north), the

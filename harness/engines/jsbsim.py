@@ -22,9 +22,11 @@ What the case sets, and how (docs/jsbsim.md):
 * [[inputs]]: set before every step to their values at the end of the step,
   the time whose forces that step computes (run() advances the clock and
   propagates first, then runs the models: FGFDMExec::Run).
-* a sheared wind: set before every step from the height at the start of
-  the step, so it acts one step late (JSBSim's winds have no shear with
-  height; `[models] wind_sampling = "held"` flies the same in afrc).
+* the wind: none in run_ic's t = 0 derivative (JSBSim's initial conditions
+  carry none), then set after run_ic and, sheared, before every step from
+  the height at the start of the step: it acts one step late (JSBSim's winds
+  have no shear with height; `[models] wind_sampling = "held"` flies the
+  same in the Python engines).
 """
 
 from __future__ import annotations

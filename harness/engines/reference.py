@@ -148,7 +148,7 @@ def integrate(model: ReferenceModel, y0: np.ndarray, times_s, rtol: float, atol_
     return [states[float(t)] for t in times_s]
 
 
-def integrate_multistep(model, y0: np.ndarray, case: Case, on_state) -> None:
+def integrate_multistep(model: ReferenceModel, rhs, y0: np.ndarray, case: Case, on_state) -> None:
     """JSBSim's integrators (the case's [integrator.jsbsim]) at the case's
     dt_s on these ECI states, which are JSBSim's own (FGPropagate: ECI
     position and velocity, ECI->body quaternion, body rates relative to
@@ -158,12 +158,11 @@ def integrate_multistep(model, y0: np.ndarray, case: Case, on_state) -> None:
     derivative, which JSBSim's run_ic computes before the engine sets the
     wind; then the wind of the height of the step point before); the
     quaternion normalised as FGQuaternion::Normalize does, once
-    |q| is off 1 by 1e-10."""
+    |q| is off 1 by 1e-10.  `rhs(t, y)` is the model's (counted)."""
     groups = multistep.ECI_GROUPS if len(y0) > 6 else {k: v for k, v in multistep.ECI_GROUPS.items() if v.stop <= 6}
     methods = {k: v for k, v in case.integrators.jsbsim.items() if k in groups}
     steps = multistep.Multistep(methods, groups)
     held = case.models.wind_sampling == "held"
-    inner = model.model if isinstance(model, _Counting) else model
     every = case.steps_per_output
     y = y0.copy()
     on_state(0.0, y.copy())
@@ -171,12 +170,12 @@ def integrate_multistep(model, y0: np.ndarray, case: Case, on_state) -> None:
     for n in range(case.n_steps):
         t = n * case.dt_s
         if held:  # one step late: none at t = 0 (run_ic), then the height of the step point before
-            state = inner.evaluate(t, y)
-            here = float(geodesy.ecef_to_geodetic(state["r_ecef_ft"], inner.planet, "tp")[2])
-            inner.wind = np.zeros(3) if height_ft is None else np.asarray(case.wind.ned_fps(height_ft), dtype=float)
-            inner.shear = np.zeros(3)
+            r_ecef = rotations.T_eci2ecef(model.planet.rotation_rad_s * t) @ y[0:3]  # as ReferenceModel.evaluate
+            here = float(geodesy.ecef_to_geodetic(r_ecef, model.planet, "tp")[2])
+            model.wind = np.zeros(3) if height_ft is None else np.asarray(case.wind.ned_fps(height_ft), dtype=float)
+            model.shear = np.zeros(3)
             height_ft = here
-        y = steps.step(y, model.rhs(t, y), case.dt_s)
+        y = steps.step(y, rhs(t, y), case.dt_s)
         if len(y) > 6:
             norm = np.linalg.norm(y[6:10])
             if abs(norm - 1.0) >= 1e-10:
@@ -211,7 +210,7 @@ def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None, on
 
     t0 = time.perf_counter()
     if case.integrators.reference_method == "jsbsim":
-        integrate_multistep(counting, y0, case, on_state)
+        integrate_multistep(model, counting.rhs, y0, case, on_state)
     else:
         integrate(counting, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft, breaks, on_state)
     timing = timing or Timing()

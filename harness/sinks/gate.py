@@ -16,16 +16,6 @@ from harness.compare.tolerances import Check
 from harness.sinks.files import write_json
 
 
-def failure(result) -> str | None:
-    """Why a case could not be judged: unusable input, or an engine (or its
-    worker) that failed."""
-    if result.error:
-        return result.error
-    if result.failures:
-        return "; ".join(f"{n}: {e}" for n, e in result.failures.items())
-    return None
-
-
 def judge(result, baseline: dict | None) -> list[Check]:
     """The checks of one flown case, with the baseline's regression check."""
     if baseline is None:
@@ -48,7 +38,7 @@ def junit(results, checks: dict[str, list[Check]]) -> str:
     for r in results:
         cs = checks.get(r.path, [])
         failed = sum(not c.passed for c in cs)
-        error = failure(r)
+        error = r.failure
         name = r.name if r.case is not None else r.path
         lines.append(f'  <testsuite name={quoteattr(name)} tests="{max(len(cs), 1)}" failures="{failed}" errors="{1 if error else 0}" time="{r.seconds:.3f}">')
         if error:

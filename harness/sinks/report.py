@@ -233,14 +233,12 @@ def section(result) -> dict:
     r = {"path": result.path, "name": result.name, "error": result.error, "bad_input": result.error is not None}
     case = result.case
     if case is None:
-        if result.failures:  # its worker died
-            r["error"] = "; ".join(f"{n}: {e}" for n, e in result.failures.items())
+        r["error"] = result.failure  # unusable input, or its worker died
         return r
     frames = result.frames
     r.update(title=case.title, verifies=list(case.verifies), engines=list(case.engines), settings=_settings(case))
     r["failures"] = dict(result.failures)
-    if result.failures:
-        r["error"] = "; ".join(f"{n}: {e}" for n, e in result.failures.items())
+    r["error"] = result.failure
     r["metrics"] = result.metrics
     if frames:
         r["model_engine"] = result.model_engine
