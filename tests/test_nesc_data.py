@@ -28,8 +28,8 @@ pytestmark = pytest.mark.kernel  # the shipped NESC data against its manifest an
 ROOT = Path(__file__).resolve().parent.parent
 SOURCE = os.environ.get("HARNESS_NESC_SOURCE")  # the published check-case data, if at hand
 MANIFEST = ROOT / "harness" / "nesc_data" / "SOURCE.sha256"
-CASES = (1, 2, 3, 6, 9)
-SIMS = {1: (1, 2, 3, 4, 5, 6), 2: (1, 2, 4, 5, 6), 3: (1, 2, 4, 5, 6), 6: (1, 2, 3, 4, 5, 6), 9: (1, 2, 3, 4, 5, 6)}
+CASES = (1, 2, 3, 4, 5, 6, 7, 8, 9, 10)
+SIMS = {case: (1, 2, 3, 4, 5, 6) for case in CASES} | {2: (1, 2, 4, 5, 6), 3: (1, 2, 4, 5, 6), 4: (2, 4, 5, 6), 5: (2, 4, 5, 6)}
 PAIRS = [(c, s) for c in CASES for s in SIMS[c]]
 EARTH_RATE_DEG_S = math.degrees(7.292115e-5)  # TM Table 73
 A_FT = 20925646.32546  # TM Table 73 semimajor axis
@@ -68,7 +68,12 @@ def test_the_manifest_names_every_shipped_file():
 
 
 def test_every_source_file_is_shipped_and_is_the_published_one(source):
-    published = {p.relative_to(source).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest() for p in source.glob("Atmos_*/Atmos_*_sim_*.csv")}
+    # every published file of the shipped cases 1-10 (the source also holds cases 11-17)
+    published = {
+        p.relative_to(source).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+        for case in CASES
+        for p in source.glob(f"Atmos_{case:02d}_*/Atmos_{case:02d}_sim_*.csv")
+    }
     assert published == _manifest()
 
 
@@ -153,13 +158,14 @@ def test_load_returns_fresh_arrays():
 @pytest.mark.parametrize(
     "call, words",
     [
-        (lambda: nesc.sims(4), ["case 4"]),
-        (lambda: nesc.load(4, 1), ["case 4"]),
+        (lambda: nesc.sims(11), ["case 11"]),
+        (lambda: nesc.load(11, 1), ["case 11"]),
+        (lambda: nesc.load(4, 1), ["case 4", "SIM 1"]),
         (lambda: nesc.load(2, 3), ["case 2", "SIM 3"]),
         (lambda: nesc.load(1, 7), ["case 1", "SIM 7"]),
         (lambda: nesc.load("1", 1), ["'1'"]),
         (lambda: nesc.spread(1, "altitude"), ["'altitude'"]),
-        (lambda: nesc.spread(7, "altitudeMsl_ft"), ["case 7"]),
+        (lambda: nesc.spread(11, "altitudeMsl_ft"), ["case 11"]),
         (lambda: nesc.spread(1, "gePosition_ft_X", sims=(2, 3)), ["SIM 2", "case 1", "gePosition_ft_X"]),
         (lambda: nesc.spread(2, "altitudeMsl_ft", sims=(3,)), ["case 2", "SIM 3"]),
         (lambda: nesc.spread(1, "altitudeMsl_ft", sims=()), ["case 1", "no SIMs"]),
@@ -259,6 +265,31 @@ def test_brick_inertial_body_rates_start_at_10_20_30_deg_s(case):
         p, q, r = (d[f"bodyAngularRateWrtEi_deg_s_{k}"][0] for k in ("Roll", "Pitch", "Yaw"))
         assert (p, q, r) == pytest.approx((10.0, 20.0, 30.0), abs=1e-7)  # SIM 02: 1.1e-8
         assert d["altitudeMsl_ft"][0] == pytest.approx(30000.0, abs=1e-6)  # not 0 ft
+
+
+@pytest.mark.parametrize("case", [4, 5])
+def test_spinning_sphere_starts_at_10_20_30_deg_s_and_sim02_moving_north(case):
+    # cases 4-5 spin the sphere like the brick of case 2: inertial rates at row 0.
+    # 1e-6 deg/s: the SIMs' row 0 is within 2.3e-8 deg/s of it (SIM 02's few
+    # digits), and 1e-6 deg/s would turn the body only 3e-5 deg in 30 s
+    for sim in SIMS[case]:
+        d = nesc.load(case, sim)
+        p, q, r = (d[f"bodyAngularRateWrtEi_deg_s_{k}"][0] for k in ("Roll", "Pitch", "Yaw"))
+        assert (p, q, r) == pytest.approx((10.0, 20.0, 30.0), abs=1e-6)
+        # SIM 02 starts 0.01 ft/s northward (0.3 ft in 30 s), the others at rest;
+        # 1e-6 ft/s (3e-5 ft in 30 s) holds both apart by 1e4 times over
+        north = 0.01 if sim == 2 else 0.0
+        v = [d[f"feVelocity_ft_s_{k}"][0] for k in "XYZ"]
+        assert v == pytest.approx([north, 0.0, 0.0], abs=1e-6)
+
+
+def test_case10_cannonball_starts_north_and_up_at_1000_ft_s():
+    # V_NED = [1000, 0, -1000] ft/s; 1e-5 ft/s (1e-8 of the speed, 3e-4 ft in
+    # 30 s): SIM 01 starts 1.7e-6 ft/s low, SIM 03 with 4.6e-6 ft/s east
+    for sim in SIMS[10]:
+        d = nesc.load(10, sim)
+        v = [d[f"feVelocity_ft_s_{k}"][0] for k in "XYZ"]
+        assert v == pytest.approx([1000.0, 0.0, -1000.0], abs=1e-5)
 
 
 def _rotational_energy(case, sim):

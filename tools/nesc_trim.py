@@ -1,0 +1,136 @@
+"""Trim the published NESC check-case files into the copies the package ships.
+
+    .venv/bin/python tools/nesc_trim.py SOURCE_DIR OUT_DIR [CASE ...]
+
+SOURCE_DIR holds the published ``Atmos_NN_<Name>/Atmos_NN_sim_KK.csv``
+folders of NASA/TM-2015-218675; CASE defaults to all of 1..10.  For every
+published file of those cases this writes ``OUT_DIR/Atmos_NN_sim_KK.csv.gz``
+and (re)writes ``OUT_DIR/SOURCE.sha256``: the sha256 of each published file
+used, sorted by folder/file, keeping the entries of the cases not named and
+the header comment lines of an existing manifest.
+
+Why: ``harness/nesc_data/`` is a trimmed copy of someone else's data, an
+independent reference that must never be regenerated from the harness.
+This script is the trimming rule of harness/nesc_data/README.md as code, so
+that anyone holding the published files can reproduce the shipped bytes
+(``cmp``) and see that nothing but the trimming happened:
+
+- rows: the source rows with |time - k * 0.1 s| <= 1e-6 s, k = 0..300, each
+  k matched by exactly one row (an error otherwise);
+- columns: ``harness.compare.nesc.COLUMNS`` in that order, those the SIM
+  logged, the first occurrence of a repeated name (an error if a repeat
+  differs from it in a kept row);
+- fields copied verbatim as text (``csv.reader`` -> ``csv.writer`` with
+  ``\\n`` line ends, no float parsing);
+- gzip level 9, mtime 0, no file name in the header (with the same zlib the
+  bytes depend on the data only).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import gzip
+import hashlib
+import io
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # the harness of this checkout
+
+from harness.compare.nesc import COLUMNS, DT_S, GRID_TOL_S, N_TIMES  # noqa: E402
+
+ALL_CASES = tuple(range(1, 11))
+MANIFEST = "SOURCE.sha256"
+HEADER = (
+    "# sha256 of the published NASA/TM-2015-218675 check-case files the trimmed copies come from\n"
+    "# (folder/file as published; tests/test_nesc_data.py checks them when HARNESS_NESC_SOURCE points at the folder)\n"
+)
+
+
+def published(source: Path, case: int) -> list[Path]:
+    """The published files of `case`, ``Atmos_NN_<Name>/Atmos_NN_sim_KK.csv``."""
+    folders = sorted(p for p in source.glob(f"Atmos_{case:02d}_*") if p.is_dir())
+    if len(folders) != 1:
+        raise SystemExit(f"case {case}: expected one folder Atmos_{case:02d}_* in {source}, found {[f.name for f in folders]}")
+    files = sorted(folders[0].glob(f"Atmos_{case:02d}_sim_[0-9][0-9].csv"))
+    if not files:
+        raise SystemExit(f"case {case}: no Atmos_{case:02d}_sim_KK.csv in {folders[0]}")
+    return files
+
+
+def trim(path: Path) -> bytes:
+    """The shipped .csv.gz bytes of one published file."""
+    with open(path, newline="", encoding="ascii") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    first = {}
+    for i, name in enumerate(header):
+        first.setdefault(name, i)
+    kept_names = [c for c in COLUMNS if c in first]
+    repeats = {name: [i for i, n in enumerate(header) if n == name] for name in kept_names}
+
+    kept_rows: list[list[str] | None] = [None] * N_TIMES
+    for row in body:
+        t = float(row[0])
+        k = round(t / DT_S)
+        if not (0 <= k < N_TIMES and abs(t - k * DT_S) <= GRID_TOL_S):
+            continue
+        if kept_rows[k] is not None:
+            raise SystemExit(f"{path}: two rows at grid time {k * DT_S:.1f} s")
+        if len(row) != len(header):
+            raise SystemExit(f"{path}: row at {row[0]} s has {len(row)} fields, the header {len(header)}")
+        for name, where in repeats.items():
+            if any(row[i] != row[where[0]] for i in where[1:]):
+                raise SystemExit(f"{path}: the repeated column {name!r} differs at {row[0]} s")
+        kept_rows[k] = [row[first[name]] for name in kept_names]
+    missing = [k for k, r in enumerate(kept_rows) if r is None]
+    if missing:
+        raise SystemExit(f"{path}: no row within {GRID_TOL_S} s of grid times {[k * DT_S for k in missing[:5]]} ...")
+
+    text = io.StringIO()
+    writer = csv.writer(text, lineterminator="\n")
+    writer.writerow(kept_names)
+    writer.writerows(kept_rows)
+    out = io.BytesIO()
+    with gzip.GzipFile(filename="", mode="wb", fileobj=out, mtime=0, compresslevel=9) as gz:
+        gz.write(text.getvalue().encode("ascii"))
+    return out.getvalue()
+
+
+def write_manifest(out: Path, digests: dict[str, str], cases) -> None:
+    """Replace the entries of `cases` in OUT_DIR/SOURCE.sha256 by `digests`."""
+    path = out / MANIFEST
+    header, entries = HEADER, {}
+    if path.exists():
+        lines = path.read_text().splitlines(keepends=True)
+        comments = [ln for ln in lines if ln.startswith("#")]
+        header = "".join(comments) or HEADER
+        for ln in lines:
+            if ln.strip() and not ln.startswith("#"):
+                digest, name = ln.split()
+                entries[name] = digest
+    named = tuple(f"Atmos_{c:02d}_" for c in cases)
+    entries = {name: d for name, d in entries.items() if not name.startswith(named)}
+    entries.update(digests)
+    path.write_text(header + "".join(f"{entries[name]}  {name}\n" for name in sorted(entries)))
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("source", type=Path, help="folder of the published Atmos_NN_<Name> folders")
+    parser.add_argument("out", type=Path, help="folder to write the .csv.gz files and SOURCE.sha256 into")
+    parser.add_argument("cases", type=int, nargs="*", default=list(ALL_CASES), help="NESC case numbers (default: 1..10)")
+    args = parser.parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    digests = {}
+    for case in sorted(set(args.cases)):
+        for path in published(args.source, case):
+            (args.out / (path.name + ".gz")).write_bytes(trim(path))
+            digests[path.relative_to(args.source).as_posix()] = hashlib.sha256(path.read_bytes()).hexdigest()
+    write_manifest(args.out, digests, sorted(set(args.cases)))
+    print(f"{len(digests)} files of cases {sorted(set(args.cases))} -> {args.out}")
+
+
+if __name__ == "__main__":
+    main()
