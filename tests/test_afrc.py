@@ -255,6 +255,19 @@ def test_range_limits():
     assert x[S.LAT] == pytest.approx(math.radians(89.5)) and x[S.LON] == pytest.approx(-math.pi) and x[S.PSIH] == pytest.approx(-math.pi)
 
 
+def test_range_limits_leave_an_angle_in_range_untouched():
+    # The longitude of NESC case 1 after one step of its Coriolis drift
+    # (dt 0.001 s, 1.1e-13 t^2 rad per step): 1e-19 rad.  Wrapping by
+    # (theta + pi) % 2 pi - pi would make it 0.0 (the nearest multiple of
+    # ulp(pi) = 4.4e-16 rad); it must stay bit for bit, as psi_h must.
+    x = np.zeros(S.N_STATES)
+    x[S.RUH], x[S.QUAT] = 1.0, (1.0, 0.0, 0.0, 0.0)
+    for theta in (1.1e-19, -3.7e-14, 1.0 + 1e-15, math.pi - 1e-15, -math.pi):
+        x[S.LON], x[S.PSIH] = theta, 0.5 * theta
+        integrator.apply_range_limits(x)
+        assert x[S.LON] == theta and x[S.PSIH] == 0.5 * theta
+
+
 def test_unknown_integrator():
     with pytest.raises(ValueError, match="unknown AFRC integrator"):
         integrator.Integrator(params(ROUND), 0.01, "euler")

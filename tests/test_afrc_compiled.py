@@ -1,20 +1,17 @@
-"""The compiled AFRC engine (harness.afrc.compiled) against the pure-Python
-engine it replaced: tests/data/afrc_python_trajectories.npz holds the
-trajectories the pure-Python run_afrc flew before the rewrite (every float
-column; NESC cases 1-10 for 3 s and hl10_boost for 20 s with tp_rk2, 2 s
-with rk2 and rk4).
+"""The compiled AFRC engine (harness.afrc.compiled) held to its stored
+trajectories, tests/data/afrc_trajectories.npz (every float column; NESC
+cases 1-10 for 3 s and hl10_boost for 20 s with tp_rk2, 2 s with rk2 and
+rk4): a regression pin, not an independent reference.
 
-The one difference is the quaternion norm of the range limits (TP section
-14): the Python code took |q|^2 as numpy's q @ q, whose BLAS kernel sums
-in an order of its own (with fused multiply-adds); the kernel sums
-e0^2 + e1^2 + e2^2 + e3^2 left to right, one ulp apart in |q| now and
-then.  The pre-rewrite code with that sum flies the compiled trajectories
-bit for bit (checked while rewriting).  So the cases whose quaternion is
-exact (no rotation: cases 1, 4-8, 10) must agree bit for bit, and the
-others to round-off, in TOLERANCES: a few ulp of each quantity's scale
-(positions ~2e7 ft: ulp 3.7e-9 ft; hl10_boost's moments are qbar S b
-~1e6 ft lbf times coefficients), 10-100x the worst measured over these
-runs (in brackets).
+History: the file first held the trajectories of the pure-Python engine
+the compiled one replaced, which the compiled engine flew bit for bit on
+every case whose quaternion is exact (no rotation) and to round-off on the
+others (the quaternion norm was summed in another order).  It was made
+anew on 2026-12-15 when the range limits stopped rounding the longitude
+to ulp(pi) every step (harness.afrc.integrator._wrap_pi; the NESC band
+found it): the change moved the east position by up to 2.3e-7 ft in 3 s
+(case 6), and nothing that does not depend on the longitude.  Every run
+must now come back bit for bit.
 """
 
 from __future__ import annotations
@@ -34,26 +31,8 @@ from harness.vehicle import load_vehicle
 
 from test_vehicle_against_jsbsim import DATA, ROOT
 
-STORED = np.load(DATA / "afrc_python_trajectories.npz")
+STORED = np.load(DATA / "afrc_trajectories.npz")
 RUNS = sorted({tuple(k.split("/")[:2]) for k in STORED.files})
-QUATERNION_EXACT = {f"nesc_atmos_{n:02d}" for n in (1, 4, 5, 6, 7, 8, 10)}
-TOLERANCES = {  # column name part -> largest difference allowed [measured]
-    "gePosition_ft": 1e-7,  # ft [0]
-    "altitudeMsl_ft": 1e-7,  # ft [0]
-    "Velocity_ft_s": 1e-10,  # ft/s, Earth-relative and inertial [1.6e-12]
-    "quatEcefToBody": 1e-13,  # [2.2e-15]
-    "bodyAngularRateWrtEi_deg_s": 1e-11,  # deg/s [5.7e-13]
-    "eulerAngle": 1e-11,  # deg [2.9e-13]
-    "alpha_deg": 1e-11,  # deg [1.4e-13]
-    "beta_deg": 1e-11,  # deg [7.6e-14]
-    "trueAirspeed_ft_s": 1e-10,  # ft/s [1.6e-12]
-    "mach": 1e-13,  # [1.8e-15]
-    "dynamicPressure_lbf_ft2": 1e-10,  # psf [1.8e-12]
-    "bodyForce_lbf": 1e-9,  # lbf, aerodynamic and external [7.5e-11]
-    "bodyMoment_ftlbf": 1e-8,  # ft lbf [1.6e-10]
-}
-
-
 def fly(name: str, method: str, rows: int):
     case = load_case(ROOT / "cases" / f"{name}.toml")
     case = dataclasses.replace(case, duration_s=(rows - 1) * case.output_dt_s,
@@ -69,12 +48,7 @@ def test_compiled_trajectories_equal_the_pure_python_ones(name, method):
     want = STORED[f"{name}/{method}/values"]
     frame, timing, case = fly(name, method, len(want))
     got = frame[columns].to_numpy()
-    if name in QUATERNION_EXACT:
-        assert np.array_equal(got, want, equal_nan=True)
-    worst = dict(zip(columns, np.nanmax(np.abs(got - want), axis=0)))
-    for part, limit in TOLERANCES.items():
-        checked = {c: d for c, d in worst.items() if part in c}
-        assert checked and max(checked.values()) <= limit, (part, checked)
+    assert np.array_equal(got, want, equal_nan=True), [c for c, g, w in zip(columns, got.T, want.T) if not np.array_equal(g, w, equal_nan=True)]
     steps = round(case.duration_s / case.dt_s)
     per_step = {"tp_rk2": 1, "rk2": 2, "rk4": 4}[method]
     assert timing.steps == steps and timing.evaluations == per_step * steps + (method == "tp_rk2")

@@ -59,7 +59,15 @@ def make_step(derivative):
 
 @shared
 def _wrap_pi(angle: float) -> float:
-    """Into [-pi, pi) by whole turns."""
+    """Into [-pi, pi) by whole turns; an angle already inside is returned
+    as it is.  (Always computing (angle + pi) % 2 pi - pi rounds every angle
+    to a multiple of ulp(pi) = 4.4e-16 rad, 9.3e-9 ft of longitude at the
+    equator, at every step: an increment under half of it is lost.  Found by
+    the NESC band on case 1, whose Coriolis drift moves the longitude by
+    less than that per step for the first 45 steps: the longitude wandered
+    6e-7 ft from the truth, 3x the SIMs' spread, at any dt.)"""
+    if -math.pi <= angle < math.pi:
+        return angle
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
