@@ -10,7 +10,8 @@ others (the quaternion norm was summed in another order).  It was made
 anew on 2026-12-15 when the range limits stopped rounding the longitude
 to ulp(pi) every step (harness.afrc.integrator._wrap_pi; the NESC band
 found it): the change moved the east position by up to 2.3e-7 ft in 3 s
-(case 6), and nothing that does not depend on the longitude.  Every run
+(case 6), and nothing that does not depend on the longitude; cases 4 and 5
+now also start spinning (10, 20, 30 deg/s, from the NESC data).  Every run
 must now come back bit for bit.
 """
 
