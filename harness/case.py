@@ -54,11 +54,18 @@ JSBSIM_DEFAULT_INTEGRATORS = {
     "position_translational": "ab3",
 }
 METRICS = ("max", "final", "rms")
+# The metric of an engine against a band of recorded engines ([band],
+# harness.compare.band): its worst distance from the band's median as a
+# fraction of the band's (floored) spread; <= 1 is inside.
+BAND_METRICS = ("band_ratio",)
+# A recorded file inside the package (the NESC data): "harness:<path>".
+PACKAGE_PREFIX = "harness:"
 
 _NAME_RE = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
 _WORD_RE = re.compile(r"^[a-z0-9][a-z0-9_-]*$")
 _PROPERTY_RE = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_\-/\[\].]*$")
 _QUANTITY_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+_ENGINE_NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")  # no '-': pairs are "a-b"
 # Unit suffixes recognised when a field is given with the wrong unit.
 _UNIT_SUFFIXES = (
     "_fps_per_ft", "_deg_s", "_rad_s", "_ft3_s2", "_m3_s2", "_km3_s2", "_fps", "_mps",
@@ -346,6 +353,29 @@ class Tolerance:
 
 
 @dataclass(frozen=True)
+class Recorded:
+    """A recorded engine ([[recorded]]): another simulation's trajectory
+    file, played back at the output times (harness.engines.recorded)."""
+
+    name: str
+    path: Path  # resolved
+    label: str
+    columns: dict = field(default_factory=dict)  # harness column -> file column
+    units: dict = field(default_factory=dict)  # file column -> its unit
+    spec: str = field(default="", compare=False)  # the path as the case gives it ("harness:..." or relative to the case file)
+
+
+@dataclass(frozen=True)
+class Band:
+    """A band of recorded engines ([band]): their median and spread per
+    quantity, which each flown engine is held against (harness.compare.band)."""
+
+    name: str
+    members: tuple[str, ...]
+    label: str
+
+
+@dataclass(frozen=True)
 class Case:
     path: Path
     root: Path  # the project folder holding aircraft/
@@ -368,6 +398,8 @@ class Case:
     point_mass: PointMass | None = None  # the prescribed attitude of a point-mass case
     entry: Entry | None = None
     models: Models = Models()
+    recorded: tuple[Recorded, ...] = ()
+    band: Band | None = None
 
     @property
     def vehicle_xml(self) -> Path:
@@ -470,13 +502,25 @@ _REFERENCE_SPEC = {
 _TOLERANCE_SPEC = {
     "pair": _Text(),
     "quantity": _Text(pattern=_QUANTITY_RE),
-    "metric": _Text(default="max", choices=METRICS),
+    "metric": _Text(default="max", choices=METRICS + BAND_METRICS),
     "limit": _Num(lo=0.0),
     "reason": _Text(),
     "regression": _Num(default=0.1, lo=0.0, hi=1e6),
 }
 
-_TOP_SECTIONS = ("case", "planet", "initial", "wind", "inputs", "point_mass", "entry", "integrator", "models", "tolerances", "identity")
+_RECORDED_SPEC = {
+    "name": _Text(pattern=_ENGINE_NAME_RE),
+    "path": _Text(),
+    "label": _Text(default=""),
+}
+_RECORDED_TABLES = ("columns", "units")  # name -> name tables, checked by _string_table
+_BAND_SPEC = {
+    "name": _Text(default="band", pattern=_ENGINE_NAME_RE),
+    "members": _List(_Text(pattern=_ENGINE_NAME_RE), min_len=2, unique=True),
+    "label": _Text(default=""),
+}
+
+_TOP_SECTIONS = ("case", "planet", "initial", "wind", "inputs", "point_mass", "entry", "integrator", "models", "recorded", "band", "tolerances", "identity")
 # harness.compare.identity.QUANTITIES: what the t = 0 identity check compares
 IDENTITY_QUANTITIES = ("position", "velocity", "attitude", "rates", "mass", "cg", "inertia", "aero_force", "aero_moment", "external_force", "external_moment")
 
@@ -567,7 +611,55 @@ def _resolve_integrators(raw, where: _Where) -> Integrators:
     return Integrators(afrc["method"], jsbsim, reference["rtol"], reference["atol_ft"], reference["method"])
 
 
-def _resolve_tolerances(raw, where: _Where, engines: tuple[str, ...]) -> tuple[Tolerance, ...]:
+def _string_table(raw, where: _Where) -> dict:
+    if not isinstance(raw, dict) or not all(isinstance(v, str) and v.strip() for v in raw.values()):
+        where.fail(f"expected a table of names, as {{ altitudeMsl_ft = \"h\" }}, got {_show(raw)}")
+    return dict(raw)
+
+
+def resolve_recorded_path(spec: str, case_path: Path) -> Path:
+    """A recorded file's path: "harness:<path>" inside the package, else
+    relative to the case file's folder (or absolute)."""
+    if spec.startswith(PACKAGE_PREFIX):
+        from importlib import resources
+
+        return Path(str(resources.files("harness").joinpath(spec[len(PACKAGE_PREFIX):])))
+    path = Path(spec).expanduser()
+    return path if path.is_absolute() else Path(case_path).parent / path
+
+
+def _resolve_recorded(raw, where: _Where, case_path: Path, engines: tuple[str, ...]) -> tuple[Recorded, ...]:
+    if not isinstance(raw, list):
+        where.fail(f"expected [[recorded]] entries, got {_show(raw)}")
+    out = []
+    for i, table in enumerate(raw):
+        w = where.index(i)
+        tables = {k: table[k] for k in _RECORDED_TABLES if isinstance(table, dict) and k in table}
+        fields = _fields({k: v for k, v in table.items() if k not in tables} if isinstance(table, dict) else table, w, _RECORDED_SPEC)
+        name = fields["name"]
+        if name in engines or name in ENGINES or any(r.name == name for r in out):
+            w.child("name").fail(f"{name!r} is already an engine of this case")
+        path = resolve_recorded_path(fields["path"], case_path)
+        if not path.is_file():
+            w.child("path").fail(f"no file {path}")
+        columns, units = (_string_table(tables[k], w.child(k)) if k in tables else {} for k in _RECORDED_TABLES)
+        out.append(Recorded(name, path, fields["label"] or name, columns, units, fields["path"]))
+    return tuple(out)
+
+
+def _resolve_band(raw, where: _Where, recorded: tuple[Recorded, ...], engines: tuple[str, ...]) -> Band:
+    fields = _fields(raw, where, _BAND_SPEC)
+    names = [r.name for r in recorded]
+    for i, member in enumerate(fields["members"]):
+        if member not in names:
+            where.child("members").index(i).fail(f"{member!r} is no [[recorded]] engine of this case (recorded: {', '.join(names) or 'none'})")
+    if fields["name"] in names or fields["name"] in engines or fields["name"] in ENGINES:
+        where.child("name").fail(f"{fields['name']!r} is already an engine of this case")
+    label = fields["label"] or f"{fields['name']}: {', '.join(fields['members'])}"
+    return Band(fields["name"], fields["members"], label)
+
+
+def _resolve_tolerances(raw, where: _Where, engines: tuple[str, ...], recorded=(), band: Band | None = None) -> tuple[Tolerance, ...]:
     if not isinstance(raw, dict):
         where.fail(f"expected a table of named tolerances, got {_show(raw)}")
     out = []
@@ -577,8 +669,12 @@ def _resolve_tolerances(raw, where: _Where, engines: tuple[str, ...]) -> tuple[T
             w.fail("tolerance names use letters, digits, '_', '-', '.'")
         fields = _fields(table, w, _TOLERANCE_SPEC)
         pair = tuple(fields["pair"].split("-"))
-        if len(pair) != 2 or pair[0] == pair[1] or any(e not in engines for e in pair):
-            w.child("pair").fail(f"{fields['pair']!r} must name two different engines of this case, as 'afrc-jsbsim' (engines: {', '.join(engines)})")
+        judges = (*engines, *(r.name for r in recorded), *((band.name,) if band else ()))
+        if len(pair) != 2 or pair[0] == pair[1] or pair[0] not in engines or pair[1] not in judges:
+            w.child("pair").fail(f"{fields['pair']!r} must name an engine of this case and another engine, recorded engine or band, "
+                                 f"as 'afrc-jsbsim' (engines: {', '.join(engines)}; recorded and band: {', '.join(judges[len(engines):]) or 'none'})")
+        if fields["metric"] in BAND_METRICS and not (band is not None and pair[1] == band.name):
+            w.child("metric").fail(f"{fields['metric']!r} is a metric against a [band], and {pair[1]!r} is none")
         out.append(Tolerance(name, pair, fields["quantity"], fields["metric"], fields["limit"], fields["reason"], fields["regression"]))
     return tuple(out)
 
@@ -636,7 +732,9 @@ def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
     )
     inputs = _resolve_inputs(raw.get("inputs", []), top.child("inputs"), duration)
     integrators = _resolve_integrators(raw.get("integrator", {}), top.child("integrator"))
-    tolerances = _resolve_tolerances(raw.get("tolerances", {}), top.child("tolerances"), meta["engines"])
+    recorded = _resolve_recorded(raw.get("recorded", []), top.child("recorded"), Path(path), meta["engines"])
+    band = _resolve_band(raw["band"], top.child("band"), recorded, meta["engines"]) if "band" in raw else None
+    tolerances = _resolve_tolerances(raw.get("tolerances", {}), top.child("tolerances"), meta["engines"], recorded, band)
     identity = _fields(raw.get("identity", {}), top.child("identity"), {q: _Text(default=None) for q in IDENTITY_QUANTITIES})
     identity = {q: reason for q, reason in identity.items() if reason is not None}
     point_mass = None
@@ -667,7 +765,25 @@ def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
         point_mass=point_mass,
         entry=entry,
         models=models,
+        recorded=recorded,
+        band=band,
     )
+
+
+def with_recorded(case: Case, name: str, path) -> Case:
+    """`case` with one more recorded engine (`harness run --recorded
+    NAME=PATH`; the path as given, relative to the working folder)."""
+    where = _Where("--recorded", f"{name}={path}")
+    if not _ENGINE_NAME_RE.match(name):
+        where.fail(f"{name!r} is not a valid name (a letter, then letters, digits or '_')")
+    taken = (*case.engines, *ENGINES, *(r.name for r in case.recorded), *((case.band.name,) if case.band else ()))
+    if name in taken:
+        where.fail(f"{name!r} is already an engine of {case.name}")
+    if not Path(path).is_file():
+        where.fail(f"no file {path}")
+    from dataclasses import replace
+
+    return replace(case, recorded=(*case.recorded, Recorded(name, Path(path).resolve(), name, {}, {}, str(path))))
 
 
 def load_case(path, root: Path | None = None) -> Case:
@@ -783,6 +899,21 @@ def render_case(case: Case) -> str:
     ])
     lines += _toml_table("models", [(k, getattr(case.models, k), "" if getattr(case.models, k) == getattr(Models(), k) else "not the TP's")
                                      for k in MODEL_CHOICES])
+    for r in case.recorded:
+        lines += _toml_table("[[recorded]]", [
+            ("name", r.name, ""),
+            ("path", r.spec if r.spec.startswith(PACKAGE_PREFIX) else str(r.path.resolve()), "inside the package" if r.spec.startswith(PACKAGE_PREFIX) else ""),
+            ("label", r.label, ""),
+        ])
+        for key, table in (("columns", r.columns), ("units", r.units)):
+            if table:
+                lines[-1:-1] = [f"{key} = {{ " + ", ".join(f"{_toml_value(k)} = {_toml_value(v)}" for k, v in table.items()) + " }"]
+    if case.band is not None:
+        lines += _toml_table("band", [
+            ("name", case.band.name, ""),
+            ("members", case.band.members, "recorded engines"),
+            ("label", case.band.label, ""),
+        ])
     if case.identity:
         lines += _toml_table("identity", [(q, reason, "expected t=0 difference") for q, reason in case.identity.items()])
     for t in case.tolerances:

@@ -27,12 +27,20 @@ def _check(args) -> int:
         try:
             case = load_case(Path(path))
             vehicle = check_loads(case.root, case.vehicle)
+            if case.recorded:
+                from harness.pipeline import play_recorded
+
+                play_recorded(case)
         except CaseError as exc:
             print(f"harness check: {exc}", file=sys.stderr)
             status = EXIT_BAD_INPUT
             continue
         except VehicleError as exc:
             print(f"harness check: {path}: case.vehicle: {exc}", file=sys.stderr)
+            status = EXIT_BAD_INPUT
+            continue
+        except ValueError as exc:  # a recorded file (harness.engines.recorded.RecordedError)
+            print(f"harness check: {exc}", file=sys.stderr)
             status = EXIT_BAD_INPUT
             continue
         inertia = ", ".join(f"{vehicle.inertia_slug_ft2[i][i]:.9g}" for i in range(3))
@@ -46,11 +54,21 @@ def _check(args) -> int:
 
 def _load_or_complain(command: str, args):
     """(case, vehicle, engines), or None after one line on stderr."""
+    from harness.case import with_recorded
     from harness.pipeline import BadInput, load
 
     engines = [e.strip() for e in args.engines.split(",") if e.strip()] if args.engines else None
     try:
-        return load(args.case, engines)
+        case = load_case(Path(args.case))
+        for spec in getattr(args, "recorded", None) or ():
+            name, sep, path = spec.partition("=")
+            if not sep or not name or not path:
+                raise CaseError("--recorded", spec, "expected NAME=PATH, as mysim=out/mysim.csv")
+            case = with_recorded(case, name.strip(), path.strip())
+        return load(case, engines)
+    except CaseError as exc:
+        print(f"harness {command}: {exc}", file=sys.stderr)
+        return None
     except BadInput as exc:
         print(f"harness {command}: {exc}", file=sys.stderr)
         return None
@@ -102,10 +120,14 @@ def _run(args) -> int:
         print(f"harness run: {case.name}: {exc}", file=sys.stderr)
         return EXIT_RUN_FAILED
     print(f"{case.name}: wrote {', '.join(files)} in {out}")
-    if result.differences:
-        print(f"  {'difference':<26}" + "".join(f" {pair + ' max':>22}" for pair in result.differences))
+    band = (*case.band.members, case.band.name) if case.band is not None else ()
+    shown = [p for p in result.differences if p.partition("-")[2] not in band]  # the band's own table below
+    if shown:
+        print(f"  {'difference':<26}" + "".join(f" {pair + ' max':>22}" for pair in shown))
         for q in _SUMMARY:
-            print(f"  {q:<26}" + "".join(f" {_max_cell(result.metrics[pair][q]['max']):>22}" for pair in result.differences))
+            print(f"  {q:<26}" + "".join(f" {_max_cell(result.metrics[pair].get(q, {}).get('max', math.nan)):>22}" for pair in shown))
+    if result.band is not None:
+        print(_band_table(result))
     if result.identity is not None:
         print(identity.table(result.identity))
         bad = identity.failures(result.identity)
@@ -114,6 +136,27 @@ def _run(args) -> int:
             print(f"harness run: {case.name}: the t=0 identity check fails ({worst}): AFRC and JSBSim do not start from the same state and vehicle", file=sys.stderr)
             status = EXIT_RUN_FAILED
     return status
+
+
+def _band_table(result) -> str:
+    """Each engine against the case's band: its band_ratio per quantity
+    (worst distance from the median over the band's spread; <= 1 inside)."""
+    band = result.case.band
+    engines = [e for e in result.frames if f"{e}-{band.name}" in result.metrics]
+    quantities = list(dict.fromkeys(q for e in engines for q in result.metrics[f"{e}-{band.name}"]))
+    lines = [f"  against the band {band.name} ({band.label}): distance from its median / its spread, <= 1 inside",
+             f"  {'quantity':<26} {'spread':>10}" + "".join(f" {e:>16}" for e in engines)]
+    for q in quantities:
+        cells, spread = [], math.nan
+        for e in engines:
+            m = result.metrics[f"{e}-{band.name}"].get(q)
+            if m is None or math.isnan(m["band_ratio"]):
+                cells.append("n/a")
+                continue
+            spread = max(m["band_width"], m["floor"])
+            cells.append(f"{m['band_ratio']:.3g} {'inside' if m['band_ratio'] <= 1.0 else 'OUTSIDE'}")
+        lines.append(f"  {q:<26} {_max_cell(spread):>10}" + "".join(f" {c:>16}" for c in cells))
+    return "\n".join(lines)
 
 
 def _max_cell(value: float) -> str:
@@ -350,6 +393,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", metavar="DIR", help="output folder (default: out/<case name>)")
     run.add_argument("--spawn", action="store_true", help="also stream the run to a Rerun viewer as it goes")
     run.add_argument("--no-recording", action="store_true", help="skip the Rerun recording (run.rrd)")
+    run.add_argument("--recorded", action="append", metavar="NAME=PATH",
+                     help="also compare a recorded trajectory (CSV or parquet, S-119 column names, time in 'time'); repeatable")
     run.set_defaults(run=_run)
     bench = sub.add_parser("bench", help="microseconds per integration step of each engine on a case")
     bench.add_argument("case", metavar="CASE")

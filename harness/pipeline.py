@@ -15,6 +15,7 @@ this plus sinks (harness.sinks): `run` writes a result, `gate` judges it,
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 import subprocess
@@ -29,9 +30,10 @@ import pandas as pd
 
 from harness import compare
 from harness.case import Case, CaseError, load_case
-from harness.compare import identity, tolerances
+from harness.compare import band as bands, identity, tolerances
 from harness.compare.trajectory import with_entry_columns
 from harness.engines import ENGINES, IDENTITY_PAIR, POINT_MASS_ENGINES, model_engine, pairs
+from harness.engines import recorded as recorded_engines
 from harness.engines.common import Timing
 from harness.vehicle import Vehicle, VehicleError, load_vehicle
 
@@ -51,6 +53,9 @@ class Result:
     case: Case | None = None
     engines: tuple[str, ...] = ()  # asked for, in order
     frames: dict[str, pd.DataFrame] = field(default_factory=dict)  # engine -> trajectory
+    recorded: dict[str, pd.DataFrame] = field(default_factory=dict)  # recorded engine -> its trajectory at the output times
+    recordings: dict = field(default_factory=dict)  # recorded engine -> harness.engines.recorded.Recording (as read)
+    band: pd.DataFrame | None = None  # the case's [band]: min, median, max of its members (harness.compare.band)
     timings: dict[str, Timing] = field(default_factory=dict)
     failures: dict[str, str] = field(default_factory=dict)  # engine -> its error
     differences: dict[str, pd.DataFrame] = field(default_factory=dict)  # "a-b" -> a - b
@@ -90,6 +95,11 @@ class Result:
         out = {"case": self.name, "pairs": {}, "model": {}}
         if self.model is not None:
             out = {"case": self.name, "model_engine": self.model_engine, "model": self.model_metrics, "pairs": self.metrics}
+        if self.recordings:
+            out["recorded"] = {n: {"label": r.label, "path": r.path, "time": r.time_note, "columns": [c for c in r.frame.columns if c != "time"],
+                                   "ignored": list(r.ignored), "resolution": r.resolution} for n, r in self.recordings.items()}
+        if self.band is not None:
+            out["band"] = {"name": self.case.band.name, "label": self.case.band.label, "members": list(self.case.band.members)}
         if self.identity is not None:
             out["identity"] = self.identity
         return out
@@ -101,7 +111,8 @@ def load(path, engines=None) -> tuple[Case, Vehicle, list[str]]:
     try:
         case = path if isinstance(path, Case) else load_case(Path(path))
         vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
-    except (CaseError, VehicleError) as exc:
+        play_recorded(case)
+    except (CaseError, VehicleError, recorded_engines.RecordedError) as exc:
         raise BadInput(str(exc)) from None
     if engines is None:
         return case, vehicle, list(case.engines)
@@ -116,12 +127,33 @@ def load(path, engines=None) -> tuple[Case, Vehicle, list[str]]:
     return case, vehicle, names
 
 
+@functools.lru_cache(maxsize=64)
+def _read_recorded(name: str, path: str, label: str, columns: tuple, units: tuple, _stamp: tuple):
+    return recorded_engines.read(name, path, label, dict(columns), dict(units))
+
+
+def play_recorded(case: Case) -> dict:
+    """The case's recorded engines: name -> (Recording, its trajectory at
+    the output times).  RecordedError for a file that cannot be used.  A
+    file is read once per process while it is unchanged."""
+    out = {}
+    for r in case.recorded:
+        stat = r.path.stat()
+        recording = _read_recorded(r.name, str(r.path), r.label, tuple(r.columns.items()), tuple(r.units.items()), (stat.st_mtime_ns, stat.st_size))
+        out[r.name] = recording, recorded_engines.play(recording, case.output_times())
+    return out
+
+
 def fly(case: Case, vehicle: Vehicle, names, on_engine=None, on_rows=None, result: Result | None = None) -> Result:
     """Fly `names` into `result` (a new one by default); one engine failing
     does not stop the others.  `on_engine(name, frame_or_None, timing,
     error_or_None)` reports progress; `on_rows(name, first_index, rows)`
     receives an engine's output rows while it flies, where it can."""
     result = result or Result(str(case.path), case, tuple(names))
+    if case.recorded and not result.recordings:  # the recorded engines "fly" first: their files are read
+        played = play_recorded(case)
+        result.recordings = {n: rec for n, (rec, _) in played.items()}
+        result.recorded = {n: frame for n, (_, frame) in played.items()}
     for name in names:
         timing = Timing()
         if on_engine:
@@ -150,7 +182,17 @@ def compare_flown(result: Result, vehicle: Vehicle) -> Result:
     if not frames:
         return result
     result.differences = {f"{a}-{b}": compare.trajectory_differences(frames[a], frames[b], case.planet) for a, b in pairs(frames)}
+    for r, recorded in result.recorded.items():
+        for a in frames:
+            result.differences[f"{a}-{r}"] = compare.trajectory_differences(frames[a], recorded, case.planet)
     result.metrics = {p: compare.metrics(d) for p, d in result.differences.items()}
+    if case.band is not None:
+        members = case.band.members
+        result.band = bands.band_frame(result.recorded, members)
+        floor = bands.floors(result.recorded, {m: result.recordings[m].resolution for m in members}, members, case.planet)
+        for a in frames:
+            pair = f"{a}-{case.band.name}"
+            result.differences[pair], result.metrics[pair] = bands.against({m: result.differences[f"{a}-{m}"] for m in members}, result.band, floor)
     result.model_engine = model_engine(frames)
     result.model = compare.model_differences(frames[result.model_engine], case.planet)
     result.model_metrics = compare.metrics(result.model)
@@ -226,7 +268,7 @@ def _fly_in_worker(path: str, then=None, keep_frames: bool = True) -> Result:
     if then is not None and result.flown:
         result.extra = then(result)
     if not keep_frames:  # what the caller does not need does not cross the process boundary
-        result.frames, result.differences, result.model = {}, {}, None
+        result.frames, result.differences, result.model, result.recorded, result.band = {}, {}, None, {}, None
     return result
 
 

@@ -1,12 +1,14 @@
-"""The Python engines on NESC cases 1, 2, 3, 6, 9 against the published SIMs
-(NASA/TM-2015-218675 data in harness/nesc_data) and against each other.
+"""Every shipped engine against the NESC band on the ten NESC atmospheric
+cases (NASA/TM-2015-218675 data in harness/nesc_data, played back as the
+recorded engines sim01..sim06 of each case; the band: SIMs 04, 05, 06,
+harness.compare.band).
 
-Target (the issue): inside the spread of SIMs 4/5/6, which agree most
-closely.  Where the SIMs agree to round-off (latitude 1e-18 deg on an
-equatorial drop, a north velocity of 1e-16 ft/s), "inside the spread" is
-read with a floor in physical units, the round-off of the quantity itself
-(harness.compare.nesc.FLOORS: 1e-6 ft on the ground for latitude and longitude,
-1e-6 ft of altitude, 1e-12 ft/s, 1e-10 deg and 1e-12 deg/s).
+On every quantity of every case each engine must be inside the band
+(band_ratio <= 1: its worst distance from the band's median within the
+SIMs' spread, floored by what the files resolve), except where OUTSIDE
+says why, from measurement.  An exception is pinned to its measured range
+and, where it is round-off or truncation, to a bound in physical units:
+if it moves, the reason has to be looked at again.
 """
 
 from __future__ import annotations
@@ -18,54 +20,93 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from harness import engines
-from harness.compare import nesc
-from harness.models import rotations
-from harness.case import load_case
-from harness.vehicle import load_vehicle
+from harness.pipeline import fly_cases
+
+pytestmark = pytest.mark.jsbsim
 
 ROOT = Path(__file__).resolve().parent.parent
-FLOORS = nesc.FLOORS
-CASES = (1, 2, 3, 6, 9)
+CASES = tuple(range(1, 11))
+
+_GAS = ("the harness's US 1976 atmosphere uses JSBSim 1.3's gas constant (R* / M_air = 8314.32 / 28.9645, harness.models.atmosphere), "
+        "so that afrc and jsbsim share one atmosphere; at 30,000 ft at t = 0, with the temperature of SIMs 05/06 to 1e-10 relative, "
+        "its speed of sound is 5.8e-4 to 1.3e-3 ft/s (6e-7 to 1.3e-6 relative) below SIMs 04-06, whose own gamma R differ by 7e-7: "
+        "the Mach number of every engine is 7.5e-7 from the median, 1.12 x the SIMs' spread of 6.7e-7 (cases 1-3, the fastest fall)")
+_RECT_EULER = ("JSBSim's default attitude integrator (rect-Euler) is first order: at dt 0.001 s its Euler angles are 0.03-0.25 deg "
+               "from the SIMs' median on the tumbling brick (tests/test_jsbsim_engine.py: AB4 rates and Buss1 attitude bring them to the spread)")
+OUTSIDE = {  # (case, engine, quantity) -> (lowest, highest band_ratio measured, why)
+    **{(n, e, "mach"): (1.10, 1.15, _GAS) for n in (1, 2, 3) for e in ("afrc", "reference", "jsbsim")},
+    **{(2, "jsbsim", q): (5.0, 200.0, _RECT_EULER) for q in (
+        "euler_deg_Roll", "euler_deg_Pitch", "euler_deg_Yaw", "rates_deg_s_Roll", "rates_deg_s_Pitch", "rates_deg_s_Yaw")},
+    (3, "jsbsim", "euler_deg_Yaw"): (1.1, 1.4, _RECT_EULER + "; the damped brick: 0.034 deg against a spread of 0.028"),
+    (3, "jsbsim", "velocity_ned_fps_D"): (1.1, 1.4, _RECT_EULER + "; the attitude error reaches the translation through the damping: "
+                                          "2.7e-7 ft/s against a spread of 2.2e-7"),
+    (9, "jsbsim", "euler_deg_Roll"): (5.0, 50.0, "round-off: the cannonball's roll is 0 and JSBSim's 30,000 rect-Euler quaternion steps "
+                                      "leave 6e-13 deg (1e-14 rad, 50 ulp of a unit quaternion); the SIMs agree to 2.8e-14 deg"),
+    (9, "jsbsim", "euler_deg_Yaw"): (3e3, 3e4, "rect-Euler truncation: the yaw of the eastward cannonball drifts 1.1e-9 deg in 30 s "
+                                     "(first order: (omega dt) omega t with the 0.0042 deg/s pitch rate); AB4/Buss1 leave 6.7e-13 deg"),
+}
+# Bounds in physical units of the round-off and truncation above.
+OUTSIDE_MAX = {(9, "jsbsim", "euler_deg_Roll"): 1e-12, (9, "jsbsim", "euler_deg_Yaw"): 3e-9, (3, "jsbsim", "euler_deg_Yaw"): 0.05}
+# Point-mass engines have no attitude (NaN): the band has no verdict on it.
+ATTITUDE = ("euler_deg_", "rates_deg_s_")
 
 
 @functools.cache
-def flown(number: int, engine: str):
-    case = load_case(ROOT / "cases" / f"nesc_atmos_{number:02d}.toml")
-    vehicle = load_vehicle(case.root, case.vehicle)
-    return engines.ENGINES[engine](case, vehicle)
+def _all() -> dict:
+    """The ten cases flown once, in parallel (harness.pipeline.fly_cases)."""
+    return dict(zip(CASES, fly_cases([str(ROOT / "cases" / f"nesc_atmos_{n:02d}.toml") for n in CASES])))
 
 
-@pytest.mark.parametrize("engine", ["afrc", "reference"])
+def flown(number: int):
+    result = _all()[number]
+    assert result.failure is None, result.failure
+    return result
+
+
 @pytest.mark.parametrize("number", CASES)
-def test_inside_the_spread_of_sims_4_5_6(number, engine):
-    rows = nesc.compare(flown(number, engine), number)
-    assert {r["quantity"] for r in rows} == set(nesc.COMPARED)
-    outside = [r for r in rows if not nesc.inside(r)]
-    assert not outside, "\n".join(f"{r['quantity']}: {r['vs_median']:.3g} vs spread {r['spread']:.3g}" for r in outside)
+def test_every_engine_inside_the_nesc_band(number):
+    result = flown(number)
+    band = result.case.band
+    assert band.name == "nesc" and band.members == ("sim04", "sim05", "sim06")
+    outside = []
+    for engine in result.case.engines:
+        metrics = result.metrics[f"{engine}-nesc"]
+        # every quantity that SIMs 04-06 all logged is judged
+        assert {"altitude_ft", "latitude_deg", "longitude_deg", "velocity_ned_fps_N", "velocity_ned_fps_E", "velocity_ned_fps_D",
+                "position_ecef_ft_X", "euler_deg_Roll", "rates_deg_s_Yaw", "mach", "dynamic_pressure_psf"} <= set(metrics)
+        for quantity, m in metrics.items():
+            ratio = m["band_ratio"]
+            if math.isnan(ratio):
+                assert engine == "flightpath" and quantity.startswith(ATTITUDE), (engine, quantity)
+                continue
+            known = OUTSIDE.get((number, engine, quantity))
+            if known is None:
+                if ratio > 1.0:
+                    outside.append(f"{engine} {quantity}: {ratio:.3g} x the spread ({m['max']:.3g} vs {max(m['band_width'], m['floor']):.3g})")
+                continue
+            low, high, why = known
+            assert low <= ratio <= high, f"{engine} {quantity}: {ratio:.3g}, expected {low:g}-{high:g} because {why}"
+            if (number, engine, quantity) in OUTSIDE_MAX:
+                assert m["max"] <= OUTSIDE_MAX[(number, engine, quantity)]
+    assert not outside, "\n".join(outside)
 
 
-def test_issue_targets():
-    # case 1 altitude 3e-6 ft, case 6 altitude 0.006 ft, case 2 Euler 1e-4
-    # deg against SIMs 1/4/5 (SIM 06 is 0.01 deg off them).  Measured (AFRC):
-    # 1.3e-7 ft, 0.0025 ft, 5.3e-5 deg.
-    (alt1,) = [r for r in nesc.compare(flown(1, "afrc"), 1) if r["quantity"] == "altitudeMsl_ft"]
-    assert alt1["vs_median"] < 3e-6
-    (alt6,) = [r for r in nesc.compare(flown(6, "afrc"), 6) if r["quantity"] == "altitudeMsl_ft"]
-    assert alt6["vs_median"] < 0.006
-    for r in nesc.compare(flown(2, "afrc"), 2, sims=(1, 4, 5), quantities=("eulerAngle_deg_Yaw", "eulerAngle_deg_Pitch", "eulerAngle_deg_Roll")):
-        assert max(r["vs_sim"].values()) < 1e-4, r
+def test_the_euler_angles_and_rates_of_case_4_inside_the_band():
+    # The issue's example: the spinning sphere over a round, still Earth;
+    # the case names fourth-order integrators for afrc and JSBSim.
+    result = flown(4)
+    for engine in ("afrc", "reference", "jsbsim"):
+        for q in ("euler_deg_Roll", "euler_deg_Pitch", "euler_deg_Yaw", "rates_deg_s_Roll", "rates_deg_s_Pitch", "rates_deg_s_Yaw"):
+            assert result.metrics[f"{engine}-nesc"][q]["band_ratio"] <= 1.0, (engine, q)
 
 
 @pytest.mark.parametrize("number", CASES)
 def test_afrc_against_the_reference(number):
-    # Two formulations, one model: the difference is the TP RK2's truncation
-    # at dt = 0.001 s.  Measured worst: 4.7e-6 ft (case 9; 1.1e-6 ft at
-    # dt/2: second order) and 4.3e-5 deg (case 2).  The reference itself
-    # moves 3e-8 ft from rtol 1e-12 to 1e-13.
-    a, r = flown(number, "afrc"), flown(number, "reference")
-    pos = np.stack([a[f"gePosition_ft_{k}"] - r[f"gePosition_ft_{k}"] for k in "XYZ"], axis=1)
-    assert np.max(np.linalg.norm(pos, axis=1)) < 1e-5
-    qa = a[[f"quatEcefToBody_{k}" for k in range(4)]].to_numpy()
-    qr = r[[f"quatEcefToBody_{k}" for k in range(4)]].to_numpy()
-    assert np.max(rotations.attitude_error_rad(qa, qr)) < math.radians(1e-4)
+    # Two formulations, one model: the difference is the afrc integrator's
+    # truncation at dt = 0.001 s (the TP RK2; RK4 in cases 4 and 5).
+    # Measured worst: 4.7e-6 ft (case 9; 1.1e-6 ft at dt/2: second order)
+    # and 4.3e-5 deg (case 2).  The reference itself moves 3e-8 ft from
+    # rtol 1e-12 to 1e-13.
+    d = flown(number).differences["afrc-reference"]
+    assert np.max(d["position_error_ft"]) < 1e-5
+    assert np.max(d["attitude_error_rad"]) < math.radians(1e-4)

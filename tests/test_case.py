@@ -199,7 +199,7 @@ def test_malformed_fields(scratch, old, new, field, words):
         ("[integrator.jsbsim]\nrate_rotational = \"buss1\"\n", "integrator.jsbsim.rate_rotational", "only available"),
         ("[integrator.afrc]\nmethod = \"euler\"\n", "integrator.afrc.method", "not one of"),
         ("[integrator.gpu]\n", "integrator.gpu", "unknown engine"),
-        ("[tolerances.pos]\npair = \"afrc-flightpath\"\nquantity = \"position_error_ft\"\nlimit = 1.0\nreason = \"r\"\n", "tolerances.pos.pair", "two different engines"),
+        ("[tolerances.pos]\npair = \"afrc-flightpath\"\nquantity = \"position_error_ft\"\nlimit = 1.0\nreason = \"r\"\n", "tolerances.pos.pair", "must name an engine of this case"),
         ("[tolerances.pos]\npair = \"afrc-jsbsim\"\nquantity = \"position_error_ft\"\nlimit = 1.0\n", "tolerances.pos.reason", "missing"),
         ("[[inputs]]\nproperty = \"fcs/x\"\ntime_s = [0.0, 2.0, 1.0]\nvalue = [0.0, 1.0, 2.0]\n", "inputs[0].time_s", "increase strictly"),
         ("[[inputs]]\nproperty = \"fcs/x\"\ntime_s = [0.0, 1.0]\nvalue = [0.0]\n", "inputs[0].value", "has 1 entries"),

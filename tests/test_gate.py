@@ -41,16 +41,16 @@ def test_gate_passes_and_writes_junit_and_the_report_of_the_same_flights(project
     junit, out = project / "gate.xml", project / "report"
     proc = run_cli("gate", str(project / "cases"), "--junit", str(junit), "--report", str(out))
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    assert "2 cases, 11 checks, 0 failed" in proc.stdout
+    assert "2 cases, 13 checks, 0 failed" in proc.stdout
     suites = ET.parse(junit).getroot().findall("testsuite")
     assert [s.get("name") for s in suites] == ["nesc_atmos_01", "nesc_atmos_09"]
-    assert all(s.get("failures") == "0" for s in suites) and sum(len(s.findall("testcase")) for s in suites) == 11
+    assert all(s.get("failures") == "0" for s in suites) and sum(len(s.findall("testcase")) for s in suites) == 13
     md = (out / "report.md").read_text()
     checks = re.findall(r"^nesc_atmos_\d\d\s+(\S+)\s+.*\sok$", proc.stdout, flags=re.M)
-    assert len(checks) == 11, proc.stdout
+    assert len(checks) == 13, proc.stdout
     for check in checks:
         assert f"Tolerance {check} (" in md
-    assert len(re.findall(r"\| \w+ <= [^|]+ \| pass \|", md)) == 11  # the tolerance rows, each passed
+    assert len(re.findall(r"\| \w+ <= [^|]+ \| pass \|", md)) == 13  # the tolerance rows, each passed (2 in the band tables)
 
 
 def test_a_tightened_tolerance_fails(project):

@@ -14,7 +14,8 @@ import pytest
 
 from harness.engines import jsbsim as engine_jsbsim
 from harness import engines
-from harness.compare import identity, nesc
+from harness import pipeline
+from harness.compare import identity
 from harness.case import load_case
 from harness.vehicle import load_vehicle
 
@@ -94,36 +95,27 @@ def test_jsbsim_t0_air_data_omit_the_wind():
 
 
 @functools.cache
-def _trajectory(number: int, higher_order: bool):
-    case = load_case(ROOT / "cases" / f"nesc_atmos_{number:02d}.toml")
+def _against_band(number: int, higher_order: bool) -> dict:
+    """JSBSim alone on NESC case `number` against its band (SIMs 04-06,
+    harness.compare.band): quantity -> metrics."""
+    case, vehicle, _ = pipeline.load(ROOT / "cases" / f"nesc_atmos_{number:02d}.toml")
     if higher_order:
         case = dataclasses.replace(case, integrators=dataclasses.replace(case.integrators, jsbsim=HIGHER_ORDER))
-    return engine_jsbsim.run_jsbsim(case)
+    return pipeline.fly_loaded(case, vehicle, ["jsbsim"]).metrics["jsbsim-nesc"]
 
 
-def _flown(number: int, higher_order: bool, sims=(4, 5, 6)):
-    return nesc.compare(_trajectory(number, higher_order), number, sims=sims)
-
-
-def _worst(rows, prefix):
-    return max(r["vs_median"] for r in rows if r["quantity"].startswith(prefix))
+TRANSLATION = ("position_ecef_ft_", "altitude_ft", "latitude_deg", "longitude_deg", "velocity_ned_fps_")
 
 
 @pytest.mark.parametrize("number", [1, 2, 3, 6, 9])
-def test_jsbsim_translation_against_the_sims(number):
-    # Altitude, latitude, longitude and velocity at the cases' dt = 0.001 s.
-    # With AB4 rates and Buss1 attitude: inside the spread of SIMs 4/5/6.
-    # With JSBSim's defaults (rect-Euler, AB2, rect-Euler, AB3): inside the
-    # spread of all the SIMs; measured just outside SIMs 4/5/6 on one
-    # quantity (case 3 vertical speed, 2.7e-7 vs 2.2e-7 ft/s).  Floors as in
-    # test_against_nesc.py (round-off of each quantity).
-    import test_against_nesc as t
-
-    translation = ("altitude", "latitude", "longitude", "feVelocity")
-    for higher_order, sims in [(True, (4, 5, 6)), (False, nesc.sims(number))]:
-        for r in _flown(number, higher_order, sims):
-            if r["quantity"].startswith(translation):
-                assert r["vs_median"] <= max(r["spread"], t.FLOORS[r["quantity"]]), (higher_order, r)
+def test_jsbsim_translation_with_higher_order_integrators_inside_the_band(number):
+    # Position, altitude, latitude, longitude and velocity at the cases' dt =
+    # 0.001 s with AB4 rates and Buss1 attitude: inside the band.  (With
+    # JSBSim's defaults: test_against_nesc.py, outside on one quantity, case 3
+    # vertical speed 2.7e-7 against 2.2e-7 ft/s.)
+    for q, m in _against_band(number, True).items():
+        if q.startswith(TRANSLATION):
+            assert m["band_ratio"] <= 1.0, (q, m)
 
 
 def test_jsbsim_attitude_with_default_and_higher_order_integrators():
@@ -131,10 +123,14 @@ def test_jsbsim_attitude_with_default_and_higher_order_integrators():
     # first order; measured 0.25 deg from the SIMs' median at dt = 0.001 s
     # (2.5 deg at 0.01 s per docs/jsbsim.md), the SIMs 4/5/6 spread 0.0104.
     # AB4 rates and Buss1 attitude: 0.0105 deg Euler, 5e-5 deg/s rates.
-    default, higher = _flown(2, False), _flown(2, True)
-    assert 0.1 < _worst(default, "eulerAngle") < 0.5
-    assert _worst(higher, "eulerAngle") < 0.011
-    assert _worst(higher, "bodyAngularRate") < 1e-4
+    default, higher = _against_band(2, False), _against_band(2, True)
+
+    def worst(metrics, prefix):
+        return max(m["max"] for q, m in metrics.items() if q.startswith(prefix))
+
+    assert 0.1 < worst(default, "euler_deg_") < 0.5
+    assert worst(higher, "euler_deg_") < 0.011
+    assert worst(higher, "rates_deg_s_") < 1e-4
 
 
 @pytest.mark.parametrize("number", [4, 5])

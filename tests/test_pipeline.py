@@ -34,7 +34,9 @@ def test_the_command_line_writes_what_the_api_returns(short_case, tmp_path):
     result = fly_case(short_case)
     assert result.error is None and not result.failures
     assert set(result.frames) == {"afrc", "reference", "jsbsim"}
-    assert list(result.differences) == ["afrc-jsbsim", "afrc-reference", "jsbsim-reference"]
+    flown = ["afrc-jsbsim", "afrc-reference", "jsbsim-reference"]
+    against_sims = [f"{e}-sim{k:02d}" for k in range(1, 7) for e in ("afrc", "reference", "jsbsim")]
+    assert list(result.differences) == flown + against_sims + ["afrc-nesc", "reference-nesc", "jsbsim-nesc"]
     assert result.identity is not None and all(r["passed"] for r in result.identity)
     assert result.checks and all(c.passed for c in result.checks)
     out = tmp_path / "run"

@@ -34,7 +34,7 @@ pytestmark = pytest.mark.jsbsim  # these run JSBSim
 
 def _result(case, frames, differences, model, provenance):
     """What the recording reads of a harness.pipeline.Result."""
-    return SimpleNamespace(case=case, frames=frames, differences=differences, model=model, provenance=provenance)
+    return SimpleNamespace(case=case, frames=frames, differences=differences, model=model, provenance=provenance, recorded={}, band=None)
 
 
 def write_recording(path, case, frames, differences, model, provenance):

@@ -53,7 +53,7 @@ def test_the_html_is_written_and_self_contained(report):
     assert 'src="http' not in text and "<script src" not in text and "<link" not in text
     assert "url(" not in text  # no external CSS resources either
     sources = re.findall(r'<img [^>]*src="([^"]*)"', text)
-    assert len(sources) == 7 * len(CASES)  # seven figures per case
+    assert len(sources) == (7 + 5) * len(CASES)  # seven figures per case, five against the NESC band
     assert all(s.startswith("data:image/png;base64,") for s in sources)
 
 
@@ -64,7 +64,7 @@ def test_the_summary_table_names_both_cases(report):
     summary = summary[: summary.index("</table>")]
     for name in CASES:
         assert f"<td>{name}</td>" in summary
-    assert "all 5 tolerances pass" in summary and "within the SIMs&#x27; spread" in summary
+    assert "all 6 tolerances pass" in summary and "inside the band nesc: afrc " in summary
 
 
 def test_each_case_has_its_identity_metrics_and_settings(report):
@@ -80,13 +80,14 @@ def test_each_case_has_its_identity_metrics_and_settings(report):
         assert "TP method tp_rk2" in section and "<td>gravity model</td><td>J2</td>" in section
 
 
-def test_a_nesc_table_for_case_1(report):
+def test_a_band_table_for_case_1(report):
     _, out = report
     section = _section((out / "report.html").read_text(), "nesc_atmos_01")
-    assert "NESC check case 1" in section
-    assert "<th>afrc: quantity</th><th>SIMs&#x27; spread</th><th>vs median</th>" in section
-    assert "<th>vs SIM 01</th>" in section and "<td>altitudeMsl_ft</td>" in section
-    assert "compared over 0 to 2 s only" in section
+    assert "Against the band nesc (NESC SIMs 04, 05, 06)" in section
+    assert "<th>afrc: quantity</th><th>band spread</th><th>floor</th><th>distance from median</th><th>ratio</th>" in section
+    assert "<th>vs sim04</th>" in section and "<td>altitude_ft</td>" in section
+    assert "over the case&#x27;s output times, 0 to 2 s" in section
+    assert "sim05 (NESC SIM 05): time float32 stamps of a 0.1 s grid, snapped to it." in section
 
 
 def test_the_markdown_has_the_same_sections_and_its_plots(report):
@@ -94,9 +95,9 @@ def test_the_markdown_has_the_same_sections_and_its_plots(report):
     md = (out / "report.md").read_text()
     assert "## Summary" in md and all(f"## {name}" in md for name in CASES)
     assert md.count("### t = 0 identity") == len(CASES) and "| afrc-jsbsim: quantity |" in md
-    assert "### NESC check case 1" in md and "| afrc: quantity | SIMs' spread | vs median |" in md
+    assert "### Against the band nesc" in md and "| afrc: quantity | band spread | floor | distance from median | ratio |" in md
     links = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md)
-    assert len(links) == 7 * len(CASES)
+    assert len(links) == (7 + 5) * len(CASES)
     for link in links:
         assert link.startswith("plots/") and (out / link).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 

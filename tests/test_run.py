@@ -59,8 +59,10 @@ def test_run_writes_the_trajectories(tmp_path):
     (tmp_path / "notes.txt").write_text("the user's own")
     proc = run_cli("run", "cases/nesc_atmos_06.toml", "--engines", "afrc", "--out", str(tmp_path), "--no-recording")
     assert proc.returncode == 0, proc.stderr
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["afrc.parquet", "metrics.json", "model_diff.parquet", "notes.txt"]
-    assert "wrote afrc.parquet, model_diff.parquet, metrics.json in" in proc.stdout
+    # (the case's recorded engines, the NESC SIMs, still differ from afrc)
+    recorded = [f"recorded_sim{k:02d}.parquet" for k in range(1, 7)]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afrc.parquet", "band.parquet", "diff.parquet", "metrics.json", "model_diff.parquet", "notes.txt", *recorded]
+    assert f"wrote afrc.parquet, {', '.join(recorded)}, band.parquet, diff.parquet, model_diff.parquet, metrics.json in" in proc.stdout
 
 
 def test_run_bad_case_exits_2(tmp_path):
@@ -94,7 +96,8 @@ def test_bench_json():
     assert proc.returncode == 0, proc.stderr
     result = json.loads(proc.stdout)
     assert result["case"] == "nesc_atmos_06" and result["steps"] == 30000
-    assert 0.0 < result["overhead_fraction"] < 10.0 and result["overhead_seconds"] > 0.0
+    simulated_s = sum(e["seconds"] for e in result["engines"].values())
+    assert result["overhead_seconds"] > 0.0 and result["overhead_fraction"] == pytest.approx(result["overhead_seconds"] / simulated_s, rel=1e-12)
     assert result["engines"]["afrc"]["evaluations"] == 30001  # one DERIVC call a step, plus the seed
     assert 0.0 < result["engines"]["afrc"]["us_per_step"] < 1e4
 

@@ -1,10 +1,17 @@
-"""Print each Python engine's worst difference from the NESC SIMs per
-quantity, next to the SIMs' own spread (SIMs 4/5/6 and all SIMs): the table
-quoted in notes.  The assertions live in test_against_nesc.py.
+"""Every shipped engine against the NESC band on the ten NESC atmospheric
+cases: per case and quantity, the band's spread and floor, and each
+engine's band_ratio (its worst distance from the median of SIMs 04, 05, 06
+over the band's spread; <= 1 inside).  The table quoted in notes; the
+assertions live in tests/test_against_nesc.py.
 
-    .venv/bin/python tools/nesc_report.py [afrc,reference,jsbsim]
+    .venv/bin/python tools/nesc_report.py [CASE.toml ...]   (default: cases/nesc_atmos_*.toml)
+    .venv/bin/python tools/nesc_report.py --sims [CASE.toml ...]
 
-and then AFRC - JSBSim at the end of each of the ten NESC cases.
+Flies through harness.pipeline.fly_cases (in parallel), so what it prints
+is what `harness run` and the gate see.  `--sims` flies nothing: each SIM
+(band member or not) against the band, its three worst quantities (ratio
+and distance from the median): where a SIM is known bad, and on what (the
+data README quotes it).
 """
 
 from __future__ import annotations
@@ -12,55 +19,61 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))  # the oracles and flights it prints
+import numpy as np
 
-import test_against_nesc as t  # noqa: E402
-from harness.compare import nesc  # noqa: E402
+from harness.compare import band as bands
+from harness.models.rotations import wrap_deg
+from harness.pipeline import fly_cases, load, play_recorded
 
-
-def main(engine_names):
-    print(f"{'case':>4} {'quantity':<34} {'spread 4/5/6':>12} {'spread all':>11}" + "".join(f" {e + ' - median':>17}" for e in engine_names))
-    for number in t.CASES:
-        all_sims = {r["quantity"]: r["spread"] for r in nesc.compare(t.flown(number, engine_names[0]), number, sims=nesc.sims(number))}
-        per_engine = {e: {r["quantity"]: r for r in nesc.compare(t.flown(number, e), number)} for e in engine_names}
-        for q, row in per_engine[engine_names[0]].items():
-            line = f"{number:>4} {q:<34} {row['spread']:>12.3g} {all_sims.get(q, float('nan')):>11.3g}"
-            line += "".join(f" {per_engine[e][q]['vs_median']:>17.3g}" for e in engine_names)
-            print(line)
+ROOT = Path(__file__).resolve().parent.parent
 
 
+def main(paths) -> int:
+    results = fly_cases([str(p) for p in paths], keep_frames=False)
+    status = 0
+    for result in results:
+        if result.failure or result.case.band is None:
+            print(f"{result.name}: {result.failure or 'no [band]'}")
+            status = 1
+            continue
+        band = result.case.band.name
+        engines = [e for e in result.case.engines if f"{e}-{band}" in result.metrics]
+        print(f"\n{result.name}: band {result.case.band.label}")
+        print(f"  {'quantity':<26} {'spread':>10} {'floor':>10}" + "".join(f" {e:>10}" for e in engines))
+        first = result.metrics[f"{engines[0]}-{band}"]
+        for q, m in first.items():
+            ratios = [result.metrics[f"{e}-{band}"][q]["band_ratio"] for e in engines]
+            flag = "  <- outside" if any(r > 1.0 for r in ratios) else ""
+            print(f"  {q:<26} {m['band_width']:>10.3g} {m['floor']:>10.3g}" + "".join(f" {r:>10.3g}" for r in ratios) + flag)
+    return status
 
 
-def pair_table(first="afrc", second="jsbsim"):
-    """first - second at the end of every NESC case, ten of them."""
-    import math
-
-    import numpy as np
-
-    from harness import engines
-    from harness.models import rotations
-    from harness.case import load_case
-    from harness.vehicle import load_vehicle
-
-    print(f"\n{first} - {second} at t = 30 s")
-    print(f"{'case':>4} {'altitude ft':>12} {'latitude ft':>12} {'longitude ft':>13} {'attitude deg':>13} {'max attitude deg':>17}")
-    for path in sorted((Path(__file__).resolve().parent.parent / "cases").glob("nesc_atmos_*.toml")):
-        case = load_case(path)
-        vehicle = load_vehicle(case.root, case.vehicle)
-        a, b = engines.ENGINES[first](case, vehicle), engines.ENGINES[second](case, vehicle)
-        ground = math.radians(1.0) * case.planet.semimajor_ft
-        qa = a[[f"quatEcefToBody_{k}" for k in range(4)]].to_numpy()
-        qb = b[[f"quatEcefToBody_{k}" for k in range(4)]].to_numpy()
-        att = np.degrees(rotations.attitude_error_rad(qa, qb))
-        end = -1
-        print(
-            f"{case.name[-2:]:>4} {a['altitudeMsl_ft'].iloc[end] - b['altitudeMsl_ft'].iloc[end]:>12.3g}"
-            f" {(a['latitude_deg'].iloc[end] - b['latitude_deg'].iloc[end]) * ground:>12.3g}"
-            f" {(a['longitude_deg'].iloc[end] - b['longitude_deg'].iloc[end]) * ground:>13.3g}"
-            f" {att[end]:>13.3g} {att.max():>17.3g}"
-        )
+def sims(paths) -> int:
+    for path in paths:
+        case, _, _ = load(path)
+        played = play_recorded(case)
+        frames = {name: frame for name, (_, frame) in played.items()}
+        members = case.band.members
+        band = bands.band_frame(frames, members)
+        floors = bands.floors(frames, {m: played[m][0].resolution for m in members}, members, case.planet)
+        print(f"\n{case.name}: each SIM against the band {case.band.label}")
+        for sim, frame in frames.items():
+            worst = []
+            for q, column in bands.BAND_QUANTITIES.items():
+                if q not in floors or column not in frame.columns:
+                    continue
+                d = frame[column].to_numpy() - band[f"{column}/median"].to_numpy()
+                if column.startswith("eulerAngle") or column == "longitude_deg":
+                    d = wrap_deg(d)
+                width = float(np.max(band[f"{column}/max"] - band[f"{column}/min"]))
+                worst.append((float(np.max(np.abs(d))) / max(width, floors[q]), q, float(np.max(np.abs(d)))))
+            worst.sort(reverse=True)
+            print(f"  {sim}: " + ", ".join(f"{q} {r:.3g} x ({v:.2g})" for r, q, v in worst[:3]))
+    return 0
 
 
 if __name__ == "__main__":
-    main(sys.argv[1].split(",") if len(sys.argv) > 1 else ["afrc", "reference"])
-    pair_table()
+    args = sys.argv[1:]
+    only_sims = "--sims" in args
+    given = [a for a in args if a != "--sims"] or sorted((ROOT / "cases").glob("nesc_atmos_*.toml"))
+    sys.exit(sims(given) if only_sims else main(given))

@@ -22,7 +22,9 @@ of Rerun or files.
   rates_deg_s_Roll/Pitch/Yaw inertial body rates
   gravity_ecef_ftps2_X/Y/Z   gravitation vector as each engine computed it
   gravity_magnitude_ftps2    |g_a| - |g_b|
-  density_slug_ft3, mach     air data
+  density_slug_ft3, mach, dynamic_pressure_psf   air data
+A quantity whose columns a trajectory has not got (a recorded engine's
+file holds only what it logged) is left out of the frame: "n/a".
 
 `model_differences(trajectory, planet)` -- same-point model differences,
 which separate model disagreement from trajectory divergence: at every
@@ -59,7 +61,7 @@ DIFFERENCE_QUANTITIES = (
     "longitude_deg", "longitude_ft", "altitude_ft", "velocity_ned_fps_N", "velocity_ned_fps_E", "velocity_ned_fps_D",
     "attitude_error_rad", "euler_deg_Roll", "euler_deg_Pitch", "euler_deg_Yaw", "rates_deg_s_Roll", "rates_deg_s_Pitch",
     "rates_deg_s_Yaw", "gravity_ecef_ftps2_X", "gravity_ecef_ftps2_Y", "gravity_ecef_ftps2_Z", "gravity_magnitude_ftps2",
-    "density_slug_ft3", "mach",
+    "density_slug_ft3", "mach", "dynamic_pressure_psf",
 )
 GRAVITY_MODELS = ("J8", "J4", "J2", "jsbsim", "point")
 GRAVITY_PAIRS = (("J8", "J4"), ("J4", "J2"), ("J8", "J2"), ("J2", "jsbsim"), ("J2", "point"))
@@ -96,58 +98,82 @@ def _inertial_velocity_ecef(frame, planet: Planet) -> np.ndarray:
     return v_ecef + np.cross([0.0, 0.0, planet.rotation_rad_s], r)
 
 
+def _has(frames, *columns) -> bool:
+    return all(c in f.columns for f in frames for c in columns)
+
+
 def trajectory_differences(a: pd.DataFrame, b: pd.DataFrame, planet: Planet) -> pd.DataFrame:
-    """a - b at their common output times (columns: the module docstring)."""
+    """a - b at their common output times (columns: the module docstring).
+    A quantity either trajectory has not got the columns for (a recorded
+    engine's file, harness.engines.recorded) is left out, not NaN."""
     a, b = common_times(a, b)
+    both = (a, b)
     out = {"time": b["time"].to_numpy()}
-    ra, rb = _cols(a, "gePosition_ft_", _XYZ), _cols(b, "gePosition_ft_", _XYZ)
-    d = ra - rb
-    for k, axis in enumerate(_XYZ):
-        out[f"position_ecef_ft_{axis}"] = d[:, k]
-    out["position_error_ft"] = np.linalg.norm(d, axis=1)
-    radial = rb / np.linalg.norm(rb, axis=1, keepdims=True)
-    # along-track is the direction of b's inertial velocity off the radius;
-    # with none (a vertical drop on a non-rotating planet), local north
-    lat = np.radians(b["latitudeGeocentric_deg"].to_numpy())
-    lon = np.radians(b["longitude_deg"].to_numpy())
-    north = np.stack([-np.sin(lat) * np.cos(lon), -np.sin(lat) * np.sin(lon), np.cos(lat)], axis=1)
-    cross = np.cross(rb, _inertial_velocity_ecef(b, planet))
-    norm = np.linalg.norm(cross, axis=1, keepdims=True)
-    cross = np.where(norm > 0.0, cross / np.where(norm > 0.0, norm, 1.0), np.cross(radial, north))
-    along = np.cross(cross, radial)
-    out["position_radial_ft"] = np.einsum("ni,ni->n", d, radial)
-    out["position_along_ft"] = np.einsum("ni,ni->n", d, along)
-    out["position_cross_ft"] = np.einsum("ni,ni->n", d, cross)
-    # ground tracks from b's start point and start azimuth (Earth-relative;
-    # north when b starts with no horizontal velocity)
-    down_a, cross_a = ground_ranges(a, b, planet.semimajor_ft)
-    down_b, cross_b = ground_ranges(b, b, planet.semimajor_ft)
-    out["downrange_ft"] = down_a - down_b
-    out["crossrange_ft"] = cross_a - cross_b
-    dlat = a["latitude_deg"].to_numpy() - b["latitude_deg"].to_numpy()
-    dlon = wrap_deg(a["longitude_deg"].to_numpy() - b["longitude_deg"].to_numpy())
-    out["latitude_deg"] = dlat
-    out["latitude_ft"] = np.radians(dlat) * planet.semimajor_ft
-    out["longitude_deg"] = dlon
-    out["longitude_ft"] = np.radians(dlon) * planet.semimajor_ft * np.cos(np.radians(b["latitude_deg"].to_numpy()))
-    out["altitude_ft"] = a["altitudeMsl_ft"].to_numpy() - b["altitudeMsl_ft"].to_numpy()
-    dv = _cols(a, "feVelocity_ft_s_", _XYZ) - _cols(b, "feVelocity_ft_s_", _XYZ)
-    for k, axis in enumerate("NED"):
-        out[f"velocity_ned_fps_{axis}"] = dv[:, k]
-    qa, qb = _cols(a, "quatEcefToBody_", "0123"), _cols(b, "quatEcefToBody_", "0123")
-    out["attitude_error_rad"] = rotations.attitude_error_rad(qa, qb)
+    position = _has(both, *(f"gePosition_ft_{k}" for k in _XYZ))
+    if position:
+        ra, rb = _cols(a, "gePosition_ft_", _XYZ), _cols(b, "gePosition_ft_", _XYZ)
+        d = ra - rb
+        for k, axis in enumerate(_XYZ):
+            out[f"position_ecef_ft_{axis}"] = d[:, k]
+        out["position_error_ft"] = np.linalg.norm(d, axis=1)
+        radial = rb / np.linalg.norm(rb, axis=1, keepdims=True)
+        out["position_radial_ft"] = np.einsum("ni,ni->n", d, radial)
+    track = ("latitudeGeocentric_deg", "longitude_deg", "latitude_deg", *(f"feVelocity_ft_s_{k}" for k in _XYZ))
+    if position and _has((b,), *track):
+        # along-track is the direction of b's inertial velocity off the radius;
+        # with none (a vertical drop on a non-rotating planet), local north
+        lat = np.radians(b["latitudeGeocentric_deg"].to_numpy())
+        lon = np.radians(b["longitude_deg"].to_numpy())
+        north = np.stack([-np.sin(lat) * np.cos(lon), -np.sin(lat) * np.sin(lon), np.cos(lat)], axis=1)
+        cross = np.cross(rb, _inertial_velocity_ecef(b, planet))
+        norm = np.linalg.norm(cross, axis=1, keepdims=True)
+        cross = np.where(norm > 0.0, cross / np.where(norm > 0.0, norm, 1.0), np.cross(radial, north))
+        along = np.cross(cross, radial)
+        out["position_along_ft"] = np.einsum("ni,ni->n", d, along)
+        out["position_cross_ft"] = np.einsum("ni,ni->n", d, cross)
+    if _has(both, "latitudeGeocentric_deg", "longitude_deg") and _has((b,), "feVelocity_ft_s_X", "feVelocity_ft_s_Y"):
+        # ground tracks from b's start point and start azimuth (Earth-relative;
+        # north when b starts with no horizontal velocity)
+        down_a, cross_a = ground_ranges(a, b, planet.semimajor_ft)
+        down_b, cross_b = ground_ranges(b, b, planet.semimajor_ft)
+        out["downrange_ft"] = down_a - down_b
+        out["crossrange_ft"] = cross_a - cross_b
+    if _has(both, "latitude_deg"):
+        dlat = a["latitude_deg"].to_numpy() - b["latitude_deg"].to_numpy()
+        out["latitude_deg"] = dlat
+        out["latitude_ft"] = np.radians(dlat) * planet.semimajor_ft
+    if _has(both, "longitude_deg", "latitude_deg"):
+        dlon = wrap_deg(a["longitude_deg"].to_numpy() - b["longitude_deg"].to_numpy())
+        out["longitude_deg"] = dlon
+        out["longitude_ft"] = np.radians(dlon) * planet.semimajor_ft * np.cos(np.radians(b["latitude_deg"].to_numpy()))
+    if _has(both, "altitudeMsl_ft"):
+        out["altitude_ft"] = a["altitudeMsl_ft"].to_numpy() - b["altitudeMsl_ft"].to_numpy()
+    if _has(both, *(f"feVelocity_ft_s_{k}" for k in _XYZ)):
+        dv = _cols(a, "feVelocity_ft_s_", _XYZ) - _cols(b, "feVelocity_ft_s_", _XYZ)
+        for k, axis in enumerate("NED"):
+            out[f"velocity_ned_fps_{axis}"] = dv[:, k]
+    if _has(both, *(f"quatEcefToBody_{k}" for k in "0123")):
+        qa, qb = _cols(a, "quatEcefToBody_", "0123"), _cols(b, "quatEcefToBody_", "0123")
+        out["attitude_error_rad"] = rotations.attitude_error_rad(qa, qb)
     for axis in _RPY:
-        out[f"euler_deg_{axis}"] = wrap_deg(a[f"eulerAngle_deg_{axis}"].to_numpy() - b[f"eulerAngle_deg_{axis}"].to_numpy())
+        if _has(both, f"eulerAngle_deg_{axis}"):
+            out[f"euler_deg_{axis}"] = wrap_deg(a[f"eulerAngle_deg_{axis}"].to_numpy() - b[f"eulerAngle_deg_{axis}"].to_numpy())
     for axis in _RPY:
-        out[f"rates_deg_s_{axis}"] = a[f"bodyAngularRateWrtEi_deg_s_{axis}"].to_numpy() - b[f"bodyAngularRateWrtEi_deg_s_{axis}"].to_numpy()
-    ga, gb = _cols(a, "gravityEcef_ft_s2_", _XYZ), _cols(b, "gravityEcef_ft_s2_", _XYZ)
-    for k, axis in enumerate(_XYZ):
-        out[f"gravity_ecef_ftps2_{axis}"] = ga[:, k] - gb[:, k]
-    out["gravity_magnitude_ftps2"] = np.linalg.norm(ga, axis=1) - np.linalg.norm(gb, axis=1)
-    out["density_slug_ft3"] = a["airDensity_slug_ft3"].to_numpy() - b["airDensity_slug_ft3"].to_numpy()
-    out["mach"] = a["mach"].to_numpy() - b["mach"].to_numpy()
-    assert tuple(out)[1:] == DIFFERENCE_QUANTITIES
-    return pd.DataFrame(out)
+        if _has(both, f"bodyAngularRateWrtEi_deg_s_{axis}"):
+            out[f"rates_deg_s_{axis}"] = a[f"bodyAngularRateWrtEi_deg_s_{axis}"].to_numpy() - b[f"bodyAngularRateWrtEi_deg_s_{axis}"].to_numpy()
+    if _has(both, *(f"gravityEcef_ft_s2_{k}" for k in _XYZ)):
+        ga, gb = _cols(a, "gravityEcef_ft_s2_", _XYZ), _cols(b, "gravityEcef_ft_s2_", _XYZ)
+        for k, axis in enumerate(_XYZ):
+            out[f"gravity_ecef_ftps2_{axis}"] = ga[:, k] - gb[:, k]
+        out["gravity_magnitude_ftps2"] = np.linalg.norm(ga, axis=1) - np.linalg.norm(gb, axis=1)
+    elif _has(both, "localGravity_ft_s2"):  # a recorded file logs the magnitude only
+        out["gravity_magnitude_ftps2"] = a["localGravity_ft_s2"].to_numpy() - b["localGravity_ft_s2"].to_numpy()
+    for column, quantity in (("airDensity_slug_ft3", "density_slug_ft3"), ("mach", "mach"), ("dynamicPressure_lbf_ft2", "dynamic_pressure_psf")):
+        if _has(both, column):
+            out[quantity] = a[column].to_numpy() - b[column].to_numpy()
+    frame = pd.DataFrame({k: out[k] for k in ("time", *DIFFERENCE_QUANTITIES) if k in out})
+    assert set(out) <= {"time", *DIFFERENCE_QUANTITIES}
+    return frame
 
 
 def model_differences(trajectory: pd.DataFrame, planet: Planet) -> pd.DataFrame:

@@ -2,8 +2,9 @@
 
 Source: NASA/TM-2015-218675, "Check-Cases for Verification of
 6-Degree-of-Freedom Flight Vehicle Simulations" (Murri, Jackson, Shelton et
-al., 2015; US Government work): atmospheric cases 1, 2, 3, 6 and 9, each
-flown by up to six anonymised simulation tools (SIM 01..06).  The data are
+al., 2015; US Government work): atmospheric cases 1 to 10, each flown by
+up to six anonymised simulation tools (SIM 01..06; cases 2 and 3 by all but
+SIM 03, cases 4 and 5 by SIMs 02, 04, 05 and 06 only).  The data are
 trimmed copies of the published ``Atmos_NN_sim_KK.csv`` files, kept in
 ``harness/nesc_data/`` (provenance and trimming in its README.md): the rows
 at the output times 0.0, 0.1, ..., 30.0 s and the columns below, each value
@@ -39,9 +40,10 @@ different subset, see `load`):
   aerodynamic force and moment in body axes.
 
 Traps of the source (see the data README): SIM 02 logged no positions and has
-known errors (the TM excludes its angles); SIM 03 logged no attitude and does
-not fly cases 2 and 3; SIM 05 logged at 100 Hz (only its 0.1 s rows are kept)
-and repeated ``feVelocity_ft_s_Z`` (identical, kept once).
+known errors (the TM excludes its angles), and starts cases 4 and 5 with
+0.01 ft/s northward; SIM 03 logged no attitude and does not fly cases 2 to 5;
+SIM 01 does not fly cases 4 and 5; SIM 05 logged at 100 Hz (only its 0.1 s
+rows are kept) and repeated ``feVelocity_ft_s_Z`` (identical, kept once).
 """
 
 from __future__ import annotations
@@ -55,7 +57,6 @@ from importlib import resources
 
 import numpy as np
 
-from harness.models.rotations import wrap_deg
 
 #: Columns shipped, when the SIM logged them (the comparison set).
 COLUMNS = (
@@ -98,7 +99,7 @@ def _index() -> dict[int, tuple[int, ...]]:
 
 
 def available_cases() -> tuple[int, ...]:
-    """The NESC case numbers shipped: (1, 2, 3, 6, 9)."""
+    """The NESC case numbers shipped: (1, 2, 3, 4, 5, 6, 7, 8, 9, 10)."""
     return tuple(_index())
 
 
@@ -193,82 +194,3 @@ def spread(case: int, column: str, sims=None):
         d = stack - stack[0]
         stack = stack - 360.0 * (d > 180.0) + 360.0 * (d < -180.0)  # others untouched
     return t, stack.min(axis=0), stack.max(axis=0), np.median(stack, axis=0)
-
-
-#: The quantities an engine's trajectory is held against (issue: altitude,
-#: latitude, longitude, velocity, Euler angles, body rates).
-COMPARED = (
-    "altitudeMsl_ft",
-    "latitude_deg",
-    "longitude_deg",
-    "feVelocity_ft_s_X",
-    "feVelocity_ft_s_Y",
-    "feVelocity_ft_s_Z",
-    "eulerAngle_deg_Yaw",
-    "eulerAngle_deg_Pitch",
-    "eulerAngle_deg_Roll",
-    "bodyAngularRateWrtEi_deg_s_Roll",
-    "bodyAngularRateWrtEi_deg_s_Pitch",
-    "bodyAngularRateWrtEi_deg_s_Yaw",
-)
-
-
-def _difference(column: str, a, b):
-    d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
-    if column.startswith("eulerAngle_deg_"):
-        d = wrap_deg(d)  # Euler angles wrap
-    return d
-
-
-def compare(trajectory, case: int, sims=(4, 5, 6), quantities=COMPARED) -> list[dict]:
-    """An engine's trajectory (a mapping of column -> array on the 0.1 s
-    grid, e.g. a DataFrame) against the SIMs of `case`: per quantity, the
-    worst |difference| from the SIMs' median over the run, the SIMs' own
-    spread (worst max - min), and the worst |difference| from each SIM.
-    Quantities no chosen SIM logged are left out."""
-    rows = []
-    for q in quantities:
-        chosen = tuple(s for s in sims if s in _sims(case) and q in columns(case, s))
-        if not chosen:
-            continue
-        mine = np.asarray(trajectory[q], dtype=float)
-        if len(mine) != N_TIMES:
-            raise ValueError(f"the trajectory has {len(mine)} rows; NESC case {case} has {N_TIMES} (0 to 30 s every 0.1 s)")
-        _, lo, hi, median = spread(case, q, chosen)
-        rows.append(
-            {
-                "quantity": q,
-                "vs_median": float(np.max(np.abs(_difference(q, mine, median)))),
-                "spread": float(np.max(hi - lo)),
-                "vs_sim": {s: float(np.max(np.abs(_difference(q, mine, load(case, s)[q])))) for s in chosen},
-            }
-        )
-    return rows
-
-
-# Round-off floors, in the units of each quantity, for reading "inside the
-# spread of the SIMs" where the SIMs agree to the last digit (latitude
-# 1e-18 deg on an equatorial drop): 1e-6 ft on the ground for latitude and
-# longitude (the Earth's equatorial radius, TM Table 73), 1e-6 ft of
-# altitude, 1e-12 ft/s, 1e-10 deg, 1e-12 deg/s.
-_GROUND_FT_PER_DEG = np.radians(1.0) * 20925646.32546
-FLOORS = {
-    "altitudeMsl_ft": 1e-6,
-    "latitude_deg": 1e-6 / _GROUND_FT_PER_DEG,
-    "longitude_deg": 1e-6 / _GROUND_FT_PER_DEG,
-    "feVelocity_ft_s_X": 1e-12,
-    "feVelocity_ft_s_Y": 1e-12,
-    "feVelocity_ft_s_Z": 1e-12,
-    "eulerAngle_deg_Yaw": 1e-10,
-    "eulerAngle_deg_Pitch": 1e-10,
-    "eulerAngle_deg_Roll": 1e-10,
-    "bodyAngularRateWrtEi_deg_s_Roll": 1e-12,
-    "bodyAngularRateWrtEi_deg_s_Pitch": 1e-12,
-    "bodyAngularRateWrtEi_deg_s_Yaw": 1e-12,
-}
-
-
-def inside(row: dict) -> bool:
-    """A row of `compare`: the worst difference from the SIMs' median within
-    their spread, or within the round-off floor of the quantity."""
-    return row["vs_median"] <= max(row["spread"], FLOORS.get(row["quantity"], 0.0))

@@ -1,7 +1,9 @@
-"""The files of a run: each engine's trajectory (`<engine>.parquet`), the
-pairs' differences (`diff.parquet`), the same-point model differences
-(`model_diff.parquet`), `metrics.json` and the Rerun recording (`run.rrd`),
-each written atomically (a failure never leaves a partial file)."""
+"""The files of a run: each engine's trajectory (`<engine>.parquet`), each
+recorded engine's at the output times (`recorded_<name>.parquet`) and the
+band of them (`band.parquet`), the pairs' differences (`diff.parquet`), the
+same-point model differences (`model_diff.parquet`), `metrics.json` and the
+Rerun recording (`run.rrd`), each written atomically (a failure never
+leaves a partial file)."""
 
 from __future__ import annotations
 
@@ -13,8 +15,9 @@ from pathlib import Path
 from harness import compare
 from harness.engines import ENGINES
 
-# Every file a run may write into its folder.
-OUTPUT_FILES = (*(f"{e}.parquet" for e in ENGINES), "diff.parquet", "model_diff.parquet", "metrics.json", "run.rrd")
+# Every file a run may write into its folder (and RECORDED_FILES).
+OUTPUT_FILES = (*(f"{e}.parquet" for e in ENGINES), "band.parquet", "diff.parquet", "model_diff.parquet", "metrics.json", "run.rrd")
+RECORDED_FILES = "recorded_*.parquet"
 
 
 def write_outputs(result, out: Path, recording: bool = True) -> list[str]:
@@ -27,6 +30,8 @@ def write_outputs(result, out: Path, recording: bool = True) -> list[str]:
     out.mkdir(parents=True, exist_ok=True)
     for name in OUTPUT_FILES:
         (out / name).unlink(missing_ok=True)
+    for stale in out.glob(RECORDED_FILES):
+        stale.unlink(missing_ok=True)
     files = []
 
     def written(name):
@@ -35,6 +40,10 @@ def write_outputs(result, out: Path, recording: bool = True) -> list[str]:
 
     for name, frame in result.frames.items():
         write_parquet(frame, written(f"{name}.parquet"))
+    for name, frame in result.recorded.items():
+        write_parquet(frame, written(f"recorded_{name}.parquet"))
+    if result.band is not None:
+        write_parquet(result.band, written("band.parquet"))
     if result.differences:
         write_parquet(compare.wide(result.differences), written("diff.parquet"))
     if result.model is not None:

@@ -8,7 +8,17 @@ id), one timeline `sim_time` in exact integer nanoseconds
                                  (harness.compare.trajectory), groups position,
                                  altitude, velocity, attitude, rates, gravity,
                                  air, loads, entry, other
-  /diff/<pair>/<quantity>        trajectory differences, pair "a-b"
+  /recorded/<name>/<group>/<quantity>  each recorded engine's trajectory
+                                 (harness.engines.recorded), only the columns
+                                 its file has, at the output times
+  /diff/<pair>/<quantity>        trajectory differences, pair "a-b" (the
+                                 pairs with a band's members are in
+                                 diff.parquet only; the band pair is here)
+  /band/<name>/<quantity>        the band of the case's [band] about its
+                                 median, a pair of series per component
+                                 (lower = min - median, upper = max - median),
+                                 beside each engine's distance from the median
+                                 (/diff/<engine>-<name>/<quantity>)
   /model/<group>/<quantity>      same-point model differences
   /ecef                          the ellipsoid and each engine's ECEF path
   /ned                           local geodetic NED scene at the first
@@ -54,6 +64,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from harness.compare import band as bands
 from harness.engines import ENGINES
 from harness.models import rotations
 from harness.models.units import RAD_PER_DEG
@@ -236,15 +247,32 @@ class _Plan:
     engines: dict  # engine -> [(group, Quantity)]
     diffs: dict  # pair -> [Quantity]
     model: list  # [(group parts, Quantity)]
-    columns: dict  # ("engine", name) / ("diff", pair) / ("model", None) -> _Columns
+    columns: dict  # ("engine", name) / ("recorded", name) / ("diff", pair) / ("model", None) / ("band", "lower"|"upper") -> _Columns
+    recorded: dict = None  # recorded engine -> [(group, Quantity)]
+    band: list = None  # [Quantity] of the band about its median
+    band_name: str = ""
 
 
-def _plan(trajectories, differences, model_differences) -> _Plan:
+def _plan(trajectories, differences, model_differences, result=None) -> _Plan:
+    """What is logged, from the frames (and, for a whole result, its
+    recorded engines and band)."""
     engines, diffs, model, columns = {}, {}, [], {}
     for name, frame in trajectories.items():
         columns[("engine", name)] = cols = _Columns(frame)
         engines[name] = [(_GROUP_OF.get(q.name, "other"), q) for q in group_columns(frame.columns) if cols.has(q)]
+    recorded, band, band_name, members = {}, [], "", ()
+    if result is not None:
+        for name, frame in result.recorded.items():
+            columns[("recorded", name)] = cols = _Columns(frame)
+            recorded[name] = [(_GROUP_OF.get(q.name, "other"), q) for q in group_columns(frame.columns) if cols.has(q)]
+        if result.band is not None:
+            band_name, members = result.case.band.name, result.case.band.members
+            lower, upper = bands.about_median(result.band)
+            columns[("band", "lower")], columns[("band", "upper")] = _Columns(lower), _Columns(upper)
+            band = group_columns(lower.columns)
     for pair, frame in differences.items():
+        if pair.partition("-")[2] in members:
+            continue  # each member's pair is in diff.parquet; the band pair is drawn
         columns[("diff", pair)] = cols = _Columns(frame)
         diffs[pair] = [q for q in group_columns(frame.columns) if cols.has(q)]
     if model_differences is not None:
@@ -260,7 +288,7 @@ def _plan(trajectories, differences, model_differences) -> _Plan:
                 full = Quantity(q.name, tuple(prefix + c for c in q.columns), q.labels)
                 if cols.has(full):
                     model.append((group, full))
-    return _Plan(engines, diffs, model, columns)
+    return _Plan(engines, diffs, model, columns, recorded, band, band_name)
 
 
 def _panel_of_diff(name: str) -> str:
@@ -284,6 +312,10 @@ def blueprint(plan: _Plan, scene: "_Scene | None" = None):
             for group, q in quantities:
                 if group in groups:
                     overlays.setdefault((group, q.name), []).append(entity_path(engine, group, q.name))
+        for name, quantities in (plan.recorded or {}).items():  # the recorded engines overlaid on the flown
+            for group, q in quantities:
+                if group in groups and (group, q.name) in overlays:
+                    overlays[(group, q.name)].append(entity_path("recorded", name, group, q.name))
         engine_views = [rrb.TimeSeriesView(name=name, contents=paths) for (_g, name), paths in overlays.items()]
         pair_grids = []
         for pair, quantities in plan.diffs.items():
@@ -294,6 +326,16 @@ def blueprint(plan: _Plan, scene: "_Scene | None" = None):
             ]
             if views:
                 pair_grids.append(rrb.Grid(*views, name=pair))
+        band_views = [
+            rrb.TimeSeriesView(name=f"{q.name} from the {plan.band_name} median", contents=[
+                entity_path("band", plan.band_name, q.name),
+                *(entity_path("diff", pair, q.name) for pair in plan.diffs if pair.partition("-")[2] == plan.band_name),
+            ])
+            for q in plan.band or ()
+            if _panel_of_diff(q.name) == panel
+        ]
+        if band_views:
+            pair_grids.insert(0, rrb.Grid(*band_views, name=f"band {plan.band_name}"))
         parts = []
         if engine_views:
             parts.append(rrb.Grid(*engine_views, name="engines"))
@@ -497,10 +539,8 @@ def write_recording(path: Path, result) -> None:
     """Write the recording of one flown case (a harness.pipeline.Result) to
     `path` (.rrd), with its default blueprint.  RuntimeError when Rerun
     logging is disabled."""
-    case, trajectories, differences, model_differences = result.case, result.frames, result.differences, result.model
-    properties = result.provenance
-
-    plan = _plan(trajectories, differences, model_differences)
+    case, trajectories = result.case, result.frames
+    plan = _plan(trajectories, result.differences, result.model, result)
     scene = _Scene(trajectories)
     rec = _new_stream()
     path = Path(path)
@@ -512,7 +552,7 @@ def write_recording(path: Path, result) -> None:
             rec.save(tmp, default_blueprint=blueprint(plan, scene))
             for engine, frame in trajectories.items():
                 _log_quantities(rec, engine, frame, plan.engines[engine], plan.columns[("engine", engine)])
-            _log_results(rec, case, trajectories, differences, model_differences, properties, plan, scene)
+            _log_results(rec, case, result, plan, scene)
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
@@ -565,11 +605,10 @@ class LiveView:
 
     def finish(self, result) -> None:
         """The rest of a flown case (a harness.pipeline.Result)."""
-        trajectories, differences, model_differences, properties = result.frames, result.differences, result.model, result.provenance
-        plan = _plan(trajectories, differences, model_differences)
-        scene = _Scene(trajectories)
+        plan = _plan(result.frames, result.differences, result.model, result)
+        scene = _Scene(result.frames)
         try:
-            _log_results(self.rec, self.case, trajectories, differences, model_differences, properties, plan, scene)
+            _log_results(self.rec, self.case, result, plan, scene)
             self.rec.send_blueprint(blueprint(plan, scene), make_active=True, make_default=True)
             self.rec.flush(timeout_sec=60.0)
         except RuntimeError as exc:
@@ -579,21 +618,42 @@ class LiveView:
                 self.rec.disconnect()
 
 
-def _log_quantities(rec, engine: str, frame: pd.DataFrame, quantities, columns: _Columns | None = None) -> None:
+def _log_quantities(rec, engine: str, frame: pd.DataFrame, quantities, columns: _Columns | None = None, root: tuple = ()) -> None:
     """The engine's [(group, Quantity)] of `frame`, all rows of it
-    (`columns`: frame's, when the caller has them already)."""
+    (`columns`: frame's, when the caller has them already), under /<root>."""
     if not len(frame) or not quantities:
         return
     index = time_column(frame)
     columns = columns or _Columns(frame)
     for group, q in quantities:
-        _send_scalars(rec, entity_path(engine, group, q.name), index, columns, q, engine, engine_color(engine))
+        _send_scalars(rec, entity_path(*root, engine, group, q.name), index, columns, q, engine, engine_color(engine))
 
 
-def _log_results(rec, case, trajectories, differences, model_differences, properties, plan: _Plan, scene: _Scene) -> None:
+def _log_band(rec, result, plan: _Plan) -> None:
+    """/band/<name>/<quantity>: lower and upper about the median, one pair
+    of series per component."""
+    import rerun as rr
+
+    lower, upper = plan.columns[("band", "lower")], plan.columns[("band", "upper")]
+    index = time_column(result.band)
+    rgb = engine_color(plan.band_name)
+    for q in plan.band:
+        values = np.hstack([lower.values(q).reshape(len(result.band), -1), upper.values(q).reshape(len(result.band), -1)])
+        path = entity_path("band", plan.band_name, q.name)
+        rec.send_columns(path, indexes=[index], columns=rr.Scalars.columns(scalars=values))
+        names = [f"{plan.band_name} {side}{' ' + label if label else ''}" for side in ("lower", "upper") for label in q.labels]
+        rec.log(path, rr.SeriesLines(names=names, colors=[rgb] * len(names)), static=True)
+
+
+def _log_results(rec, case, result, plan: _Plan, scene: _Scene) -> None:
     """Everything but the engines' own columns."""
     import rerun as rr
 
+    trajectories, differences, model_differences, properties = result.frames, result.differences, result.model, result.provenance
+    for name, quantities in plan.recorded.items():
+        _log_quantities(rec, name, result.recorded[name], quantities, plan.columns[("recorded", name)], root=("recorded",))
+    if plan.band:
+        _log_band(rec, result, plan)
     for pair, quantities in plan.diffs.items():
         frame = differences[pair]
         if not len(frame):
@@ -619,6 +679,7 @@ def _log_results(rec, case, trajectories, differences, model_differences, proper
         "dt_s": float(case.dt_s),
         "output_dt_s": float(case.output_dt_s),
         "engines": ",".join(trajectories),
+        "recorded": ",".join(result.recorded),
         "pairs": ",".join(differences),
         **scene.origin,
     }

@@ -7,10 +7,12 @@ Per case (a harness.pipeline.Result; `section` draws it, in the worker
 process that flew it): what it verifies, the engines and their settings,
 the t = 0 identity table (harness.compare.identity), the metrics of every
 engine pair (harness.compare) with the case's tolerances judged
-(harness.compare.tolerances), the NESC SIMs' comparison where the data exist
-(harness.compare.nesc), and plots: the engines overlaid (altitude, ground track,
-Euler angles) and the differences (position and attitude per pair,
-same-point gravity models, same-point geodesy methods).  A summary table
+(harness.compare.tolerances), each engine against the case's [band] of
+recorded engines (harness.compare.band: the NESC SIMs of the NESC cases),
+and plots: the engines overlaid (altitude, ground track, Euler angles), the
+differences (position and attitude per pair, same-point gravity models,
+same-point geodesy methods) and, with a band, each quantity and its
+difference from the band's median with the band shaded.  A summary table
 heads the report, one row per case.
 
 A bad case file is one line on stderr naming the file (exit 2); the other
@@ -28,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.compare import identity, nesc
+from harness.compare import identity
 from harness.engines import ENGINES
 from harness.models.rotations import wrap_deg
 from harness.sinks.files import atomic_write
@@ -59,42 +61,83 @@ def _settings(case) -> dict:
     }
 
 
-def _nesc_number(name: str):
-
-    if not name.startswith("nesc_atmos_"):
+def _band_section(result) -> dict | None:
+    """Each flown engine against the case's [band] (harness.compare.band):
+    per quantity its distance from the median, the band's width and floor,
+    the ratio, and its worst difference from each member."""
+    case = result.case
+    if case.band is None or result.band is None or not result.frames:
         return None
-    try:
-        number = int(name[len("nesc_atmos_"):])
-    except ValueError:
-        return None
-    return number if number in nesc.available_cases() else None
+    name, members = case.band.name, case.band.members
+    engines = {e: result.metrics.get(f"{e}-{name}", {}) for e in result.frames}
+    vs_member = {e: {q: {m: result.metrics[f"{e}-{m}"][q]["max"] for m in members if q in result.metrics.get(f"{e}-{m}", {})} for q in engines[e]}
+                 for e in result.frames}
+    notes = {m: result.recordings[m].time_note for m in members if m in result.recordings}
+    return {"name": name, "label": case.band.label, "members": list(members), "engines": engines, "vs_member": vs_member, "notes": notes,
+            "span_s": float(result.band["time"].iloc[-1]),
+            "labels": {n: rec.label for n, rec in result.recordings.items()}}
 
 
-def _nesc_rows(frame, number: int):
-    """nesc.compare against every SIM of the case; a run shorter than the
-    NESC 30 s is compared over the times it flew (a note says so)."""
+# The band's plots: per figure the quantities, drawn when the band has them.
+BAND_FIGURES = (
+    ("altitude", ("altitude_ft",)),
+    ("velocity", ("velocity_ned_fps_N", "velocity_ned_fps_E", "velocity_ned_fps_D")),
+    ("attitude", ("euler_deg_Roll", "euler_deg_Pitch", "euler_deg_Yaw")),
+    ("rates", ("rates_deg_s_Roll", "rates_deg_s_Pitch", "rates_deg_s_Yaw")),
+    ("air data", ("mach", "dynamic_pressure_psf")),
+)
 
-    n = len(frame)
-    sims = nesc.sims(number)
-    if n == nesc.N_TIMES:
-        return nesc.compare(frame, number, sims=sims), None
-    t = frame["time"].to_numpy()
-    if n > nesc.N_TIMES or np.max(np.abs(t - nesc.grid()[:n])) > nesc.GRID_TOL_S:
-        return None, "the output times are not the NESC 0.1 s grid; no comparison"
-    rows = []
-    for q in nesc.COMPARED:
-        chosen = nesc.logged(number, q)
-        if not chosen or q not in frame:
+
+def _band_plots(result) -> list[tuple[str, str, bytes]]:
+    """Per figure of BAND_FIGURES: the quantity of every engine and member
+    (top) and its difference from the band's median (bottom), the band
+    shaded."""
+    import matplotlib.pyplot as plt
+
+    from harness.compare import band as bands
+
+    case = result.case
+    if case.band is None or result.band is None or not result.frames:
+        return []
+    name, members = case.band.name, case.band.members
+    lower, upper = bands.about_median(result.band)
+    t = result.band["time"].to_numpy()
+    plots = []
+    for key, quantities in BAND_FIGURES:
+        present = [q for q in quantities if q in lower.columns]
+        if not present:
             continue
-        _, lo, hi, median = nesc.spread(number, q, chosen)
-        mine = frame[q].to_numpy(dtype=float)
+        fig, axes = plt.subplots(2, len(present), figsize=(3.2 * len(present) + 1.0, 5.0), squeeze=False)
+        for j, q in enumerate(present):
+            column = bands.BAND_QUANTITIES[q]
+            top, bottom = axes[0][j], axes[1][j]
+            top.fill_between(t, result.band[f"{column}/min"], result.band[f"{column}/max"], color="0.8", label=f"band {name}")
+            bottom.fill_between(t, lower[q], upper[q], color="0.8", label=f"band {name}")
+            median = result.band[f"{column}/median"].to_numpy()
+            for m in members:
+                frame = result.recorded[m]
+                if column in frame.columns:
+                    top.plot(t, frame[column], lw=0.8, ls=":", label=m)
+                    bottom.plot(t, _wrapped_difference(column, frame[column].to_numpy(), median), lw=0.8, ls=":", label=m)
+            for e, frame in result.frames.items():
+                top.plot(frame["time"], frame[column], lw=1, label=e)
+                if q in result.differences.get(f"{e}-{name}", {}):
+                    d = result.differences[f"{e}-{name}"]
+                    bottom.plot(d["time"], d[q], lw=1, label=e)
+            top.set(title=column, xlabel="")
+            bottom.set(title=f"{q}: minus the {name} median", xlabel="time, s")
+            for ax in (top, bottom):
+                ax.title.set_fontsize(8)
+                ax.tick_params(labelsize=7)
+                ax.grid(True, alpha=0.3)
+        axes[0][0].legend(fontsize=6)
+        plots.append((f"band_{key.replace(' ', '_')}", f"Against the band {name}: {key}", _png(fig)))
+    return plots
 
-        def worst(ref, q=q, mine=mine):
-            d = mine - np.asarray(ref[:n], dtype=float)
-            return float(np.max(np.abs(wrap_deg(d) if q.startswith("eulerAngle_deg_") else d)))
 
-        rows.append({"quantity": q, "vs_median": worst(median), "spread": float(np.max(hi[:n] - lo[:n])), "vs_sim": {s: worst(nesc.load(number, s)[q]) for s in chosen}})
-    return rows, f"this run flies {t[-1]:g} s of the NESC 30 s: the SIMs are compared over 0 to {t[-1]:g} s only"
+def _wrapped_difference(column: str, a, b):
+    d = a - b
+    return wrap_deg(d) if column.startswith("eulerAngle_deg_") or column == "longitude_deg" else d
 
 
 HEAT_RATE = "heatRateChapman_BTU_ft2_s"
@@ -200,8 +243,11 @@ def _plots(frames, differences, model) -> list[tuple[str, str, bytes]]:
             ax.legend(fontsize=7), ax.grid(True, alpha=0.3)
         plots.append(("entry", "Entry: heat rate and load factors", _png(fig)))
     if differences:
-        plots.append(("position_error", "Position error per pair", _log_lines("|position difference|", "ft", [(p, d["time"], d["position_error_ft"]) for p, d in differences.items()])))
-        plots.append(("attitude_error", "Attitude error per pair", _log_lines("attitude difference (rotation angle)", "rad", [(p, d["time"], d["attitude_error_rad"]) for p, d in differences.items()])))
+        for key, column, title, label, unit in (("position_error", "position_error_ft", "Position error per pair", "|position difference|", "ft"),
+                                                ("attitude_error", "attitude_error_rad", "Attitude error per pair", "attitude difference (rotation angle)", "rad")):
+            series = [(p, d["time"], d[column]) for p, d in differences.items() if column in d.columns]  # a recorded file may not have it
+            if series:
+                plots.append((key, title, _log_lines(label, unit, series)))
     if model is not None:
         cols = [c for c in model.columns if c.startswith("gravity/") and c.endswith("_ftps2") and "_ecef_" not in c]
         plots.append(("gravity_models", "Same-point gravity model differences", _log_lines("same-point gravitation differences", "ft/s^2", [(c[len("gravity/"):-len("_ftps2")], model["time"], model[c]) for c in cols])))
@@ -244,17 +290,13 @@ def section(result) -> dict:
         r["model_engine"] = result.model_engine
     r["identity"] = result.identity
     r["checks"], r["checks_error"] = result.checks, result.checks_error
-    number = _nesc_number(case.name)
-    r["nesc"] = None
-    if number is not None and frames:
-        per_engine, note = {}, None
-        for name, frame in frames.items():
-            rows, note = _nesc_rows(frame, number)
-            if rows is not None:
-                per_engine[name] = rows
-        r["nesc"] = {"number": number, "sims": list(nesc.sims(number)), "engines": per_engine, "note": note}
+    r["recorded"] = [{"name": n, "label": rec.label, "path": rec.path, "time": rec.time_note, "columns": [c for c in rec.frame.columns if c != "time"],
+                      "ignored": list(rec.ignored), "resolution": rec.resolution} for n, rec in result.recordings.items()]
+    r["band"] = _band_section(result)
     r["entry"] = _entry_rows(frames)
-    r["plots"] = _plots(frames, result.differences, result.model)
+    band = (*case.band.members, case.band.name) if case.band is not None else ()
+    r["plots"] = _plots(frames, {p: d for p, d in result.differences.items() if p.partition("-")[2] not in band}, result.model)
+    r["plots"] += _band_plots(result)
     r["seconds"] = result.seconds + time.perf_counter() - t0
     return r
 
@@ -295,16 +337,17 @@ def identity_verdict(r) -> tuple[bool | None, str]:
     return True, "pass" + (f" (expected: {', '.join(expected)})" if expected else "")
 
 
-def nesc_verdict(r) -> tuple[bool | None, str]:
-    n = r.get("nesc")
-    if not n or not n["engines"]:
-        return None, "no NESC data" if not n else "not compared"
+def band_verdict(r) -> tuple[bool | None, str]:
+    b = r.get("band")
+    if not b:
+        return None, "no band"
     parts, ok = [], True
-    for engine, rows in n["engines"].items():
-        inside = sum(nesc.inside(x) for x in rows)
-        ok &= inside == len(rows)
-        parts.append(f"{engine} {inside}/{len(rows)}")
-    return ok, "within the SIMs' spread: " + ", ".join(parts)
+    for engine, metrics in b["engines"].items():
+        judged = [m for m in metrics.values() if not math.isnan(m["band_ratio"])]
+        inside = sum(m["band_ratio"] <= 1.0 for m in judged)
+        ok &= inside == len(judged)
+        parts.append(f"{engine} {inside}/{len(judged)}")
+    return ok, f"inside the band {b['name']}: " + ", ".join(parts)
 
 
 def _worst(r, quantity):
@@ -323,13 +366,13 @@ def _g(x, digits=3):
 
 
 def _summary(results):
-    header = ["case", "title", "engines", "gate", "t=0 identity", "afrc-jsbsim max position, ft", "afrc-jsbsim max attitude, rad", "NESC"]
+    header = ["case", "title", "engines", "gate", "t=0 identity", "afrc-jsbsim max position, ft", "afrc-jsbsim max attitude, rad", "band"]
     rows = []
     for r in results:
         if r.get("bad_input"):
             rows.append([(r["name"], None), (f"unusable input: {r['error']}", False), ("", None), ("", None), ("", None), ("", None), ("", None), ("", None)])
             continue
-        g, i, n = gate_verdict(r), identity_verdict(r), nesc_verdict(r)
+        g, i, n = gate_verdict(r), identity_verdict(r), band_verdict(r)
         if r.get("error"):
             g = (False, f"{g[1]}; engine failed: {r['error']}")
         rows.append([(r["name"], None), (r.get("title", ""), None), (", ".join(r.get("engines", [])), None), (g[1], g[0]), (i[1], i[0]), (_g(_worst(r, "position_error_ft")), None), (_g(_worst(r, "attitude_error_rad")), None), (n[1], n[0])])
@@ -367,7 +410,10 @@ def _case_blocks(r):
     checks = {(c.pair, c.quantity, c.metric): c for c in r.get("checks", [])}
     if r.get("checks_error"):
         out.append(("p", f"Tolerances not judged: {r['checks_error']}"))
+    against_band = (*r["band"]["members"], r["band"]["name"]) if r.get("band") else ()
     for pair, m in (r.get("metrics") or {}).items():
+        if pair.partition("-")[2] in against_band:
+            continue  # in the band's tables below
         rows = []
         for q, v in m.items():
             tol = [c for (p, qq, _), c in checks.items() if p == pair and qq == q]
@@ -382,23 +428,41 @@ def _case_blocks(r):
         for c in r.get("checks", []):
             if c.pair == pair:
                 out.append(("p", f"Tolerance {c.name} ({c.quantity} {c.metric} <= {c.limit:.3g}): {c.reason}"))
-    n = r.get("nesc")
-    if n:
-        out.append(("h3", f"NESC check case {n['number']}: each engine against the SIMs"))
-        out.append(("p", f"Worst |difference| over the run from the median of SIMs {', '.join(f'{s:02d}' for s in n['sims'])} and from each SIM; "
-                         "the SIMs' spread (worst max - min across them) is the scale: an engine inside it agrees as well as the SIMs agree with each other "
-                         "(or, where the SIMs agree to round-off, within a round-off floor: 1e-6 ft of position, 1e-12 ft/s, 1e-10 deg, 1e-12 deg/s)."))  # fmt: skip
-        if n["note"]:
-            out.append(("p", f"Note: {n['note']}."))
-        for engine, rows_in in n["engines"].items():
-            header = ["quantity", "SIMs' spread", "vs median", *[f"vs SIM {s:02d}" for s in n["sims"]], "verdict"]
+    if r.get("recorded"):
+        out.append(("h3", "Recorded engines"))
+        out.append(("p", "Trajectory files played back at the output times (harness.engines.recorded): a not-a-knot cubic spline for the kinematic "
+                         "states, linear for the rest; only the columns each file has are compared (n/a for the others).  Resolution: half a unit "
+                         "in the last printed digit (or of the stored float) at the column's largest value."))  # fmt: skip
+        rows = [[(x["name"], None), (x["label"], None), (Path(x["path"]).name, None), (x["time"], None), (str(len(x["columns"])), None),
+                 (_g(x["resolution"].get("altitudeMsl_ft")), None), (_g(x["resolution"].get("gePosition_ft_X")), None),
+                 (", ".join(x["ignored"]) or "none", None)] for x in r["recorded"]]  # fmt: skip
+        out.append(("table", ("recorded", ["recorded engine", "label", "file", "time stamps", "columns", "altitude resolution, ft",
+                                           "position resolution, ft", "ignored columns"], rows)))  # fmt: skip
+    b = r.get("band")
+    if b:
+        out.append(("h3", f"Against the band {b['name']} ({b['label']})"))
+        out.append(("p", f"Each engine's worst distance over the case's output times, 0 to {b['span_s']:g} s, from the median of {', '.join(b['members'])} (harness.compare.band), the band's worst "
+                         "spread (max - min of the members) and its floor (what the files resolve: their printed digits, the double spacing at the "
+                         "Earth's radius); ratio = distance / max(spread, floor), inside the band at <= 1.  Then the worst |difference| from each member."))  # fmt: skip
+        for m, note in b["notes"].items():
+            if note != "as logged":
+                out.append(("p", f"{m} ({b['labels'].get(m, m)}): time {note}."))
+        for engine, metrics in b["engines"].items():
+            pair = f"{engine}-{b['name']}"
+            header = ["quantity", "band spread", "floor", "distance from median", "ratio", *[f"vs {m}" for m in b["members"]], "verdict", "tolerance", "gate"]
             rows = []
-            for x in rows_in:
-                inside = nesc.inside(x)
-                rows.append([(x["quantity"], None), (_g(x["spread"]), None), (_g(x["vs_median"]), None),
-                             *[(_g(x["vs_sim"].get(s)) if s in x["vs_sim"] else "not logged", None) for s in n["sims"]],
-                             ("inside the spread" if inside else "outside the spread", inside)])  # fmt: skip
-            out.append(("table", (f"NESC {engine}", [f"{engine}: {header[0]}", *header[1:]], rows)))
+            for q, x in metrics.items():
+                ratio = x["band_ratio"]
+                verdict = ("n/a", None) if math.isnan(ratio) else (("inside", True) if ratio <= 1.0 else (f"outside, {ratio:.3g} x", False))
+                per = b["vs_member"][engine].get(q, {})
+                tol = [c for (p, qq, _), c in checks.items() if p == pair and qq == q]
+                gate = [(f"{tol[0].metric} <= {tol[0].limit:.3g}", None), ("pass" if tol[0].passed else f"FAIL: {tol[0].why}", tol[0].passed)] if tol else [("", None), ("", None)]
+                rows.append([(q, None), (_g(x["band_width"]), None), (_g(x["floor"]), None), (_g(x["max"]), None), (_g(ratio), None),
+                             *[(_g(per[m]) if m in per else "n/a", None) for m in b["members"]], verdict, *gate])  # fmt: skip
+            out.append(("table", (f"band {engine}", [f"{engine}: {header[0]}", *header[1:]], rows)))
+            for c in r.get("checks", []):
+                if c.pair == pair:
+                    out.append(("p", f"Tolerance {c.name} ({c.quantity} {c.metric} <= {c.limit:.3g}): {c.reason}"))
     if r.get("entry"):
         out.append(("h3", "Entry: heating and loads"))
         out.append(("p", "Chapman's stagnation-point heat rate and the load factors of seed 001 (harness.models.entry); heat load: the heat rate integrated over the run "
