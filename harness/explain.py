@@ -79,10 +79,10 @@ class Flight:
 
     def key(self) -> str:
         """The content hash of what reaches the engine: the resolved case
-        without its path, title, claims and tolerances, the engine, the
+        without its path, title, claims, tolerances and recorded engines, the engine, the
         aircraft file, the harness source and the versions of the packages
         that fly it."""
-        flown = dataclasses.replace(self.case, path=Path("case.toml"), title="", verifies=(), tolerances=(), identity={})
+        flown = dataclasses.replace(self.case, path=Path("case.toml"), title="", verifies=(), tolerances=(), identity={}, recorded=(), band=None)
         h = hashlib.sha256()
         h.update("\n".join(render_case(flown).splitlines()[1:]).encode())  # the first line names the file
         h.update(self.engine.encode())
@@ -115,7 +115,8 @@ def _fly_one(flight: Flight, cache: Path | None) -> pd.DataFrame:
             return pd.read_parquet(path)
         except Exception:  # a damaged cache file (an interrupted copy, a full disk): fly it again
             path.unlink(missing_ok=True)
-    case, vehicle, names = load(flight.case, [flight.engine])
+    # one engine's trajectory is all a flight gives: the case's recorded engines are not read
+    case, vehicle, names = load(dataclasses.replace(flight.case, recorded=(), band=None, tolerances=()), [flight.engine])
     result = fly(case, vehicle, names)
     if result.failures:
         raise ExplainError(f"{flight.label}: {result.failures[flight.engine]}")

@@ -263,8 +263,8 @@ def expand(paths) -> list[str]:
     return out
 
 
-def _fly_in_worker(path: str, then=None, keep_frames: bool = True) -> Result:
-    result = fly_case(path)
+def _fly_in_worker(path: str, then=None, keep_frames: bool = True, engines=None) -> Result:
+    result = fly_case(path, engines)
     if then is not None and result.flown:
         result.extra = then(result)
     if not keep_frames:  # what the caller does not need does not cross the process boundary
@@ -272,9 +272,9 @@ def _fly_in_worker(path: str, then=None, keep_frames: bool = True) -> Result:
     return result
 
 
-def fly_cases(paths, workers: int | None = None, progress=None, then=None, keep_frames: bool = True) -> list[Result]:
-    """fly_case for every path in parallel processes, results in the given
-    order.  `then(result)` (a module-level function) runs in the worker
+def fly_cases(paths, workers: int | None = None, progress=None, then=None, keep_frames: bool = True, engines=None) -> list[Result]:
+    """fly_case for every path (with `engines`, or each case's own) in
+    parallel processes, results in the given order.  `then(result)` (a module-level function) runs in the worker
     after a case has flown and its return value is the result's `extra`
     (a report's plots are drawn there, in parallel); without `keep_frames`
     the trajectories and differences stay in the worker.  A worker that
@@ -283,7 +283,7 @@ def fly_cases(paths, workers: int | None = None, progress=None, then=None, keep_
     workers = max(1, workers or min(len(paths), os.cpu_count() or 1))
     results = {}
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        futures = {pool.submit(_fly_in_worker, p, then, keep_frames): k for k, p in enumerate(paths)}
+        futures = {pool.submit(_fly_in_worker, p, then, keep_frames, engines): k for k, p in enumerate(paths)}
         for future in as_completed(futures):
             k = futures[future]
             try:

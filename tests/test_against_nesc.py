@@ -51,25 +51,32 @@ OUTSIDE_MAX = {(9, "jsbsim", "euler_deg_Roll"): 1e-12, (9, "jsbsim", "euler_deg_
 ATTITUDE = ("euler_deg_", "rates_deg_s_")
 
 
+# The default run flies every case's engines but the scipy reference (two
+# thirds of the time); `pytest -m slow` holds the reference too.
+FAST = ("afrc", "jsbsim")
+
+
 @functools.cache
-def _all() -> dict:
+def _all(engines: tuple | None) -> dict:
     """The ten cases flown once, in parallel (harness.pipeline.fly_cases)."""
-    return dict(zip(CASES, fly_cases([str(ROOT / "cases" / f"nesc_atmos_{n:02d}.toml") for n in CASES])))
+    paths = [str(ROOT / "cases" / f"nesc_atmos_{n:02d}.toml") for n in CASES]
+    return dict(zip(CASES, fly_cases(paths, engines=list(engines) if engines else None)))
 
 
-def flown(number: int):
-    result = _all()[number]
+def flown(number: int, engines: tuple | None = None):
+    result = _all(engines)[number]
     assert result.failure is None, result.failure
     return result
 
 
+@pytest.mark.parametrize("engines", [FAST, pytest.param(None, marks=pytest.mark.slow)], ids=["afrc,jsbsim", "every engine"])
 @pytest.mark.parametrize("number", CASES)
-def test_every_engine_inside_the_nesc_band(number):
-    result = flown(number)
+def test_every_engine_inside_the_nesc_band(number, engines):
+    result = flown(number, engines)
     band = result.case.band
     assert band.name == "nesc" and band.members == ("sim04", "sim05", "sim06")
     outside = []
-    for engine in result.case.engines:
+    for engine in result.engines:
         metrics = result.metrics[f"{engine}-nesc"]
         # every quantity that SIMs 04-06 all logged is judged
         assert {"altitude_ft", "latitude_deg", "longitude_deg", "velocity_ned_fps_N", "velocity_ned_fps_E", "velocity_ned_fps_D",
@@ -94,12 +101,13 @@ def test_every_engine_inside_the_nesc_band(number):
 def test_the_euler_angles_and_rates_of_case_4_inside_the_band():
     # The issue's example: the spinning sphere over a round, still Earth;
     # the case names fourth-order integrators for afrc and JSBSim.
-    result = flown(4)
-    for engine in ("afrc", "reference", "jsbsim"):
+    result = flown(4, FAST)
+    for engine in FAST:
         for q in ("euler_deg_Roll", "euler_deg_Pitch", "euler_deg_Yaw", "rates_deg_s_Roll", "rates_deg_s_Pitch", "rates_deg_s_Yaw"):
             assert result.metrics[f"{engine}-nesc"][q]["band_ratio"] <= 1.0, (engine, q)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("number", CASES)
 def test_afrc_against_the_reference(number):
     # Two formulations, one model: the difference is the afrc integrator's
