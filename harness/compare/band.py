@@ -146,6 +146,7 @@ def against(differences: dict[str, pd.DataFrame], band: pd.DataFrame, floor: dic
     that distance, band_width (the worst spread), floor and band_ratio."""
     members = list(differences)
     first, band = common_times(differences[members[0]], band)
+    on_band = {m: common_times(differences[m], band)[0] for m in members}  # each member's rows at the band's times
     out = {"time": first["time"].to_numpy()}
     metrics = {}
     for quantity, column in BAND_QUANTITIES.items():
@@ -154,7 +155,7 @@ def against(differences: dict[str, pd.DataFrame], band: pd.DataFrame, floor: dic
         chosen = [m for m in members if quantity in differences[m].columns]
         if len(chosen) < 2:
             continue
-        stack = np.stack([common_times(differences[m], band)[0][quantity].to_numpy(dtype=float) for m in chosen])
+        stack = np.stack([on_band[m][quantity].to_numpy(dtype=float) for m in chosen])
         distance = np.median(stack, axis=0)
         width = float(np.max(band[f"{column}/max"].to_numpy() - band[f"{column}/min"].to_numpy()))
         out[quantity] = distance
