@@ -126,7 +126,6 @@ WRAPPED = ("eulerAngle_deg_Yaw", "eulerAngle_deg_Roll", "longitude_deg")
 
 TIME_TOL_S = 1e-9  # a file may end this far short of the case (the engines' common-time tolerance)
 _NUMBER = re.compile(r"^\s*[+-]?(?P<int>\d*)\.?(?P<frac>\d*)(?:[eE][+-]?\d+)?\s*$")
-_SUFFIXES = sorted({a for _u, axes in QUANTITIES.values() for a in axes}, key=len, reverse=True)
 
 
 def harness_column(base: str, axis: str = "") -> str:
@@ -165,11 +164,6 @@ class Recording:
     resolution: dict = field(default_factory=dict)  # column -> worst absolute resolution, harness unit
     time_note: str = ""
     ignored: tuple[str, ...] = ()
-
-    @property
-    def span_s(self) -> tuple[float, float]:
-        t = self.frame["time"].to_numpy()
-        return float(t[0]), float(t[-1])
 
 
 def _read_table(path: Path) -> tuple[list[str], dict[str, np.ndarray], dict[str, int]]:
