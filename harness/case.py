@@ -54,6 +54,11 @@ JSBSIM_DEFAULT_INTEGRATORS = {
     "position_translational": "ab3",
 }
 METRICS = ("max", "final", "rms")
+# Sizes a case may ask for: 1e8 steps is 2-3 min of afrc or JSBSim at 1-2
+# us/step (hours of the scipy reference); 1e6 output rows of ~75 float64
+# columns is 600 MB per engine.  Beyond, a case is a typo, not a flight.
+MAX_STEPS = 1e8
+MAX_OUTPUT_ROWS = 1e6
 # The metric of an engine against a band of recorded engines ([band],
 # harness.compare.band): its worst distance from the band's median as a
 # fraction of the band's (floored) spread; <= 1 is inside.
@@ -61,11 +66,11 @@ BAND_METRICS = ("band_ratio",)
 # A recorded file inside the package (the NESC data): "harness:<path>".
 PACKAGE_PREFIX = "harness:"
 
-_NAME_RE = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
-_WORD_RE = re.compile(r"^[a-z0-9][a-z0-9_-]*$")
-_PROPERTY_RE = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_\-/\[\].]*$")
-_QUANTITY_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
-_ENGINE_NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")  # no '-': pairs are "a-b"
+_NAME_RE = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")
+_WORD_RE = re.compile(r"[a-z0-9][a-z0-9_-]*")
+_PROPERTY_RE = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_\-/\[\].]*")
+_QUANTITY_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+_ENGINE_NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*")  # no '-': pairs are "a-b"
 # Unit suffixes recognised when a field is given with the wrong unit.
 _UNIT_SUFFIXES = (
     "_fps_per_ft", "_deg_s", "_rad_s", "_ft3_s2", "_m3_s2", "_km3_s2", "_fps", "_mps",
@@ -127,7 +132,7 @@ class _Text:
             where.fail(f"expected a string, got {_show(value)}")
         if self.choices is not None and value not in self.choices:
             where.fail(f"{value!r} is not one of {', '.join(repr(c) for c in self.choices)}")
-        if self.pattern is not None and not self.pattern.match(value):
+        if self.pattern is not None and not self.pattern.fullmatch(value):
             where.fail(f"{value!r} is not a valid name (letters, digits, '_', '-', '.')")
         if self.choices is None and not value.strip():
             where.fail("must not be empty")
@@ -665,7 +670,7 @@ def _resolve_tolerances(raw, where: _Where, engines: tuple[str, ...], recorded=(
     out = []
     for name, table in raw.items():
         w = where.child(name)
-        if not _NAME_RE.match(name):
+        if not _NAME_RE.fullmatch(name):
             w.fail("tolerance names use letters, digits, '_', '-', '.'")
         fields = _fields(table, w, _TOLERANCE_SPEC)
         pair = tuple(fields["pair"].split("-"))
@@ -689,7 +694,7 @@ def find_root(case_path: Path) -> Path:
 
 
 def _resolve_vehicle(name: str, case_path: Path, root: Path | None, where: _Where) -> tuple[str, Path]:
-    if not _NAME_RE.match(name) or name in (".", ".."):
+    if not _NAME_RE.fullmatch(name) or name in (".", ".."):
         where.fail(f"{name!r} must be the name of a folder directly under aircraft/ (no path separators, no '..')")
     root = root if root is not None else find_root(case_path)
     aircraft = (root / "aircraft").resolve()
@@ -707,6 +712,8 @@ def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(path, None, f"not valid TOML: {exc}") from None
+    except RecursionError:  # tomllib reads nested arrays and tables recursively
+        raise CaseError(path, None, "arrays or tables nested too deep to read (a case needs two levels)") from None
     top = _Where(str(path), "")
     for key in raw:
         if key not in _TOP_SECTIONS:
@@ -721,8 +728,15 @@ def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
     if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
         where_case.child("output_dt_s").fail(f"{_num(out_dt)} s must be a whole multiple of dt_s = {_num(dt)} s")
     steps = duration / dt
+    if steps > MAX_STEPS:
+        where_case.child("dt_s").fail(f"{_num(duration)} s in steps of {_num(dt)} s is {steps:.3g} steps, over the limit of {MAX_STEPS:.0e}")
     if abs(steps - round(steps)) > 1e-9 * steps:
         where_case.child("duration_s").fail(f"{_num(duration)} s must be a whole number of steps dt_s = {_num(dt)} s")
+    outputs = duration / out_dt
+    if abs(outputs - round(outputs)) > 1e-9 * max(outputs, 1.0) or round(outputs) < 1:
+        where_case.child("output_dt_s").fail(f"{_num(out_dt)} s must divide duration_s = {_num(duration)} s into whole output intervals")
+    if outputs + 1 > MAX_OUTPUT_ROWS:
+        where_case.child("output_dt_s").fail(f"{_num(duration)} s every {_num(out_dt)} s is {outputs + 1:.3g} output rows, over the limit of {MAX_OUTPUT_ROWS:.0e}")
     planet, gravity = _resolve_planet(raw["planet"], top.child("planet"))
     initial = _resolve_initial(raw["initial"], top.child("initial"))
     wind_fields = _fields(raw.get("wind", {}), top.child("wind"), _WIND_SPEC)
@@ -774,7 +788,7 @@ def with_recorded(case: Case, name: str, path) -> Case:
     """`case` with one more recorded engine (`harness run --recorded
     NAME=PATH`; the path as given, relative to the working folder)."""
     where = _Where("--recorded", f"{name}={path}")
-    if not _ENGINE_NAME_RE.match(name):
+    if not _ENGINE_NAME_RE.fullmatch(name):
         where.fail(f"{name!r} is not a valid name (a letter, then letters, digits or '_')")
     taken = (*case.engines, *ENGINES, *(r.name for r in case.recorded), *((case.band.name,) if case.band else ()))
     if name in taken:

@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 from harness.case import CaseError, load_case, render_case
+from harness.vehicle import load_vehicle
 from harness.vehicle.check import VehicleError, check_loads
 
 EXIT_OK = 0
@@ -27,6 +28,7 @@ def _check(args) -> int:
         try:
             case = load_case(Path(path))
             vehicle = check_loads(case.root, case.vehicle)
+            load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])  # and the harness's own reader, as run has it
             if case.recorded:
                 from harness.pipeline import play_recorded
 
@@ -39,7 +41,7 @@ def _check(args) -> int:
             print(f"harness check: {path}: case.vehicle: {exc}", file=sys.stderr)
             status = EXIT_BAD_INPUT
             continue
-        except ValueError as exc:  # a recorded file (harness.engines.recorded.RecordedError)
+        except ValueError as exc:  # a recorded file, or the harness's own reader refusing the vehicle
             print(f"harness check: {exc}", file=sys.stderr)
             status = EXIT_BAD_INPUT
             continue
@@ -57,7 +59,7 @@ def _load_or_complain(command: str, args):
     from harness.case import with_recorded
     from harness.pipeline import BadInput, load
 
-    engines = [e.strip() for e in args.engines.split(",") if e.strip()] if args.engines else None
+    engines = [e.strip() for e in args.engines.split(",") if e.strip()] if args.engines is not None else None
     try:
         case = load_case(Path(args.case))
         for spec in getattr(args, "recorded", None) or ():
@@ -175,6 +177,9 @@ def _bench(args) -> int:
     from harness.pipeline import compare_flown, fly, provenance
     from harness.sinks.files import write_outputs
 
+    if args.repeat < 1:
+        print(f"harness bench: --repeat {args.repeat}: must be at least 1", file=sys.stderr)
+        return EXIT_BAD_INPUT
     loaded = _load_or_complain("bench", args)
     if loaded is None:
         return EXIT_BAD_INPUT

@@ -117,6 +117,11 @@ def load(path, engines=None) -> tuple[Case, Vehicle, list[str]]:
     if engines is None:
         return case, vehicle, list(case.engines)
     names = list(engines)
+    if not names:
+        raise BadInput(f"--engines: no engine named (available: {', '.join(ENGINES)})")
+    twice = sorted({e for e in names if names.count(e) > 1})
+    if twice:
+        raise BadInput(f"--engines: {', '.join(twice)} named twice")
     unknown = [e for e in names if e not in ENGINES]
     if unknown:
         raise BadInput(f"--engines: {', '.join(unknown)} not available (available: {', '.join(ENGINES)})")

@@ -404,6 +404,26 @@ def _plan(order: _Order, by_kind: dict, aero: El | None, declared: dict, readers
     )
 
 
+def physical_problem(mass_slug: float, J) -> str | None:
+    """Why a mass and inertia tensor about the CG (slug, slug ft^2, JSBSim's
+    row-major J) are no rigid body, or None.  A rigid body has a positive
+    mass and a positive-definite inertia tensor whose principal moments
+    obey the triangle inequality (I1 + I2 >= I3: each is a sum of two
+    non-negative second moments).  Relative slack 1e-9 for round-off."""
+    if not mass_slug > 0.0:
+        return f"the mass is {mass_slug:.6g} slug: a vehicle needs a positive mass"
+    tensor = np.array(J, dtype=float).reshape(3, 3)
+    if not np.all(np.isfinite(tensor)):
+        return "the inertia tensor is not finite"
+    principal = np.linalg.eigvalsh(0.5 * (tensor + tensor.T))
+    if not principal[0] > 0.0:
+        return f"the inertia tensor is not positive definite (principal moments {', '.join(f'{p:.6g}' for p in principal)} slug ft^2)"
+    if principal[0] + principal[1] < principal[2] * (1.0 - 1e-9):
+        return (f"the principal moments {', '.join(f'{p:.6g}' for p in principal)} slug ft^2 break the triangle inequality "
+                f"({principal[0]:.6g} + {principal[1]:.6g} < {principal[2]:.6g}): no rigid body has them")
+    return None
+
+
 def load_vehicle(root: Path, name: str, extra_properties: Iterable[str] = ()) -> Vehicle:
     """Read aircraft/<name>/<name>.xml under `root`.  `extra_properties` are
     the properties the case supplies besides the engines' own
@@ -421,6 +441,9 @@ def load_vehicle(root: Path, name: str, extra_properties: Iterable[str] = ()) ->
         weight, mass, cg, J = mass_properties(empty_lbs, base_cg, base_J, pms)
     except ValueError:
         r.fail(sections["mass_balance"], "the vehicle weighs nothing")
+    problem = physical_problem(mass, J)
+    if problem:
+        r.fail(sections["mass_balance"], problem)
     constants = {**metrics, **_inertia_constants(mass, weight, empty_lbs, cg, J)}
 
     aero, ext = sections["aerodynamics"], sections["external_reactions"]

@@ -82,6 +82,15 @@ class _Refused(Exception):
     pass
 
 
+# The deepest element nesting a vehicle file may have: JSBSim's own files
+# nest about 15 deep; the function compiler recurses once per level.
+MAX_DEPTH = 200
+
+
+class _TooDeep(Exception):
+    pass
+
+
 def parse_xml(path: Path) -> El:
     """Parse with expat (the parser under ElementTree), refusing any DOCTYPE
     before its internal subset is read, so no entity is ever declared,
@@ -109,6 +118,8 @@ def parse_xml(path: Path) -> El:
             el._text.clear()
 
     def start(tag, attrib):
+        if len(stack) >= MAX_DEPTH:
+            raise _TooDeep(tag)
         el = El(tag, dict(attrib), parser.CurrentLineNumber, [], [], [])
         if stack:
             dump(stack[-1])
@@ -136,6 +147,8 @@ def parse_xml(path: Path) -> El:
         parser.Parse(data, True)
     except _Refused as exc:
         raise VehicleError(path, str(exc), "!DOCTYPE", parser.CurrentLineNumber) from None
+    except _TooDeep as exc:
+        raise VehicleError(path, f"elements nested deeper than {MAX_DEPTH} (a JSBSim file needs about 15)", str(exc), parser.CurrentLineNumber) from None
     except expat.ExpatError as exc:
         raise VehicleError(path, f"not well-formed XML: {expat.ErrorString(exc.code)} (column {exc.offset})", line=exc.lineno) from None
     return root[0]
@@ -232,7 +245,7 @@ class Reader:
         return tuple(out)
 
     def prop_name(self, el: El, text: str) -> str:
-        if not _PROPERTY_RE.match(text):
+        if not _PROPERTY_RE.fullmatch(text):
             self.fail(el, f"{text!r} is not a property name this reader supports (letters, digits, '_', '-', '.', joined by '/'; no index, no '#')")
         return text
 

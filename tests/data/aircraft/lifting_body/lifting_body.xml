@@ -42,7 +42,7 @@
   <mass_balance>
     <ixx unit="SLUG*FT2"> 1285.3 </ixx>
     <iyy unit="KG*M2"> 1824.9 </iyy>
-    <izz unit="SLUG*FT2"> 2666.9 </izz>
+    <izz unit="SLUG*FT2"> 2566.9 </izz>
     <ixy unit="SLUG*FT2"> 15.25 </ixy>
     <ixz unit="SLUG*FT2"> -120.5 </ixz>
     <iyz> 5.75 </iyz>

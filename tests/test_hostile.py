@@ -1,0 +1,142 @@
+"""Hostile input (issue 14): one fault test per defect a hostile session
+found, named for it.  Each fails on the code before its fix; the command
+line is driven in this process (harness.cli.main), as a user would.
+Expected everywhere: exit 2 and one line naming the file and the field,
+never a traceback."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from harness.cli import main
+
+pytestmark = pytest.mark.kernel  # refusals before any flight: no JSBSim run, seconds
+
+ROOT = Path(__file__).resolve().parent.parent
+SPHERE = (ROOT / "aircraft" / "nesc_sphere" / "nesc_sphere.xml").read_text()
+
+
+@pytest.fixture
+def project(tmp_path):
+    """A project with a copy of the sphere (aircraft/sphere) and of case 6
+    flying it, 1 s."""
+    (tmp_path / "aircraft" / "sphere").mkdir(parents=True)
+    (tmp_path / "aircraft" / "sphere" / "sphere.xml").write_text(SPHERE.replace('name="nesc_sphere"', 'name="sphere"'))
+    (tmp_path / "cases").mkdir()
+    text = (ROOT / "cases" / "nesc_atmos_06.toml").read_text().replace('vehicle = "nesc_sphere"', 'vehicle = "sphere"').replace("duration_s = 30.0", "duration_s = 1.0")
+    (tmp_path / "cases" / "c.toml").write_text(text)
+    return tmp_path
+
+
+def _one_line(capsys, *words):
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in err, err
+    for w in words:
+        assert w in lines[0], lines[0]
+    return lines[0]
+
+
+def _case(project, old, new):
+    path = project / "cases" / "c.toml"
+    text = path.read_text()
+    assert old in text, old
+    path.write_text(text.replace(old, new, 1))
+    return str(path)
+
+
+@pytest.mark.parametrize(
+    "old, new, words",
+    [
+        ("duration_s = 1.0", "duration_s = 1e12", ["case.dt_s", "1e+15 steps", "over the limit of 1e+08"]),
+        ("dt_s = 0.001 ", "dt_s = 1e-300 ", ["case.dt_s", "steps, over the limit"]),
+    ],
+    ids=["duration 1e12 s", "dt 1e-300 s"],
+)
+def test_defect_2_absurd_sizes_are_refused_in_check(project, capsys, old, new, words):
+    assert main(["check", _case(project, old, new)]) == 2
+    _one_line(capsys, "c.toml", *words)
+
+
+def test_defect_2_too_many_output_rows(project, capsys):
+    # 2e7 rows of ~75 columns: 12 GB a trajectory
+    path = _case(project, "duration_s = 1.0", "duration_s = 2000.0")
+    path = _case(project, "dt_s = 0.001 ", "dt_s = 0.0001 ")
+    path = _case(project, "output_dt_s = 0.1 ", "output_dt_s = 0.0001 ")
+    assert main(["check", path]) == 2
+    _one_line(capsys, "case.output_dt_s", "2e+07 output rows, over the limit of 1e+06")
+
+
+@pytest.mark.parametrize("output_dt", ["0.6", "5.0"])
+def test_defect_3_an_output_interval_that_does_not_divide_the_duration(project, capsys, output_dt):
+    # 0.6 s in 1.0 s flew to 1.2 s; 5 s in 1.0 s flew nothing: both exit 0
+    assert main(["check", _case(project, "output_dt_s = 0.1 ", f"output_dt_s = {output_dt} ")]) == 2
+    _one_line(capsys, "case.output_dt_s", "must divide duration_s = 1 s")
+
+
+def test_defect_4_deep_nesting_in_the_case_and_the_vehicle(project, capsys):
+    path = project / "cases" / "c.toml"
+    path.write_text(path.read_text() + "\ndeep = " + "[" * 5000 + "]" * 5000 + "\n")
+    assert main(["check", str(path)]) == 2
+    _one_line(capsys, "c.toml", "nested too deep")
+    xml = project / "aircraft" / "sphere" / "sphere.xml"
+    deep = "<sum>" * 20000 + "<value>1</value>" + "</sum>" * 20000
+    xml.write_text(SPHERE.replace('name="sphere"', 'name="sphere"').replace("</aerodynamics>", f"<function name='aero/deep'>{deep}</function></aerodynamics>"))
+    path.write_text((ROOT / "cases" / "nesc_atmos_06.toml").read_text().replace('vehicle = "nesc_sphere"', 'vehicle = "sphere"'))
+    assert main(["run", str(path), "--out", str(project / "out")]) == 2
+    _one_line(capsys, "sphere.xml", "nested deeper than 200")
+
+
+def test_defect_10_check_runs_the_harness_reader_too(project, capsys):
+    # An internal-entity DOCTYPE: JSBSim expands it and loads the file, the
+    # harness refuses it (no entity is ever expanded), so run would refuse
+    # what check passed.
+    xml = project / "aircraft" / "sphere" / "sphere.xml"
+    text = SPHERE.replace('name="nesc_sphere"', 'name="sphere"')
+    xml.write_text(text.replace('<?xml version="1.0"?>', '<?xml version="1.0"?>\n<!DOCTYPE fdm_config [ <!ENTITY w "32.174049"> ]>', 1))
+    assert main(["check", str(project / "cases" / "c.toml")]) == 2
+    _one_line(capsys, "sphere.xml", "DOCTYPE")
+
+
+@pytest.mark.parametrize(
+    "old, new, words",
+    [
+        ('<emptywt unit="LBS"> 32.174049 </emptywt>', '<emptywt unit="LBS"> -32.174049 </emptywt>', ["mass is -1 slug"]),
+        ('<ixx unit="SLUG*FT2"> 3.6 </ixx>', '<ixx unit="SLUG*FT2"> 0.0 </ixx>', ["not positive definite"]),
+        ('<ixx unit="SLUG*FT2"> 3.6 </ixx>', '<ixx unit="SLUG*FT2"> 8.0 </ixx>', ["triangle inequality", "3.6 + 3.6 < 8"]),
+    ],
+    ids=["negative mass", "zero inertia", "triangle inequality"],
+)
+def test_defect_11_a_vehicle_that_is_no_rigid_body(project, capsys, old, new, words):
+    xml = project / "aircraft" / "sphere" / "sphere.xml"
+    text = xml.read_text()
+    assert old in text
+    xml.write_text(text.replace(old, new))
+    assert main(["run", str(project / "cases" / "c.toml"), "--out", str(project / "out")]) == 2
+    _one_line(capsys, "sphere.xml", "<mass_balance>", *words)
+
+
+@pytest.mark.parametrize("engines, words", [(",", ["no engine named"]), ("afrc,afrc", ["afrc named twice"])])
+def test_defect_12_engines_that_name_nothing_or_twice(project, capsys, engines, words):
+    out = project / "out"
+    out.mkdir()
+    (out / "afrc.parquet").write_text("an earlier run")
+    assert main(["run", str(project / "cases" / "c.toml"), "--engines", engines, "--out", str(out)]) == 2
+    _one_line(capsys, "--engines", *words)
+    assert (out / "afrc.parquet").read_text() == "an earlier run"  # the earlier run is not deleted
+
+
+@pytest.mark.parametrize("repeat", ["0", "-3"])
+def test_defect_12_bench_repeat_below_one(project, capsys, repeat):
+    assert main(["bench", str(project / "cases" / "c.toml"), "--repeat", repeat, "--json"]) == 2
+    _one_line(capsys, f"--repeat {repeat}", "at least 1")
+
+
+@pytest.mark.parametrize("field, old", [("case.name", 'name = "nesc_atmos_06"'), ("case.vehicle", 'vehicle = "sphere"')])
+def test_defect_13_a_final_newline_is_no_name(project, capsys, field, old):
+    key, _, value = old.partition(" = ")
+    path = _case(project, old, f'{key} = "{value.strip(chr(34))}\\n"')
+    assert main(["check", path]) == 2
+    _one_line(capsys, field)
