@@ -58,6 +58,9 @@ METRICS = ("max", "final", "rms")
 # us/step (hours of the scipy reference); 1e6 output rows of ~75 float64
 # columns is 600 MB per engine.  Beyond, a case is a typo, not a flight.
 MAX_STEPS = 1e8
+# The flattest planet a case may fly: b/a >= 0.5 (the Earth: 0.9966, Saturn
+# 0.90).  Below, b^2 may underflow and the geodesy has no meaning.
+MIN_AXIS_RATIO = 0.5
 MAX_OUTPUT_ROWS = 1e6
 # The metric of an engine against a band of recorded engines ([band],
 # harness.compare.band): its worst distance from the band's median as a
@@ -540,6 +543,11 @@ def _resolve_planet(raw: dict, where: _Where) -> tuple[Planet, str]:
     if planet.semiminor_ft > planet.semimajor_ft:
         where.child("semiminor_ft").fail(
             f"{_num(planet.semiminor_ft)} ft exceeds the semimajor axis {_num(planet.semimajor_ft)} ft (an oblate planet has b <= a)"
+        )
+    if planet.semiminor_ft < MIN_AXIS_RATIO * planet.semimajor_ft:
+        where.child("semiminor_ft").fail(
+            f"{_num(planet.semiminor_ft)} ft is under {MIN_AXIS_RATIO:g} of the semimajor axis {_num(planet.semimajor_ft)} ft: "
+            "the TP's geodesy (its series in the flattening) is for planets near a sphere"
         )
     gravity = fields["gravity"] or DEFAULT_GRAVITY[base.name]
     return planet, gravity

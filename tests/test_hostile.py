@@ -140,3 +140,37 @@ def test_defect_13_a_final_newline_is_no_name(project, capsys, field, old):
     path = _case(project, old, f'{key} = "{value.strip(chr(34))}\\n"')
     assert main(["check", path]) == 2
     _one_line(capsys, field)
+
+
+def test_defect_1_a_nan_stops_every_engine_naming_the_quantity_and_time(project):
+    # A drag of 0/0 (the reproduction): every engine hung (the
+    # bisection geodesy on NaN, scipy's step control on NaN derivatives).
+    # Now each stops at the first non-finite state or derivative, the others
+    # still fly, and the run exits 1 in seconds.
+    import subprocess
+    import sys
+
+    xml = project / "aircraft" / "sphere" / "sphere.xml"
+    xml.write_text(xml.read_text().replace("<value> 0.1 </value>", "<quotient><value>0</value><value>0</value></quotient>"))
+    env = {"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"}
+    proc = subprocess.run([sys.executable, "-m", "harness", "run", str(project / "cases" / "c.toml"), "--out", str(project / "out"), "--no-recording"],
+                          capture_output=True, text=True, timeout=120, env=env)
+    assert proc.returncode == 1 and "Traceback" not in proc.stdout + proc.stderr
+    for engine, words in (("afrc", "position ecef ft is not finite at t = 0.1 s"), ("reference", "the derivative of the velocity eci fps is not finite at t = 0 s"),
+                          ("jsbsim", "JSBSim's")):
+        line = next(ln for ln in proc.stdout.splitlines() if ln.startswith(f"nesc_atmos_06: {engine} ..."))
+        assert "FAILED:" in line and "NonFiniteState" in line and words in line, line
+
+
+def test_defect_1_the_bisection_oracle_is_bounded():
+    import math
+
+    from harness.models import geodesy
+
+    assert all(math.isnan(v) for v in geodesy.nearest_point_bisection(math.nan, 1.0, 2.09e7, 2.08e7))
+    assert all(math.isnan(v) for v in geodesy.nearest_point_bisection(2.09e7, 1.0e3, 2.09e7, 1e-300))  # b^2 underflows: no ellipse
+
+
+def test_defect_1_a_planet_of_no_thickness_is_refused(project, capsys):
+    assert main(["check", _case(project, 'preset = "nesc"', 'preset = "nesc"\nsemiminor_ft = 1e-300')]) == 2
+    _one_line(capsys, "planet.semiminor_ft", "under 0.5 of the semimajor axis")

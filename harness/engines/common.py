@@ -80,9 +80,27 @@ class RowStream:
             self.last = time.perf_counter()
 
 
-def trajectory_row(case: Case, forces: ForceModel, ps: dict) -> dict:
+class NonFiniteState(ArithmeticError):
+    """An engine's state or derivative that is not finite (a vehicle of no
+    inertia, a drag of 0/0): the flight stops there, naming the quantity
+    and the time."""
+
+
+def require_finite(t_s: float, what: str = "", **quantities) -> None:
+    """NonFiniteState for the first of `quantities` (name -> array) with a
+    NaN or an infinity, at time t_s."""
+    for name, value in quantities.items():
+        if value is not None and not np.all(np.isfinite(value)):
+            raise NonFiniteState(f"{what}{name.replace('_', ' ')} is not finite at t = {t_s:.9g} s: {np.asarray(value).tolist()}")
+
+
+def trajectory_row(case: Case, forces: ForceModel, ps: dict, rotation: bool = True) -> dict:
     """The trajectory columns (harness.compare.trajectory.row) of an engine's
-    physical state `ps`, with the vehicle's loads at its air data."""
+    physical state `ps`, with the vehicle's loads at its air data.
+    NonFiniteState for a state that is not finite (the body rates only where
+    the engine flies them, `rotation`: a point mass has none, NaN)."""
+    require_finite(ps["t_s"], position_ecef_ft=ps["r_ecef_ft"], velocity_eci_fps=ps["v_eci_fps"], attitude_T_ecef2b=ps["T_ecef2b"],
+                   body_rates_rad_s=ps["w_ib_b_rad_s"] if rotation else None)
     loads = forces.loads(ps["air"])
     return trajectory.row(
         ps["t_s"], ps["r_ecef_ft"], ps["v_eci_fps"], ps["v_ecef_rel_fps"], ps["T_ecef2b"], ps["w_ib_b_rad_s"],

@@ -226,7 +226,7 @@ def run_flightpath(case: Case, vehicle: Vehicle, timing=None, on_rows=None) -> p
     every = case.steps_per_output
     times = case.output_times()
     timing = timing or Timing()
-    rows = [trajectory_row(case, forces, model.physical(0.0, y))]
+    rows = [trajectory_row(case, forces, model.physical(0.0, y), rotation=False)]
     stream = RowStream(on_rows)
     step = 0
     for _ in range(len(times) - 1):
@@ -236,7 +236,7 @@ def run_flightpath(case: Case, vehicle: Vehicle, timing=None, on_rows=None) -> p
             step += 1
         timing.seconds += time.perf_counter() - t0
         timing.steps += every
-        rows.append(trajectory_row(case, forces, model.physical(step * case.dt_s, y)))
+        rows.append(trajectory_row(case, forces, model.physical(step * case.dt_s, y), rotation=False))
         stream.offer(rows)
     timing.evaluations = 4 * step
     frame = pd.DataFrame(rows)

@@ -48,7 +48,7 @@ from harness.compare import trajectory
 from harness.models.air_data import AirData
 from harness.case import JSBSIM_INTEGRATORS, Case
 from harness.childio import last_words, stdout_to_stderr
-from harness.engines.common import initial_physical
+from harness.engines.common import initial_physical, require_finite
 
 _TIMEOUT_S = 3600.0
 INTEGRATOR_PROPERTIES = {
@@ -94,6 +94,8 @@ def _air(fdm) -> AirData:
 
 def _row(fdm, case: Case) -> dict:
     T_ecef2b = np.asarray(fdm.get_propagate().get_Tec2b())
+    require_finite(fdm["simulation/sim-time-sec"], "JSBSim's ", position_ecef_ft=_vector(fdm, "position/ecef-{}-ft"),
+                   velocity_eci_fps=_vector(fdm, "velocities/eci-{}-fps"), attitude_Tec2b=T_ecef2b)
     weight = _vector(fdm, "forces/fb{}-weight-lbs")
     row = trajectory.row(
         fdm["simulation/sim-time-sec"],

@@ -32,7 +32,7 @@ from harness.models import geodesy, gravity, rotations
 from harness.models.air_data import AirData, ForceFunction
 from harness.models.atmosphere import us1976
 from harness.case import Case, PointMass
-from harness.engines.common import RowStream, T_lv2b_point_mass, Timing, initial_physical, path_angles, reported_geodesy, trajectory_row
+from harness.engines.common import RowStream, T_lv2b_point_mass, Timing, initial_physical, path_angles, reported_geodesy, require_finite, trajectory_row
 from harness.models.planet import Planet
 from harness.vehicle import Vehicle
 from harness.vehicle.forces import ForceModel
@@ -110,7 +110,15 @@ class ReferenceModel:
         }
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
-        return self.evaluate(t, y)["ydot"]
+        ydot = self.evaluate(t, y)["ydot"]
+        if not np.all(np.isfinite(ydot)):  # scipy's solve_ivp would shrink its step for ever
+            for name, part in _STATE_PARTS:
+                require_finite(t, "the derivative of the ", **{name: ydot[part]})
+        return ydot
+
+
+# y's parts: ECI position, ECI velocity, q_eci2b, inertial body rates
+_STATE_PARTS = (("position_eci_ft", slice(0, 3)), ("velocity_eci_fps", slice(3, 6)), ("quaternion", slice(6, 10)), ("body_rates_rad_s", slice(10, 13)))
 
 
 def initial_state(r_ecef_ft, v_ecef_rel_fps, T_ecef2b, w_ib_b_rad_s, planet: Planet) -> np.ndarray:
@@ -204,7 +212,7 @@ def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None, on
     def on_state(t, y):  # each output row as soon as it is reached; not timed
         nonlocal output_s
         t0 = time.perf_counter()
-        rows.append(trajectory_row(case, forces, model.evaluate(t, y)))
+        rows.append(trajectory_row(case, forces, model.evaluate(t, y), rotation=case.point_mass is None))
         stream.offer(rows)
         output_s += time.perf_counter() - t0
 

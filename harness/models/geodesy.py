@@ -197,6 +197,12 @@ def _series_seed001(r_ft, lat_gc_rad, planet: Planet):
     return lat_gd, h_hat * planet.semimajor_ft
 
 
+# Halving a positive interval of doubles reaches adjacent doubles in at most
+# about 2 x 1075 steps (the exponent range, then the 53 bits); a NaN or a
+# degenerate ellipse (b**2 underflowing) must not bisect for ever.
+_MAX_BISECTIONS = 2200
+
+
 def nearest_point_bisection(w_ft: float, z_ft: float, semimajor_ft: float, semiminor_ft: float) -> tuple[float, float]:
     """(lat_gd_rad, alt_gd_ft) of the nearest point of the ellipse to the
     meridian-plane point (w >= 0, z): D. Eberly, "Distance from a Point to an
@@ -207,6 +213,8 @@ def nearest_point_bisection(w_ft: float, z_ft: float, semimajor_ft: float, semim
     digits near the centre where t -> -b^2.  The foot (a^2 w/(s + a^2 - b^2),
     b^2 |z|/s), the latitude of its normal, the signed distance."""
     a, b = semimajor_ft, semiminor_ft
+    if not (math.isfinite(w_ft) and math.isfinite(z_ft) and b * b > 0.0):
+        return math.nan, math.nan  # no point, or no ellipse: no nearest point (and no bisection that never ends)
     zabs = abs(z_ft)
     if zabs == 0.0:
         return 0.0, w_ft - a  # the equatorial normal (module docstring)
@@ -215,7 +223,7 @@ def nearest_point_bisection(w_ft: float, z_ft: float, semimajor_ft: float, semim
     gap = a * a - b * b
     lo = b * zabs
     hi = math.sqrt(a * a * w_ft * w_ft + b * b * zabs * zabs)
-    while True:
+    for _ in range(_MAX_BISECTIONS):
         mid = 0.5 * (lo + hi)
         if mid <= lo or mid >= hi:
             break
