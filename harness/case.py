@@ -58,6 +58,9 @@ METRICS = ("max", "final", "rms")
 # us/step (hours of the scipy reference); 1e6 output rows of ~75 float64
 # columns is 600 MB per engine.  Beyond, a case is a typo, not a flight.
 MAX_STEPS = 1e8
+# TP footnote 16 (harness.afrc.integrator.LATITUDE_LIMIT_RAD): psi_h and
+# theta-dot are singular at the poles, afrc flies |latitude| <= 89.9 deg.
+AFRC_LATITUDE_LIMIT_DEG = 89.9
 # The flattest planet a case may fly: b/a >= 0.5 (the Earth: 0.9966, Saturn
 # 0.90).  Below, b^2 may underflow and the geodesy has no meaning.
 MIN_AXIS_RATIO = 0.5
@@ -747,6 +750,10 @@ def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
         where_case.child("output_dt_s").fail(f"{_num(duration)} s every {_num(out_dt)} s is {outputs + 1:.3g} output rows, over the limit of {MAX_OUTPUT_ROWS:.0e}")
     planet, gravity = _resolve_planet(raw["planet"], top.child("planet"))
     initial = _resolve_initial(raw["initial"], top.child("initial"))
+    if "afrc" in meta["engines"] and abs(initial.lat_gd_deg) > AFRC_LATITUDE_LIMIT_DEG:
+        top.child("initial").child("lat_gd_deg").fail(
+            f"{_num(initial.lat_gd_deg)} deg: afrc's states are singular at the poles (TP footnote 16 limits the latitude to "
+            f"+-{AFRC_LATITUDE_LIMIT_DEG:g} deg); start below it or fly without afrc")
     wind_fields = _fields(raw.get("wind", {}), top.child("wind"), _WIND_SPEC)
     wind = Wind(
         tuple(wind_fields[f"{c}_fps"] for c in _WIND_COMPONENTS),

@@ -54,6 +54,43 @@ def _check(args) -> int:
     return status
 
 
+def output_problem(path, kind: str = "folder", inside=()) -> str | None:
+    """Why `path` cannot take a command's output (a `kind` "folder" or
+    "file"), or None; asked before anything flies.  `inside`: the names a
+    folder will receive, none of which may be a folder there."""
+    path = Path(path)
+    if kind == "folder" and path.exists() and not path.is_dir():
+        return f"{path} is a file, not a folder"
+    if kind == "file" and path.is_dir():
+        return f"{path} is a folder, not a file"
+    for name in inside:
+        if (path / name).is_dir():
+            return f"{path / name} is a folder, where the run writes a file"
+    existing = path.parent
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        return f"{existing} is a file: {path} cannot be made under it"
+    folder = path if kind == "folder" else path.parent
+    try:  # what would stop the write: permissions, a read-only file system, /proc
+        import tempfile
+
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".harness-probe-"):
+            pass
+    except OSError as exc:
+        return f"{path} cannot be written: {exc.strerror or exc}"
+    return None
+
+
+def _missing(command: str, paths) -> bool:
+    """One line per case path that does not exist; True if any."""
+    missing = [p for p in paths if not Path(p).exists()]
+    for p in missing:
+        print(f"harness {command}: {p}: no such file or folder", file=sys.stderr)
+    return bool(missing)
+
+
 def _load_or_complain(command: str, args):
     """(case, vehicle, engines), or None after one line on stderr."""
     from harness.case import with_recorded
@@ -86,6 +123,12 @@ def _run(args) -> int:
         return EXIT_BAD_INPUT
     case, vehicle, names = loaded
     out = Path(args.out) if args.out else Path("out") / case.name
+    from harness.sinks.files import OUTPUT_FILES
+
+    problem = output_problem(out, "folder", OUTPUT_FILES)
+    if problem:
+        print(f"harness run: --out: {problem}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     status = EXIT_OK
     live = None
     if args.spawn:
@@ -244,6 +287,26 @@ def _gate(args) -> int:
     if not paths:
         print("harness gate: no case files given", file=sys.stderr)
         return EXIT_BAD_INPUT
+    problems = [f"{flag}: {p}" for flag, value, kind in (("--junit", args.junit, "file"), ("--report", args.report, "folder"),
+                                                          ("--update-baseline", args.update_baseline, "folder"))
+                if value and (p := output_problem(value, kind))]
+    for p in problems:
+        print(f"harness gate: {p}", file=sys.stderr)
+    if problems or _missing("gate", args.cases):
+        return EXIT_BAD_INPUT
+    baselines = {}
+    if args.baseline:
+        names = []
+        for path in paths:
+            try:
+                names.append(load_case(Path(path)).name)
+            except CaseError:
+                pass  # reported when the case is flown
+        try:
+            baselines = gate.read_baselines(Path(args.baseline), names, create=bool(args.update_baseline))
+        except gate.BaselineError as exc:
+            print(f"harness gate: {exc}", file=sys.stderr)
+            return EXIT_BAD_INPUT
     t0 = time.perf_counter()
     then = None
     if args.report:
@@ -261,7 +324,7 @@ def _gate(args) -> int:
             if not r.error:
                 rows.append((r.name if r.case is not None else r.path, "flight", "", "", "", "", "", "", f"FAILED: {why}"))
             continue
-        baseline = gate.load_baseline(Path(args.baseline), r.name) if args.baseline else None
+        baseline = baselines.get(r.name) if args.baseline else None
         checks[r.path] = gate.judge(r, baseline)
         for c in checks[r.path]:
             failed |= not c.passed
@@ -300,6 +363,11 @@ def _report(args) -> int:
     paths = expand(args.cases)
     if not paths:
         print("harness report: no case files given", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    problem = output_problem(args.out, "folder")
+    if problem:
+        print(f"harness report: --out: {problem}", file=sys.stderr)
+    if problem or _missing("report", args.cases):  # before the earlier report is replaced
         return EXIT_BAD_INPUT
     t0 = time.perf_counter()
     results = fly_cases(paths, args.workers, _progress_bar, then=report.section, keep_frames=False)

@@ -174,3 +174,71 @@ def test_defect_1_the_bisection_oracle_is_bounded():
 def test_defect_1_a_planet_of_no_thickness_is_refused(project, capsys):
     assert main(["check", _case(project, 'preset = "nesc"', 'preset = "nesc"\nsemiminor_ft = 1e-300')]) == 2
     _one_line(capsys, "planet.semiminor_ft", "under 0.5 of the semimajor axis")
+
+
+@pytest.mark.parametrize("where", ["a file", "under a file", "run.rrd a folder", "not writable"])
+def test_defect_5_an_output_folder_that_cannot_take_the_run(project, capsys, where):
+    # Each ended in a traceback after every engine had flown.
+    out = project / "out"
+    if where == "a file":
+        out.write_text("mine")
+    elif where == "under a file":
+        (project / "blocker").write_text("mine")
+        out = project / "blocker" / "out"
+    elif where == "run.rrd a folder":
+        (out / "run.rrd").mkdir(parents=True)
+    else:
+        out = Path("/proc/harness-out")  # not even root may make a folder there
+    assert main(["run", str(project / "cases" / "c.toml"), "--engines", "afrc", "--out", str(out)]) == 2
+    _one_line(capsys, "--out")
+
+
+def test_defect_5_report_and_gate_outputs_are_checked_first(project, capsys):
+    (project / "taken").write_text("mine")
+    case = str(project / "cases" / "c.toml")
+    assert main(["report", case, "--out", str(project / "taken")]) == 2
+    _one_line(capsys, "--out", "is a file")
+    assert main(["gate", case, "--junit", str(project / "cases")]) == 2
+    _one_line(capsys, "--junit", "is a folder, not a file")
+    assert main(["gate", case, "--update-baseline", str(project / "taken" / "b")]) == 2
+    _one_line(capsys, "--update-baseline", "is a file")
+
+
+@pytest.mark.parametrize(
+    "content, words",
+    [
+        (None, ["no baseline for case nesc_atmos_06"]),
+        (b"\x00\xff\x13binary", ["not a baseline"]),
+        (b'{"case": "nesc_atmos_06", "pairs": [1, 2]}', ["not a baseline: expected"]),
+        (b'{"case": "nesc_atmos_06", "pairs": {"afrc-jsbsim": {"altitude_ft": {"max": "big"}}}}', ["not a baseline: expected"]),
+        (b'{"case": "hl10_boost", "pairs": {}}', ["the baseline of case 'hl10_boost', not of 'nesc_atmos_06'"]),
+    ],
+    ids=["missing", "binary", "wrong shape", "not a number", "another case"],
+)
+def test_defect_6_a_baseline_is_checked_before_anything_flies(project, capsys, content, words):
+    baseline = project / "baseline"
+    baseline.mkdir()
+    if content is not None:
+        (baseline / "nesc_atmos_06.json").write_bytes(content)
+    assert main(["gate", str(project / "cases" / "c.toml"), "--baseline", str(baseline)]) == 2
+    _one_line(capsys, *words)
+
+
+def test_defect_6_a_missing_baseline_folder_is_an_error(project, capsys):
+    # It was ignored: the gate exited 0 as if it had compared.
+    assert main(["gate", str(project / "cases" / "c.toml"), "--baseline", str(project / "nowhere")]) == 2
+    _one_line(capsys, "--baseline", "no such folder")
+
+
+def test_defect_14_a_report_of_nothing_keeps_the_earlier_report(project, capsys):
+    out = project / "report"
+    out.mkdir()
+    (out / "report.html").write_text("the earlier report")
+    assert main(["report", str(project / "nosuchdir"), "--out", str(out)]) == 2
+    _one_line(capsys, "nosuchdir", "no such file or folder")
+    assert (out / "report.html").read_text() == "the earlier report"
+
+
+def test_defect_14_check_refuses_a_start_afrc_cannot_fly(project, capsys):
+    assert main(["check", _case(project, "lat_gd_deg = 0.0", "lat_gd_deg = 90.0")]) == 2
+    _one_line(capsys, "initial.lat_gd_deg", "singular at the poles", "89.9")

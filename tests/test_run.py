@@ -78,11 +78,13 @@ def test_run_bad_case_exits_2(tmp_path):
 
 
 def test_engine_failure_is_reported_and_the_others_run(tmp_path):
-    # 89.95 deg: beyond the TP's 89.9 deg limit (footnote 16) after one step.
+    # From 89.89 deg north at 30,000 ft/s: past the TP's 89.9 deg limit
+    # (footnote 16) after 0.12 s.  (A start beyond it is refused by check.)
     polar = tmp_path / "cases" / "polar.toml"
     polar.parent.mkdir()
     (tmp_path / "aircraft").symlink_to(ROOT / "aircraft")
-    text = (ROOT / "cases" / "nesc_atmos_06.toml").read_text().replace("lat_gd_deg = 0.0", "lat_gd_deg = 89.95").replace("duration_s = 30.0", "duration_s = 0.2")
+    text = (ROOT / "cases" / "nesc_atmos_06.toml").read_text().replace("lat_gd_deg = 0.0", "lat_gd_deg = 89.89").replace("duration_s = 30.0", "duration_s = 0.2")
+    text = text.replace("v_north_fps = 0.0", "v_north_fps = 30000.0")
     polar.write_text(text)
     proc = run_cli("run", str(polar), "--engines", "afrc,reference", "--out", str(tmp_path / "out"))
     assert proc.returncode == 1

@@ -23,9 +23,42 @@ def judge(result, baseline: dict | None) -> list[Check]:
     return tolerances.judge(result.case, result.metrics, baseline)
 
 
-def load_baseline(folder: Path, name: str) -> dict | None:
-    path = folder / f"{name}.json"
-    return json.loads(path.read_text())["pairs"] if path.is_file() else None
+class BaselineError(ValueError):
+    """A baseline that cannot be used, in one line naming the file."""
+
+
+def read_baselines(folder: Path, names, create: bool = False) -> dict[str, dict]:
+    """Each named case's stored metrics (pair -> quantity -> metrics) from
+    `folder`, read and checked before anything flies.  A missing folder or
+    file is an error unless `create` (the gate is writing the baseline now:
+    a case without one is judged without it); so is a file that is not
+    JSON, not of this shape, or of another case."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        if create:
+            return {}
+        raise BaselineError(f"--baseline {folder}: no such folder (make one with --update-baseline {folder})")
+    out = {}
+    for name in names:
+        path = folder / f"{name}.json"
+        if not path.is_file():
+            if create:
+                continue
+            raise BaselineError(f"{path}: no baseline for case {name} (make one with --update-baseline {folder})")
+        try:
+            data = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, ValueError) as exc:
+            raise BaselineError(f"{path}: not a baseline: {exc}") from None
+        pairs = data.get("pairs") if isinstance(data, dict) else None
+        if not isinstance(pairs, dict) or not all(
+            isinstance(q, dict) and all(isinstance(m, dict) and all(isinstance(m.get(k, 0.0), (int, float)) for k in ("max", "final", "rms")) for m in q.values())
+            for q in pairs.values()
+        ):
+            raise BaselineError(f"{path}: not a baseline: expected {{\"case\": ..., \"pairs\": {{pair: {{quantity: {{max, final, rms}}}}}}}}")
+        if data.get("case") != name:
+            raise BaselineError(f"{path}: the baseline of case {data.get('case')!r}, not of {name!r}")
+        out[name] = pairs
+    return out
 
 
 def save_baseline(folder: Path, result) -> None:
