@@ -411,6 +411,7 @@ class Case:
     models: Models = Models()
     recorded: tuple[Recorded, ...] = ()
     band: Band | None = None
+    wall_time_limit_s: float = 600.0  # gate and report fail a case that takes longer (a hang, a typo'd dt)
 
     @property
     def vehicle_xml(self) -> Path:
@@ -445,6 +446,7 @@ _CASE_SPEC = {
     "dt_s": _Num(lo=0.0, lo_open=True, hi=1.0),
     "output_dt_s": _Num(lo=0.0, lo_open=True),
     "engines": _List(_Text(choices=ENGINES), min_len=1, unique=True),
+    "wall_time_limit_s": _Num(default=600.0, lo=0.0, lo_open=True, hi=86400.0),
 }
 
 _PLANET_SPEC = {
@@ -796,6 +798,7 @@ def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
         models=models,
         recorded=recorded,
         band=band,
+        wall_time_limit_s=meta["wall_time_limit_s"],
     )
 
 
@@ -870,6 +873,7 @@ def render_case(case: Case) -> str:
         ("dt_s", case.dt_s, "fixed integration step"),
         ("output_dt_s", case.output_dt_s, f"{n_out} output times"),
         ("engines", case.engines, ""),
+        ("wall_time_limit_s", case.wall_time_limit_s, "gate and report fail the case beyond it"),
     ])
     lines += _toml_table("planet", [
         ("preset", p.name, "overrides applied below"),

@@ -504,9 +504,29 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, as a shell reports it
+
+
+def _terminated(signum, _frame):
+    raise KeyboardInterrupt  # SIGTERM (CI's timeout, kill): unwind as Ctrl-C does, children and temporary files with it
+
+
 def main(argv: list[str] | None = None) -> int:
+    import signal
+    import threading
+
     args = build_parser().parse_args(argv)
-    return args.run(args)
+    command = args.run.__name__.lstrip("_")
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminated) if in_main_thread else None
+    try:
+        return args.run(args)
+    except KeyboardInterrupt:
+        print(f"harness {command}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    finally:
+        if in_main_thread:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

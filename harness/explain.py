@@ -36,7 +36,7 @@ import dataclasses
 import hashlib
 import math
 import os
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from pathlib import Path
 
 import numpy as np
@@ -46,7 +46,7 @@ from harness import compare
 from harness.afrc import multistep
 from harness.afrc.multistep import ORDERS as MULTISTEP_ORDERS
 from harness.case import Case, render_case
-from harness.pipeline import BadInput, fly, load
+from harness.pipeline import BadInput, fly, load, worker_pool
 
 QUANTITIES = ("position_error_ft", "altitude_ft", "attitude_error_rad")
 LADDER = (1, 2, 4, 8)  # dt / k
@@ -79,10 +79,10 @@ class Flight:
 
     def key(self) -> str:
         """The content hash of what reaches the engine: the resolved case
-        without its path, title, claims, tolerances and recorded engines, the engine, the
+        without its path, title, claims, tolerances, recorded engines and wall-time limit, the engine, the
         aircraft file, the harness source and the versions of the packages
         that fly it."""
-        flown = dataclasses.replace(self.case, path=Path("case.toml"), title="", verifies=(), tolerances=(), identity={}, recorded=(), band=None)
+        flown = dataclasses.replace(self.case, path=Path("case.toml"), title="", verifies=(), tolerances=(), identity={}, recorded=(), band=None, wall_time_limit_s=600.0)
         h = hashlib.sha256()
         h.update("\n".join(render_case(flown).splitlines()[1:]).encode())  # the first line names the file
         h.update(self.engine.encode())
@@ -136,7 +136,7 @@ def fly_all(flights: list[Flight], cache: Path | None, workers: int | None = Non
         by_key.setdefault(f.key(), []).append(f)
     out = {}
     workers = max(1, workers or min(len(by_key), os.cpu_count() or 1))
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    with worker_pool(workers) as pool:
         futures = {pool.submit(_fly_one, same[0], cache): same for same in by_key.values()}
         for done, future in enumerate(as_completed(futures), 1):
             frame = future.result()

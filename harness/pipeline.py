@@ -18,10 +18,12 @@ from __future__ import annotations
 import functools
 import hashlib
 import os
+import signal
 import subprocess
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
@@ -268,8 +270,34 @@ def expand(paths) -> list[str]:
     return out
 
 
+class WallTimeExceeded(BaseException):
+    """A case past its wall_time_limit_s: a BaseException, so that no
+    engine's `except Exception` takes it for that engine's failure."""
+
+
+def _over_time(signum, frame):
+    # Raised in whatever runs; where that swallows it (a ctypes callback of
+    # numba's compiler prints "Exception ignored"), the timer rings again.
+    signal.setitimer(signal.ITIMER_REAL, 0.5)
+    raise WallTimeExceeded
+
+
 def _fly_in_worker(path: str, then=None, keep_frames: bool = True, engines=None) -> Result:
-    result = fly_case(path, engines)
+    try:
+        limit_s = load_case(Path(path)).wall_time_limit_s
+    except CaseError:
+        limit_s = None  # fly_case reports it
+    if limit_s is not None:
+        previous = signal.signal(signal.SIGALRM, _over_time)
+        signal.setitimer(signal.ITIMER_REAL, limit_s)
+    try:
+        result = fly_case(path, engines)
+    except WallTimeExceeded:
+        return Result(path, failures={"case": f"exceeded its wall-time limit of {limit_s:g} s (wall_time_limit_s)"}, seconds=limit_s)
+    finally:
+        if limit_s is not None:
+            signal.setitimer(signal.ITIMER_REAL, 0.0)
+            signal.signal(signal.SIGALRM, previous)
     if then is not None and result.flown:
         result.extra = then(result)
     if not keep_frames:  # what the caller does not need does not cross the process boundary
@@ -277,9 +305,30 @@ def _fly_in_worker(path: str, then=None, keep_frames: bool = True, engines=None)
     return result
 
 
+def _ignore_interrupts() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the whole process group: the parent answers it
+
+
+@contextmanager
+def worker_pool(workers: int):
+    """A ProcessPoolExecutor whose workers leave Ctrl-C to the parent and
+    are stopped, not waited for, when the parent is interrupted (a
+    flight in progress would hold the exit up for its whole length)."""
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupts)
+    try:
+        yield pool
+    except BaseException:
+        for process in list((pool._processes or {}).values()):  # the executor has no public way to stop them
+            process.terminate()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
+
+
 def fly_cases(paths, workers: int | None = None, progress=None, then=None, keep_frames: bool = True, engines=None) -> list[Result]:
     """fly_case for every path (with `engines`, or each case's own) in
-    parallel processes, results in the given order.  `then(result)` (a module-level function) runs in the worker
+    parallel processes, results in the given order; a case still flying
+    after its wall_time_limit_s fails with that message.  `then(result)` (a module-level function) runs in the worker
     after a case has flown and its return value is the result's `extra`
     (a report's plots are drawn there, in parallel); without `keep_frames`
     the trajectories and differences stay in the worker.  A worker that
@@ -287,7 +336,7 @@ def fly_cases(paths, workers: int | None = None, progress=None, then=None, keep_
     run.  `progress(done, total, result)` after each case."""
     workers = max(1, workers or min(len(paths), os.cpu_count() or 1))
     results = {}
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    with worker_pool(workers) as pool:
         futures = {pool.submit(_fly_in_worker, p, then, keep_frames, engines): k for k, p in enumerate(paths)}
         for future in as_completed(futures):
             k = futures[future]

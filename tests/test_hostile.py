@@ -242,3 +242,91 @@ def test_defect_14_a_report_of_nothing_keeps_the_earlier_report(project, capsys)
 def test_defect_14_check_refuses_a_start_afrc_cannot_fly(project, capsys):
     assert main(["check", _case(project, "lat_gd_deg = 0.0", "lat_gd_deg = 90.0")]) == 2
     _one_line(capsys, "initial.lat_gd_deg", "singular at the poles", "89.9")
+
+
+def _children_named(parent_pid: int, text: str) -> list[int]:
+    """The live processes whose parent is `parent_pid` and whose command line holds `text` (Linux /proc)."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            status = (entry / "status").read_text()
+            cmdline = (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:
+            continue
+        ppid = int(next(ln.split()[1] for ln in status.splitlines() if ln.startswith("PPid:")))
+        state = next(ln.split()[1] for ln in status.splitlines() if ln.startswith("State:"))
+        if ppid == parent_pid and text in cmdline and state != "Z":
+            found.append(int(entry.name))
+    return found
+
+
+def _long_jsbsim_run(project):
+    """`harness run` of a JSBSim flight of a few seconds, started; the
+    process and its JSBSim child's pid once the child flies."""
+    import subprocess
+    import sys
+    import time
+
+    _case(project, "duration_s = 1.0", "duration_s = 30.0")
+    path = _case(project, "dt_s = 0.001 ", "dt_s = 0.000001 ")  # 3e7 steps: over a minute of JSBSim
+    env = {"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"}
+    proc = subprocess.Popen([sys.executable, "-m", "harness", "run", path, "--engines", "jsbsim", "--out", str(project / "out")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    deadline = time.monotonic() + 60.0
+    while time.monotonic() < deadline:
+        children = _children_named(proc.pid, "harness.engines.jsbsim")
+        if children:
+            time.sleep(1.0)  # well into its flight
+            return proc, children[0]
+        time.sleep(0.05)
+    proc.kill()
+    pytest.fail("the JSBSim child never started")
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="reads /proc")
+def test_defect_9_a_killed_harness_leaves_no_jsbsim_behind(project):
+    import os
+    import signal
+    import time
+
+    proc, child = _long_jsbsim_run(project)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=10)
+    deadline = time.monotonic() + 5.0  # the flight itself would take a minute more
+    while Path(f"/proc/{child}").exists() and "zombie" not in Path(f"/proc/{child}/status").read_text() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not Path(f"/proc/{child}").exists() or "zombie" in Path(f"/proc/{child}/status").read_text(), "the JSBSim child outlived the harness"
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="reads /proc")
+@pytest.mark.parametrize("how", ["SIGINT", "SIGTERM"])
+def test_defect_8_an_interrupt_is_one_line(project, how):
+    import os
+    import signal
+
+    proc, child = _long_jsbsim_run(project)
+    os.kill(proc.pid, getattr(signal, how))
+    _out, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130 and "Traceback" not in err, err
+    assert err.strip().splitlines() == ["harness run: interrupted"], err
+    assert not Path(f"/proc/{child}").exists() or "zombie" in Path(f"/proc/{child}/status").read_text()
+
+
+def test_defect_1_gate_fails_a_case_past_its_wall_time_limit_and_runs_the_others(project, capsys):
+    import time
+
+    slow = project / "cases" / "slow.toml"
+    text = (project / "cases" / "c.toml").read_text().replace('name = "nesc_atmos_06"', 'name = "slow"')
+    text = text.replace("duration_s = 1.0", "duration_s = 30.0").replace("dt_s = 0.001 ", "dt_s = 0.000001 ")
+    text = text.replace('engines = ["afrc", "reference", "jsbsim"]', 'engines = ["afrc", "jsbsim"]\nwall_time_limit_s = 2.0')
+    slow.write_text(text[: text.index("[tolerances.")])  # 3e7 steps of afrc and JSBSim: two minutes; no tolerances on the reference
+    t0 = time.perf_counter()
+    assert main(["gate", str(project / "cases"), "--workers", "2"]) == 1
+    assert time.perf_counter() - t0 < 60.0
+    out = capsys.readouterr().out
+    assert "exceeded its wall-time limit of 2 s (wall_time_limit_s)" in out
+    import re
+
+    assert re.search(r"^nesc_atmos_06\s+afrc_vs_truth_position\s.*\sok$", out, flags=re.M)  # the other case judged, passed

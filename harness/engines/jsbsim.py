@@ -47,7 +47,7 @@ from harness.models import gravity, rotations
 from harness.compare import trajectory
 from harness.models.air_data import AirData
 from harness.case import JSBSIM_INTEGRATORS, Case
-from harness.childio import last_words, stdout_to_stderr
+from harness.childio import child_environment, die_with_parent, last_words, stdout_to_stderr
 from harness.engines.common import initial_physical, require_finite
 
 _TIMEOUT_S = 3600.0
@@ -218,7 +218,7 @@ def run_jsbsim(case: Case, vehicle=None, timing=None, on_rows=None):
     is unused too: the child's rows come back at its end, all at once."""
     import pandas as pd
 
-    env = dict(os.environ)
+    env = child_environment()
     env["PYTHONPATH"] = str(Path(__file__).resolve().parent.parent) + os.pathsep + env.get("PYTHONPATH", "")
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "jsbsim.parquet"
@@ -244,6 +244,7 @@ def run_jsbsim(case: Case, vehicle=None, timing=None, on_rows=None):
 
 
 def _child(out_path: str) -> int:
+    die_with_parent()
     import pandas as pd
 
     case = pickle.loads(sys.stdin.buffer.read())

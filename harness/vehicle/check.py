@@ -16,7 +16,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from harness.childio import last_words, stdout_to_stderr
+from harness.childio import child_environment, die_with_parent, last_words, stdout_to_stderr
 
 _TIMEOUT_S = 60.0
 
@@ -37,7 +37,7 @@ class LoadedVehicle:
 
 def check_loads(root: Path, name: str) -> LoadedVehicle:
     """Load aircraft/<name>/<name>.xml under `root` in JSBSim, in a child process."""
-    env = dict(os.environ)
+    env = child_environment()
     # the child must import this very package, wherever it was run from
     package_parent = str(Path(__file__).resolve().parent.parent)
     env["PYTHONPATH"] = package_parent + os.pathsep + env.get("PYTHONPATH", "")
@@ -64,6 +64,7 @@ def check_loads(root: Path, name: str) -> LoadedVehicle:
 
 
 def _child(root: str, name: str) -> int:
+    die_with_parent()
     with stdout_to_stderr():
         import jsbsim
 
