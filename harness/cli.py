@@ -1,7 +1,9 @@
 """Command line: `harness check | run | bench | gate | report | explain | view`.
 
 Exit codes: 0 all good, 1 a run failed, 2 unusable input (one line on
-stderr naming the file, the field and what is wrong; never a traceback).
+stderr naming the file, the field and what is wrong; never a traceback;
+output paths and baselines are checked before anything flies), 130
+interrupted (Ctrl-C or SIGTERM: one line; no JSBSim child outlives it).
 """
 
 from __future__ import annotations
