@@ -442,11 +442,14 @@ def _progress_line(done: int, total: int, label: str, stream=sys.stderr) -> None
 
 
 def _view(args) -> int:
-    from harness.sinks.recording import view
+    from harness.sinks.recording import is_recording, view
 
     path = Path(args.recording)
     if not path.is_file():
         print(f"harness view: {path}: no such recording", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if not is_recording(path):  # random bytes started a viewer that then waited on every interface
+        print(f"harness view: {path}: not a Rerun recording (a .rrd begins with RRF)", file=sys.stderr)
         return EXIT_BAD_INPUT
     try:
         view(path)

@@ -330,3 +330,10 @@ def test_defect_1_gate_fails_a_case_past_its_wall_time_limit_and_runs_the_others
     import re
 
     assert re.search(r"^nesc_atmos_06\s+afrc_vs_truth_position\s.*\sok$", out, flags=re.M)  # the other case judged, passed
+
+
+def test_defect_14_view_checks_the_file_before_starting_a_viewer(tmp_path, capsys):
+    junk = tmp_path / "junk.rrd"
+    junk.write_bytes(bytes(range(256)) * 4)  # random bytes behaved like a recording
+    assert main(["view", str(junk)]) == 2
+    _one_line(capsys, "junk.rrd", "not a Rerun recording")

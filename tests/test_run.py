@@ -123,7 +123,7 @@ def test_every_air_data_field_is_supplied_to_exactly_one_property():
 def test_view_without_a_display_is_a_clear_error(tmp_path):
     missing = run_cli("view", str(tmp_path / "none.rrd"))
     assert missing.returncode == 2 and "no such recording" in missing.stderr
-    (tmp_path / "x.rrd").write_bytes(b"")
+    (tmp_path / "x.rrd").write_bytes(b"RRF2")  # looks like a recording: the display is what is missing
     env_run = subprocess.run(
         [sys.executable, "-m", "harness", "view", str(tmp_path / "x.rrd")],
         capture_output=True, text=True, cwd=ROOT, timeout=120,

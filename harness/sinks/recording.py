@@ -502,6 +502,15 @@ def _spawn_viewer(rec) -> None:
     rec.connect_grpc(f"rerun+http://127.0.0.1:{VIEWER_PORT}/proxy")
 
 
+RRD_MAGIC = b"RRF"  # every .rrd stream begins RRF<version> (RRF2 for rerun-sdk 0.2x)
+
+
+def is_recording(path) -> bool:
+    """Whether the file begins as a Rerun recording does."""
+    with open(path, "rb") as f:
+        return f.read(len(RRD_MAGIC)) == RRD_MAGIC
+
+
 def view(path, wait: bool = True) -> None:
     """Open a saved .rrd in the Rerun viewer (the `rerun` executable of
     rerun-sdk).  wait: until the viewer is closed; else return once it runs.
@@ -527,7 +536,8 @@ def view(path, wait: bool = True) -> None:
             return  # running
         if code != 0:
             log.seek(0)
-            tail = log.read().decode(errors="replace").strip().splitlines()[-3:]
+            text = re.sub(r"\x1b\[[0-9;]*[A-Za-z]", "", log.read().decode(errors="replace"))  # the viewer colours its log
+            tail = text.strip().splitlines()[-3:]
             raise RuntimeError(f"the Rerun viewer failed on {path} (exit {code}): " + " | ".join(tail))
 
 
