@@ -428,10 +428,14 @@ class Case:
 
     def output_times(self):
         """The output times, s: 0, output_dt_s, ... duration_s (numpy)."""
-        import numpy as np  # only the engines and sinks need it: `harness check` does not
+        return output_times(self.duration_s, self.output_dt_s)
 
-        n = round(self.duration_s / self.output_dt_s)
-        return np.arange(n + 1) * self.output_dt_s
+
+def output_times(duration_s: float, output_dt_s: float):
+    """0, output_dt_s, ... duration_s, s (numpy): a case's output times."""
+    import numpy as np  # only the engines and sinks need it: `harness check` does not
+
+    return np.arange(round(duration_s / output_dt_s) + 1) * output_dt_s
 
 
 # --------------------------------------------------------------------------

@@ -31,7 +31,7 @@ from pathlib import Path
 import pandas as pd
 
 from harness import compare
-from harness.case import Case, CaseError, load_case
+from harness.case import Case, CaseError, load_case, output_times
 from harness.compare import band as bands, identity, tolerances
 from harness.compare.trajectory import with_entry_columns
 from harness.engines import ENGINES, IDENTITY_PAIR, POINT_MASS_ENGINES, model_engine, pairs
@@ -139,15 +139,24 @@ def _read_recorded(name: str, path: str, label: str, columns: tuple, units: tupl
     return recorded_engines.read(name, path, label, dict(columns), dict(units))
 
 
+@functools.lru_cache(maxsize=64)
+def _play_recorded(key: tuple, duration_s: float, output_dt_s: float) -> tuple:
+    recording = _read_recorded(*key)
+    return recording, recorded_engines.play(recording, output_times(duration_s, output_dt_s))
+
+
 def play_recorded(case: Case) -> dict:
     """The case's recorded engines: name -> (Recording, its trajectory at
     the output times).  RecordedError for a file that cannot be used.  A
-    file is read once per process while it is unchanged."""
+    file is read and played once per process while it and the output
+    times are unchanged (`load` validates what `fly` then uses); each call
+    gets its own copy of the trajectory."""
     out = {}
     for r in case.recorded:
         stat = r.path.stat()
-        recording = _read_recorded(r.name, str(r.path), r.label, tuple(r.columns.items()), tuple(r.units.items()), (stat.st_mtime_ns, stat.st_size))
-        out[r.name] = recording, recorded_engines.play(recording, case.output_times())
+        key = (r.name, str(r.path), r.label, tuple(r.columns.items()), tuple(r.units.items()), (stat.st_mtime_ns, stat.st_size))
+        recording, frame = _play_recorded(key, case.duration_s, case.output_dt_s)
+        out[r.name] = recording, frame.copy()
     return out
 
 
