@@ -22,7 +22,6 @@ from pathlib import Path
 import numpy as np
 
 from harness.compare import band as bands
-from harness.models.rotations import wrap_deg
 from harness.pipeline import fly_cases, load, play_recorded
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -62,9 +61,7 @@ def sims(paths) -> int:
             for q, column in bands.BAND_QUANTITIES.items():
                 if q not in floors or column not in frame.columns:
                     continue
-                d = frame[column].to_numpy() - band[f"{column}/median"].to_numpy()
-                if column.startswith("eulerAngle") or column == "longitude_deg":
-                    d = wrap_deg(d)
+                d = bands.from_median(frame[column], band, column)
                 width = float(np.max(band[f"{column}/max"] - band[f"{column}/min"]))
                 worst.append((float(np.max(np.abs(d))) / max(width, floors[q]), q, float(np.max(np.abs(d)))))
             worst.sort(reverse=True)

@@ -96,6 +96,13 @@ def band_frame(frames: dict[str, pd.DataFrame], members) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
+def from_median(values, band: pd.DataFrame, column: str) -> np.ndarray:
+    """A trajectory column minus the band's median of it (yaw, roll and
+    longitude wrapped into (-180, 180] deg)."""
+    d = np.asarray(values, dtype=float) - band[f"{column}/median"].to_numpy()
+    return wrap_deg(d) if column in _WRAPPED else d
+
+
 def about_median(band: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The band about its median, named as the differences from it
     (BAND_QUANTITIES): (min - median, max - median), "time" plus one column

@@ -32,7 +32,6 @@ import numpy as np
 
 from harness.compare import identity
 from harness.engines import ENGINES
-from harness.models.rotations import wrap_deg
 from harness.sinks.files import atomic_write
 
 _FIG = (6.0, 3.0)  # inches; small, to keep the report light
@@ -113,12 +112,11 @@ def _band_plots(result) -> list[tuple[str, str, bytes]]:
             top, bottom = axes[0][j], axes[1][j]
             top.fill_between(t, result.band[f"{column}/min"], result.band[f"{column}/max"], color="0.8", label=f"band {name}")
             bottom.fill_between(t, lower[q], upper[q], color="0.8", label=f"band {name}")
-            median = result.band[f"{column}/median"].to_numpy()
             for m in members:
                 frame = result.recorded[m]
                 if column in frame.columns:
                     top.plot(t, frame[column], lw=0.8, ls=":", label=m)
-                    bottom.plot(t, _wrapped_difference(column, frame[column].to_numpy(), median), lw=0.8, ls=":", label=m)
+                    bottom.plot(t, bands.from_median(frame[column], result.band, column), lw=0.8, ls=":", label=m)
             for e, frame in result.frames.items():
                 top.plot(frame["time"], frame[column], lw=1, label=e)
                 if q in result.differences.get(f"{e}-{name}", {}):
@@ -133,11 +131,6 @@ def _band_plots(result) -> list[tuple[str, str, bytes]]:
         axes[0][0].legend(fontsize=6)
         plots.append((f"band_{key.replace(' ', '_')}", f"Against the band {name}: {key}", _png(fig)))
     return plots
-
-
-def _wrapped_difference(column: str, a, b):
-    d = a - b
-    return wrap_deg(d) if column.startswith("eulerAngle_deg_") or column == "longitude_deg" else d
 
 
 HEAT_RATE = "heatRateChapman_BTU_ft2_s"
