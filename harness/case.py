@@ -72,6 +72,7 @@ BAND_METRICS = ("band_ratio",)
 # A recorded file inside the package (the NESC data): "harness:<path>".
 PACKAGE_PREFIX = "harness:"
 
+MAX_NAME_CHARS = 100  # a case's, engine's or band's name: well under a file name's 255 bytes with its prefixes
 _NAME_RE = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")
 _WORD_RE = re.compile(r"[a-z0-9][a-z0-9_-]*")
 _PROPERTY_RE = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_\-/\[\].]*")
@@ -138,6 +139,8 @@ class _Text:
             where.fail(f"expected a string, got {_show(value)}")
         if self.choices is not None and value not in self.choices:
             where.fail(f"{value!r} is not one of {', '.join(repr(c) for c in self.choices)}")
+        if self.pattern is not None and len(value) > MAX_NAME_CHARS:
+            where.fail(f"{len(value)} characters, over the limit of {MAX_NAME_CHARS} (a name becomes a file or folder name)")
         if self.pattern is not None and not self.pattern.fullmatch(value):
             where.fail(f"{value!r} is not a valid name (letters, digits, '_', '-', '.')")
         if self.choices is None and not value.strip():
@@ -741,12 +744,12 @@ def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
     meta = _fields(raw["case"], top.child("case"), _CASE_SPEC)
     where_case = top.child("case")
     dt, out_dt, duration = meta["dt_s"], meta["output_dt_s"], meta["duration_s"]
-    ratio = out_dt / dt
-    if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
-        where_case.child("output_dt_s").fail(f"{_num(out_dt)} s must be a whole multiple of dt_s = {_num(dt)} s")
-    steps = duration / dt
+    steps = duration / dt  # first: a step count over the limit may be infinite
     if steps > MAX_STEPS:
         where_case.child("dt_s").fail(f"{_num(duration)} s in steps of {_num(dt)} s is {steps:.3g} steps, over the limit of {MAX_STEPS:.0e}")
+    ratio = out_dt / dt
+    if not math.isfinite(ratio) or abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
+        where_case.child("output_dt_s").fail(f"{_num(out_dt)} s must be a whole multiple of dt_s = {_num(dt)} s")
     if abs(steps - round(steps)) > 1e-9 * steps:
         where_case.child("duration_s").fail(f"{_num(duration)} s must be a whole number of steps dt_s = {_num(dt)} s")
     outputs = duration / out_dt

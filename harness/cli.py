@@ -2,8 +2,10 @@
 
 Exit codes: 0 all good, 1 a run failed, 2 unusable input (one line on
 stderr naming the file, the field and what is wrong; never a traceback;
-output paths and baselines are checked before anything flies), 130
-interrupted (Ctrl-C or SIGTERM: one line; no JSBSim child outlives it).
+output paths and baselines are checked before anything flies; an output
+folder another harness command is writing is refused), 130 interrupted
+(Ctrl-C or SIGTERM: one line; no JSBSim child outlives it).  A run's
+folder is complete when its manifest.json, written last, is there.
 """
 
 from __future__ import annotations
@@ -24,11 +26,34 @@ EXIT_RUN_FAILED = 1
 EXIT_BAD_INPUT = 2
 
 
+def _error(command: str, message: str) -> None:
+    """One line on stderr: `harness COMMAND: message`, every control
+    character of the message escaped (a file name or value with a newline,
+    a carriage return or a terminal escape cannot break the line, overwrite
+    it or colour the terminal)."""
+    print(f"harness {command}: {printable(message)}", file=sys.stderr)
+
+
+def printable(text: str) -> str:
+    """`text` with what would end a line or drive a terminal (the C0 and C1
+    controls, DEL, and the separators str.splitlines splits on) escaped as
+    Python writes them."""
+    return "".join(ch.encode("unicode_escape").decode("ascii") if _control(ch) else ch for ch in text)
+
+
+def _control(ch: str) -> bool:
+    code = ord(ch)
+    return code < 0x20 or 0x7F <= code < 0xA0 or ch in "\u2028\u2029"
+
+
 def _check(args) -> int:
+    from harness.compare import tolerances
+
     status = EXIT_OK
     for path in args.cases:
         try:
             case = load_case(Path(path))
+            tolerances.check_quantities(case)
             vehicle = check_loads(case.root, case.vehicle)
             load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])  # and the harness's own reader, as run has it
             if case.recorded:
@@ -36,15 +61,15 @@ def _check(args) -> int:
 
                 play_recorded(case)
         except CaseError as exc:
-            print(f"harness check: {exc}", file=sys.stderr)
+            _error("check", f"{exc}")
             status = EXIT_BAD_INPUT
             continue
         except VehicleError as exc:
-            print(f"harness check: {path}: case.vehicle: {exc}", file=sys.stderr)
+            _error("check", f"{path}: case.vehicle: {exc}")
             status = EXIT_BAD_INPUT
             continue
         except ValueError as exc:  # a recorded file, or the harness's own reader refusing the vehicle
-            print(f"harness check: {exc}", file=sys.stderr)
+            _error("check", f"{exc}")
             status = EXIT_BAD_INPUT
             continue
         inertia = ", ".join(f"{vehicle.inertia_slug_ft2[i][i]:.9g}" for i in range(3))
@@ -60,7 +85,15 @@ def output_problem(path, kind: str = "folder", inside=()) -> str | None:
     """Why `path` cannot take a command's output (a `kind` "folder" or
     "file"), or None; asked before anything flies.  `inside`: the names a
     folder will receive, none of which may be a folder there."""
-    path = Path(path)
+    if not str(path):
+        return "an empty path (name a folder; . for this one)" if kind == "folder" else "an empty path"
+    try:
+        return _output_problem(Path(path), kind, inside)
+    except OSError as exc:  # a name too long for the file system, a loop of links, ...
+        return f"{path} cannot be used: {exc.strerror or exc}"
+
+
+def _output_problem(path: Path, kind: str, inside) -> str | None:
     if kind == "folder" and path.exists() and not path.is_dir():
         return f"{path} is a file, not a folder"
     if kind == "file" and path.is_dir():
@@ -89,7 +122,7 @@ def _missing(command: str, paths) -> bool:
     """One line per case path that does not exist; True if any."""
     missing = [p for p in paths if not Path(p).exists()]
     for p in missing:
-        print(f"harness {command}: {p}: no such file or folder", file=sys.stderr)
+        _error(command, f"{p}: no such file or folder")
     return bool(missing)
 
 
@@ -108,29 +141,51 @@ def _load_or_complain(command: str, args):
             case = with_recorded(case, name.strip(), path.strip())
         return load(case, engines)
     except CaseError as exc:
-        print(f"harness {command}: {exc}", file=sys.stderr)
+        _error(command, str(exc))
         return None
     except BadInput as exc:
-        print(f"harness {command}: {exc}", file=sys.stderr)
+        _error(command, str(exc))
+        return None
+
+
+def _lock(command: str, flag: str, folder: Path):
+    """The lock of an output folder for this command (held from before
+    anything flies until its last file), or None, said in one line, when
+    another harness process holds it or it cannot be made."""
+    from harness.sinks.files import FolderBusy, lock_folder
+
+    try:
+        return lock_folder(Path(folder), command)
+    except (FolderBusy, OSError) as exc:
+        _error(command, f"{flag}: {exc}")
         return None
 
 
 def _run(args) -> int:
-    from harness.compare import identity
-    from harness.pipeline import fly_loaded
-    from harness.sinks.files import write_outputs
+    from harness.sinks.files import OUTPUT_FILES
 
     loaded = _load_or_complain("run", args)
     if loaded is None:
         return EXIT_BAD_INPUT
-    case, vehicle, names = loaded
+    case = loaded[0]
     out = Path(args.out) if args.out else Path("out") / case.name
-    from harness.sinks.files import OUTPUT_FILES
-
     problem = output_problem(out, "folder", OUTPUT_FILES)
     if problem:
-        print(f"harness run: --out: {problem}", file=sys.stderr)
+        _error("run", f"--out: {problem}")
         return EXIT_BAD_INPUT
+    lock = _lock("run", "--out", out)  # until the manifest is written: a second run into `out` is refused, not mixed in
+    if lock is None:
+        return EXIT_BAD_INPUT
+    with lock:
+        return _run_locked(args, loaded, out)
+
+
+def _run_locked(args, loaded, out: Path) -> int:
+    from harness.compare import identity
+    from harness.pipeline import fly_loaded
+    from harness.sinks.files import write_manifest, write_outputs
+
+    case, vehicle, names = loaded
     status = EXIT_OK
     live = None
     if args.spawn:
@@ -139,14 +194,14 @@ def _run(args) -> int:
         try:
             live = LiveView(case)
         except RuntimeError as exc:
-            print(f"harness run: {case.name}: {exc}; the recording is still written to {out / 'run.rrd'}" if not args.no_recording else f"harness run: {case.name}: {exc}", file=sys.stderr)
+            _error("run", f"{case.name}: {exc}" + ("" if args.no_recording else f"; the recording is still written to {out / 'run.rrd'}"))
             status = EXIT_RUN_FAILED
 
     def progress(name, frame, timing, error):
         if frame is None and error is None:
             print(f"{case.name}: {name} ... ", end="", flush=True)
         elif error is not None:
-            print(f"FAILED: {error}")
+            print(f"FAILED: {printable(str(error))}")
         else:
             last = frame.iloc[-1]
             print(
@@ -159,14 +214,25 @@ def _run(args) -> int:
     result = fly_loaded(case, vehicle, names, progress, on_rows=live.rows if live is not None else None)
     if result.failures:
         status = EXIT_RUN_FAILED
+    bad = identity.failures(result.identity) if result.identity is not None else []
+    if bad:
+        status = EXIT_RUN_FAILED
+    from harness import interrupts
+
+    interrupts.check()  # an interrupt that an engine's compile swallowed: the earlier run stays as it was
     try:
         files = write_outputs(result, out, recording=not args.no_recording)
-        if live is not None:
-            live.finish(result)
-    except RuntimeError as exc:  # Rerun disabled, or the viewer went away
-        print(f"harness run: {case.name}: {exc}", file=sys.stderr)
+    except RuntimeError as exc:  # Rerun disabled
+        _error("run", f"{case.name}: {exc}")
         return EXIT_RUN_FAILED
-    print(f"{case.name}: wrote {', '.join(files)} in {out}")
+    write_manifest(out, result, files, {"engines": list(names), "recording": not args.no_recording, "command": "run"}, status)
+    if live is not None:
+        try:
+            live.finish(result)
+        except RuntimeError as exc:  # the viewer went away
+            _error("run", f"{case.name}: {exc}")
+            status = EXIT_RUN_FAILED
+    print(f"{case.name}: wrote {', '.join(files)} and manifest.json in {out}")
     band = (*case.band.members, case.band.name) if case.band is not None else ()
     shown = [p for p in result.differences if p.partition("-")[2] not in band]  # the band's own table below
     if shown:
@@ -177,11 +243,9 @@ def _run(args) -> int:
         print(_band_table(result))
     if result.identity is not None:
         print(identity.table(result.identity))
-        bad = identity.failures(result.identity)
         if bad:
             worst = ", ".join(f"{r['quantity']} {r['difference']:.3g} {r['unit']} > {r['limit']:.0e}" for r in bad)
-            print(f"harness run: {case.name}: the t=0 identity check fails ({worst}): AFRC and JSBSim do not start from the same state and vehicle", file=sys.stderr)
-            status = EXIT_RUN_FAILED
+            _error("run", f"{case.name}: the t=0 identity check fails ({worst}): AFRC and JSBSim do not start from the same state and vehicle")
     return status
 
 
@@ -222,9 +286,6 @@ def _bench(args) -> int:
     from harness.pipeline import compare_flown, fly, provenance
     from harness.sinks.files import write_outputs
 
-    if args.repeat < 1:
-        print(f"harness bench: --repeat {args.repeat}: must be at least 1", file=sys.stderr)
-        return EXIT_BAD_INPUT
     loaded = _load_or_complain("bench", args)
     if loaded is None:
         return EXIT_BAD_INPUT
@@ -233,7 +294,7 @@ def _bench(args) -> int:
     for _ in range(args.repeat):
         result = fly(case, vehicle, names)
         if result.failures:
-            print(f"harness bench: {case.name}: {result.failure}", file=sys.stderr)
+            _error("bench", f"{case.name}: {result.failure}")
             return EXIT_RUN_FAILED
         for name, timing in result.timings.items():
             if name not in best or timing.seconds < best[name].seconds:
@@ -270,6 +331,9 @@ def _bench(args) -> int:
 
 
 def _progress_bar(done: int, total: int, result, stream=sys.stderr) -> None:
+    """A bar on a terminal; nothing in a log (stderr holds errors only)."""
+    if not stream.isatty():
+        return
     width = 30
     filled = round(width * done / total)
     verdict = "error" if (result.error or result.failures) else "flown"
@@ -280,22 +344,36 @@ def _progress_bar(done: int, total: int, result, stream=sys.stderr) -> None:
 
 
 def _gate(args) -> int:
-    import time
+    import contextlib
 
-    from harness.pipeline import expand, fly_cases
-    from harness.sinks import gate
+    from harness.pipeline import expand
 
     paths = expand(args.cases)
     if not paths:
-        print("harness gate: no case files given", file=sys.stderr)
+        _error("gate", "no case files given")
         return EXIT_BAD_INPUT
     problems = [f"{flag}: {p}" for flag, value, kind in (("--junit", args.junit, "file"), ("--report", args.report, "folder"),
                                                           ("--update-baseline", args.update_baseline, "folder"))
                 if value and (p := output_problem(value, kind))]
     for p in problems:
-        print(f"harness gate: {p}", file=sys.stderr)
+        _error("gate", f"{p}")
     if problems or _missing("gate", args.cases):
         return EXIT_BAD_INPUT
+    with contextlib.ExitStack() as held:  # until their last file: two commands never mix one folder
+        for flag, folder in (("--update-baseline", args.update_baseline), ("--report", args.report)):
+            lock = _lock("gate", flag, folder) if folder else contextlib.nullcontext()
+            if lock is None:
+                return EXIT_BAD_INPUT
+            held.enter_context(lock)
+        return _gate_locked(args, paths)
+
+
+def _gate_locked(args, paths) -> int:
+    import time
+
+    from harness.pipeline import fly_cases
+    from harness.sinks import gate
+
     baselines = {}
     if args.baseline:
         names = []
@@ -307,8 +385,9 @@ def _gate(args) -> int:
         try:
             baselines = gate.read_baselines(Path(args.baseline), names, create=bool(args.update_baseline))
         except gate.BaselineError as exc:
-            print(f"harness gate: {exc}", file=sys.stderr)
+            _error("gate", f"{exc}")
             return EXIT_BAD_INPUT
+    saved = gate.start_baseline(Path(args.update_baseline)) if args.update_baseline else []
     t0 = time.perf_counter()
     then = None
     if args.report:
@@ -316,7 +395,7 @@ def _gate(args) -> int:
     results = fly_cases(paths, args.workers, _progress_bar, then=then, keep_frames=False)
     bad = [r for r in results if r.error]
     for r in bad:
-        print(f"harness gate: {r.error}", file=sys.stderr)
+        _error("gate", f"{r.error}")
     checks, failed = {}, False
     rows = []
     for r in results:
@@ -324,7 +403,7 @@ def _gate(args) -> int:
         if why:
             failed = True
             if not r.error:
-                rows.append((r.name if r.case is not None else r.path, "flight", "", "", "", "", "", "", f"FAILED: {why}"))
+                rows.append((r.name if r.case is not None else printable(r.path), "flight", "", "", "", "", "", "", f"FAILED: {printable(why)}"))
             continue
         baseline = baselines.get(r.name) if args.baseline else None
         checks[r.path] = gate.judge(r, baseline)
@@ -333,7 +412,9 @@ def _gate(args) -> int:
             base = "" if c.baseline is None else f"{c.baseline:.3g}"
             rows.append((c.case, c.name, c.pair, c.quantity, c.metric, f"{c.value:.3g}", f"{c.limit:.3g}", base, "ok" if c.passed else f"FAILED: {c.why}"))
         if args.update_baseline:
-            gate.save_baseline(Path(args.update_baseline), r)
+            saved.append(gate.save_baseline(Path(args.update_baseline), r))
+    if args.update_baseline:
+        gate.finish_baseline(Path(args.update_baseline), saved)
     header = ("case", "check", "pair", "quantity", "metric", "value", "limit", "baseline", "verdict")
     widths = [max(len(str(row[k])) for row in rows + [header]) for k in range(len(header) - 1)]
     for row in [header] + rows:
@@ -357,20 +438,30 @@ def _gate(args) -> int:
 
 
 def _report(args) -> int:
-    import time
-
-    from harness.pipeline import expand, fly_cases
-    from harness.sinks import report
+    from harness.pipeline import expand
 
     paths = expand(args.cases)
     if not paths:
-        print("harness report: no case files given", file=sys.stderr)
+        _error("report", "no case files given")
         return EXIT_BAD_INPUT
     problem = output_problem(args.out, "folder")
     if problem:
-        print(f"harness report: --out: {problem}", file=sys.stderr)
+        _error("report", f"--out: {problem}")
     if problem or _missing("report", args.cases):  # before the earlier report is replaced
         return EXIT_BAD_INPUT
+    lock = _lock("report", "--out", args.out)
+    if lock is None:
+        return EXIT_BAD_INPUT
+    with lock:
+        return _report_locked(args, paths)
+
+
+def _report_locked(args, paths) -> int:
+    import time
+
+    from harness.pipeline import fly_cases
+    from harness.sinks import report
+
     t0 = time.perf_counter()
     results = fly_cases(paths, args.workers, _progress_bar, then=report.section, keep_frames=False)
     sections = report.sections(results)
@@ -386,7 +477,7 @@ def _report(args) -> int:
                 section["error"] = f"explain: {exc}"
     bad = [r for r in sections if r["bad_input"]]
     for r in bad:
-        print(f"harness report: {r['error']}", file=sys.stderr)
+        _error("report", f"{r['error']}")
     html_path, md_path = report.write_report(sections, Path(args.out))
     failed = any(r["error"] and not r["bad_input"] for r in sections)
     failed |= any(report.gate_verdict(r)[0] is False or report.identity_verdict(r)[0] is False for r in sections if not r["bad_input"])
@@ -397,13 +488,9 @@ def _report(args) -> int:
 
 
 def _explain(args) -> int:
-    from harness.explain import ExplainError, explain
-    from harness.pipeline import BadInput
-    from harness.sinks import explanation
-
     pair = tuple(args.pair.split("-"))
     if len(pair) != 2:
-        print(f"harness explain: --pair {args.pair}: expected two engines, as afrc-jsbsim", file=sys.stderr)
+        _error("explain", f"--pair {args.pair}: expected two engines, as afrc-jsbsim")
         return EXIT_BAD_INPUT
     cache = Path(args.cache) if args.cache else (Path(args.out) / "cache" if args.out else Path("out") / "explain-cache")
     for option, folder in (("--out", Path(args.out) if args.out else None), ("--cache", cache)):
@@ -413,31 +500,44 @@ def _explain(args) -> int:
                 if not os.access(folder, os.W_OK):
                     raise PermissionError(f"{folder}: not writable")
         except OSError as exc:
-            print(f"harness explain: {option} {folder}: {exc.strerror or exc}", file=sys.stderr)
+            _error("explain", f"{option} {folder}: {exc.strerror or exc}")
             return EXIT_BAD_INPUT
+    lock = _lock("explain", "--cache", cache)  # the cache and the explanation: one explain at a time
+    if lock is None:
+        return EXIT_BAD_INPUT
+    with lock:
+        return _explain_locked(args, pair, cache)
+
+
+def _explain_locked(args, pair, cache: Path) -> int:
+    from harness.explain import ExplainError, explain
+    from harness.pipeline import BadInput
+    from harness.sinks import explanation
+
     try:
         result = explain(args.case, pair, cache=cache, workers=args.workers, progress=_progress_line)
     except BadInput as exc:
-        print(f"harness explain: {exc}", file=sys.stderr)
+        _error("explain", f"{exc}")
         return EXIT_BAD_INPUT
     except ExplainError as exc:  # a flight failed
-        print(f"harness explain: {exc}", file=sys.stderr)
+        _error("explain", f"{exc}")
         return EXIT_RUN_FAILED
     print(explanation.table(result))
     out = Path(args.out) if args.out else Path("out") / result["case"] / "explain"
     try:
         files = explanation.write(result, out, rrd=not args.no_recording)
     except (RuntimeError, OSError) as exc:
-        print(f"harness explain: {exc}", file=sys.stderr)
+        _error("explain", f"{exc}")
         return EXIT_RUN_FAILED
     print(f"wrote {', '.join(files)} in {out}")
     return EXIT_OK
 
 
 def _progress_line(done: int, total: int, label: str, stream=sys.stderr) -> None:
-    """k/N on one line that rewrites itself on a terminal, one line a step in a log."""
-    end = "\n" if done == total or not stream.isatty() else ""
-    stream.write(("\r\033[K" if stream.isatty() else "") + f"[{done}/{total}] {label}" + end)
+    """k/N on one line that rewrites itself on a terminal; nothing in a log."""
+    if not stream.isatty():
+        return
+    stream.write(f"\r\033[K[{done}/{total}] {label}" + ("\n" if done == total else ""))
     stream.flush()
 
 
@@ -446,21 +546,48 @@ def _view(args) -> int:
 
     path = Path(args.recording)
     if not path.is_file():
-        print(f"harness view: {path}: no such recording", file=sys.stderr)
+        _error("view", f"{path}: no such recording")
         return EXIT_BAD_INPUT
     if not is_recording(path):  # random bytes started a viewer that then waited on every interface
-        print(f"harness view: {path}: not a Rerun recording (a .rrd begins with RRF)", file=sys.stderr)
+        _error("view", f"{path}: not a Rerun recording (a .rrd begins with RRF)")
         return EXIT_BAD_INPUT
     try:
         view(path)
     except RuntimeError as exc:
-        print(f"harness view: {exc}", file=sys.stderr)
+        _error("view", f"{exc}")
         return EXIT_RUN_FAILED
     return EXIT_OK
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, its errors in one line (exit 2) like every other refusal."""
+
+    def error(self, message):
+        _error(self.prog.removeprefix("harness "), f"{message} (see {self.prog} --help)")
+        raise SystemExit(EXIT_BAD_INPUT)
+
+
+def _count(low: int, high: int, what: str):
+    """An argparse type: a whole number in [low, high]."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"{value} is outside {low}..{high} ({what})")
+        return value
+
+    return parse
+
+
+WORKERS = _count(1, 256, "processes; never more start than there are cases or flights")
+REPEAT = _count(1, 1000, "runs per engine")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="harness", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="harness", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     check = sub.add_parser("check", help="validate case files and print them fully resolved")
     check.add_argument("cases", nargs="+", metavar="CASE", help="case file (cases/*.toml)")
@@ -477,7 +604,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench = sub.add_parser("bench", help="microseconds per integration step of each engine on a case")
     bench.add_argument("case", metavar="CASE")
     bench.add_argument("--engines", help="comma-separated engines (default: the case's)")
-    bench.add_argument("--repeat", type=int, default=3, help="runs per engine; the best counts (default 3)")
+    bench.add_argument("--repeat", type=REPEAT, default=3, help="runs per engine, 1-1000; the best counts (default 3)")
     bench.add_argument("--json", action="store_true", help="print one JSON object")
     bench.add_argument("--no-recording", action="store_true", help="leave the Rerun recording out of the overhead")
     bench.set_defaults(run=_bench)
@@ -486,13 +613,13 @@ def build_parser() -> argparse.ArgumentParser:
     gate_p.add_argument("--baseline", metavar="DIR", help="compare with the metrics stored here")
     gate_p.add_argument("--update-baseline", metavar="DIR", help="store this run's metrics here")
     gate_p.add_argument("--junit", metavar="FILE", help="write JUnit XML")
-    gate_p.add_argument("--workers", type=int, help="parallel processes (default: one per core)")
+    gate_p.add_argument("--workers", type=WORKERS, help="parallel processes, 1-256 (default: one per core, at most one per case)")
     gate_p.add_argument("--report", metavar="DIR", help="also write the report of the same flights (DIR/report.html, report.md): each case flies once")
     gate_p.set_defaults(run=_gate)
     report_p = sub.add_parser("report", help="fly cases and write DIR/report.html (self-contained) and DIR/report.md")
     report_p.add_argument("cases", nargs="+", metavar="CASE", help="case files or folders of them")
     report_p.add_argument("--out", metavar="DIR", required=True, help="output folder (report.html, report.md, plots/)")
-    report_p.add_argument("--workers", type=int, help="parallel processes (default: one per core)")
+    report_p.add_argument("--workers", type=WORKERS, help="parallel processes, 1-256 (default: one per core, at most one per case)")
     report_p.add_argument("--explain", action="store_true", help="also explain each afrc-jsbsim gap (harness explain: about a minute a case)")
     report_p.set_defaults(run=_report)
     explain_p = sub.add_parser("explain", help="attribute a pair's disagreement to its causes: convergence in dt and one model switch at a time")
@@ -500,7 +627,7 @@ def build_parser() -> argparse.ArgumentParser:
     explain_p.add_argument("--pair", default="afrc-jsbsim", help="the two engines (default afrc-jsbsim)")
     explain_p.add_argument("--out", metavar="DIR", help="output folder (default out/<case name>/explain)")
     explain_p.add_argument("--cache", metavar="DIR", help="where each flight is kept by its content hash (default DIR/cache, or out/explain-cache)")
-    explain_p.add_argument("--workers", type=int, help="parallel processes (default: one per core)")
+    explain_p.add_argument("--workers", type=WORKERS, help="parallel processes, 1-256 (default: one per core, at most one per case)")
     explain_p.add_argument("--no-recording", action="store_true", help="skip explain.rrd")
     explain_p.set_defaults(run=_explain)
     view = sub.add_parser("view", help="open a recording (DIR/run.rrd) in the Rerun viewer")
@@ -512,27 +639,40 @@ def build_parser() -> argparse.ArgumentParser:
 EXIT_INTERRUPTED = 130  # 128 + SIGINT, as a shell reports it
 
 
-def _terminated(signum, _frame):
-    raise KeyboardInterrupt  # SIGTERM (CI's timeout, kill): unwind as Ctrl-C does, children and temporary files with it
-
-
 def main(argv: list[str] | None = None) -> int:
-    import signal
-    import threading
+    from harness import interrupts
 
-    args = build_parser().parse_args(argv)
-    command = args.run.__name__.lstrip("_")
-    in_main_thread = threading.current_thread() is threading.main_thread()
-    previous = signal.signal(signal.SIGTERM, _terminated) if in_main_thread else None
     try:
-        return args.run(args)
+        args = build_parser().parse_args(argv)
+    except SystemExit as exc:  # --help (0), or a bad argument, said in one line (2)
+        return exc.code
+    command = args.run.__name__.lstrip("_")
+    for option in ("out", "cache", "junit", "report", "baseline", "update_baseline"):
+        if getattr(args, option, None) == "":  # Path("") is ".": the outputs would land in the current folder
+            _error(command, f"--{option.replace('_', '-')}: an empty path")
+            return EXIT_BAD_INPUT
+    try:
+        with interrupts.handled():
+            return args.run(args)
     except KeyboardInterrupt:
-        print(f"harness {command}: interrupted", file=sys.stderr)
+        _error(command, "interrupted")
         return EXIT_INTERRUPTED
-    finally:
-        if in_main_thread:
-            signal.signal(signal.SIGTERM, previous)
+
+
+def entry() -> None:
+    """The `harness` command (and `python -m harness`): main's exit status."""
+    code = main()
+    if code == EXIT_INTERRUPTED:
+        # An interrupted process exits at once: the interpreter's shutdown
+        # can wait forever on what the interrupt cut short (seen once in
+        # about 50 interrupts on a loaded machine: "interrupted" printed, no
+        # exit).  Children die with their parent (harness.childio);
+        # temporary files went while the interrupt unwound.
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    sys.exit(code)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()

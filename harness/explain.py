@@ -135,7 +135,7 @@ def fly_all(flights: list[Flight], cache: Path | None, workers: int | None = Non
     for f in flights:  # the same flight under two labels flies once
         by_key.setdefault(f.key(), []).append(f)
     out = {}
-    workers = max(1, workers or min(len(by_key), os.cpu_count() or 1))
+    workers = min(workers or os.cpu_count() or 1, len(by_key)) or 1  # never more processes than flights
     with worker_pool(workers) as pool:
         futures = {pool.submit(_fly_one, same[0], cache): same for same in by_key.values()}
         for done, future in enumerate(as_completed(futures), 1):

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from harness import compare
+from harness import compare, interrupts
 from harness.case import Case, CaseError, load_case, output_times
 from harness.compare import band as bands, identity, tolerances
 from harness.compare.trajectory import with_entry_columns
@@ -91,12 +91,16 @@ class Result:
             return "; ".join(f"{n}: {e}" for n, e in self.failures.items())
         return None
 
+    def engine_status(self) -> dict[str, dict]:
+        """Each engine asked for: {"status": "ok"} or {"status": "failed", "error": ...}."""
+        return {e: {"status": "failed", "error": self.failures[e]} if e in self.failures else {"status": "ok"} for e in self.engines}
+
     def metrics_json(self) -> dict:
-        """metrics.json: the pairs' and the model differences' metrics and
-        the identity rows."""
-        out = {"case": self.name, "pairs": {}, "model": {}}
+        """metrics.json: each engine's status, the pairs' and the model
+        differences' metrics and the identity rows."""
+        out = {"case": self.name, "engines": self.engine_status(), "pairs": {}, "model": {}}
         if self.model is not None:
-            out = {"case": self.name, "model_engine": self.model_engine, "model": self.model_metrics, "pairs": self.metrics}
+            out.update(model_engine=self.model_engine, model=self.model_metrics, pairs=self.metrics)
         if self.recordings:
             out["recorded"] = {n: {"label": r.label, "path": r.path, "time": r.time_note, "columns": [c for c in r.frame.columns if c != "time"],
                                    "ignored": list(r.ignored), "resolution": r.resolution} for n, r in self.recordings.items()}
@@ -112,6 +116,7 @@ def load(path, engines=None) -> tuple[Case, Vehicle, list[str]]:
     None for the case's own); BadInput on any problem."""
     try:
         case = path if isinstance(path, Case) else load_case(Path(path))
+        tolerances.check_quantities(case)
         vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
         play_recorded(case)
     except (CaseError, VehicleError, recorded_engines.RecordedError) as exc:
@@ -152,10 +157,13 @@ def play_recorded(case: Case) -> dict:
     times are unchanged (`load` validates what `fly` then uses); each call
     gets its own copy of the trajectory."""
     out = {}
-    for r in case.recorded:
-        stat = r.path.stat()
-        key = (r.name, str(r.path), r.label, tuple(r.columns.items()), tuple(r.units.items()), (stat.st_mtime_ns, stat.st_size))
-        recording, frame = _play_recorded(key, case.duration_s, case.output_dt_s)
+    for i, r in enumerate(case.recorded):
+        try:
+            stat = r.path.stat()
+            key = (r.name, str(r.path), r.label, tuple(r.columns.items()), tuple(r.units.items()), (stat.st_mtime_ns, stat.st_size))
+            recording, frame = _play_recorded(key, case.duration_s, case.output_dt_s)
+        except (OSError, recorded_engines.RecordedError) as exc:  # the case names the file: say which case and entry
+            raise recorded_engines.RecordedError(f"{case.path}: recorded[{i}] {r.name!r}: {exc}") from None
         out[r.name] = recording, frame.copy()
     return out
 
@@ -178,10 +186,12 @@ def fly(case: Case, vehicle: Vehicle, names, on_engine=None, on_rows=None, resul
             rows_of = (lambda first, rows, name=name: on_rows(name, first, rows)) if on_rows else None
             frame = ENGINES[name].fly(case, vehicle, timing, on_rows=rows_of)
         except Exception as exc:  # an engine's failure is reported, not raised
+            interrupts.check()  # unless an interrupt, swallowed on its way, made it fail
             result.failures[name] = f"{type(exc).__name__}: {exc}"
             if on_engine:
                 on_engine(name, None, timing, result.failures[name])
             continue
+        interrupts.check()
         frame = with_entry_columns(frame, case, vehicle.mass_slug)
         result.frames[name] = frame
         result.timings[name] = timing
@@ -343,7 +353,7 @@ def fly_cases(paths, workers: int | None = None, progress=None, then=None, keep_
     the trajectories and differences stay in the worker.  A worker that
     dies (JSBSim aborting the process) fails its case, and the others still
     run.  `progress(done, total, result)` after each case."""
-    workers = max(1, workers or min(len(paths), os.cpu_count() or 1))
+    workers = min(workers or os.cpu_count() or 1, len(paths)) or 1  # never more processes than cases
     results = {}
     with worker_pool(workers) as pool:
         futures = {pool.submit(_fly_in_worker, p, then, keep_frames, engines): k for k, p in enumerate(paths)}

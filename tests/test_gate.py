@@ -13,6 +13,8 @@ from pathlib import Path
 
 import pytest
 
+from harness.sinks.files import write_folder_manifest
+
 pytestmark = pytest.mark.jsbsim  # these run JSBSim
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -77,6 +79,9 @@ def test_a_baseline_regression_fails(project, tmp_path):
     stored["pairs"]["afrc-jsbsim"]["position_error_ft"]["max"] /= 10.0
     (baseline / "nesc_atmos_09.json").write_text(json.dumps(stored))
     proc = run_cli("gate", str(project / "cases"), "--baseline", str(baseline))
+    assert proc.returncode == 2 and "nesc_atmos_09.json: changed since the harness wrote it" in proc.stderr  # edited after its manifest
+    write_folder_manifest(baseline, [p.name for p in baseline.glob("*.json") if p.name != "manifest.json"])  # as a gate of that run would have
+    proc = run_cli("gate", str(project / "cases"), "--baseline", str(baseline))
     assert proc.returncode == 1
     assert "afrc_vs_jsbsim_position" in proc.stdout and "grew from the baseline" in proc.stdout
 
@@ -93,5 +98,5 @@ def test_an_unknown_tolerance_quantity_is_unusable_input(project):
     path = project / "cases" / "nesc_atmos_01.toml"
     path.write_text(path.read_text().replace('quantity = "position_error_ft"', 'quantity = "position_err_ft"', 1))
     proc = run_cli("gate", str(path))
-    assert proc.returncode == 2 and "unknown quantity position_err_ft" in proc.stderr
+    assert proc.returncode == 2 and "quantity: 'position_err_ft' is no difference quantity" in proc.stderr
 

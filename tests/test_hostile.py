@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from harness.cli import main
+from harness.sinks.files import lock_folder, read_manifest, write_folder_manifest
 
 pytestmark = pytest.mark.kernel  # refusals before any flight: no JSBSim run, seconds
 
@@ -128,10 +129,51 @@ def test_defect_12_engines_that_name_nothing_or_twice(project, capsys, engines, 
     assert (out / "afrc.parquet").read_text() == "an earlier run"  # the earlier run is not deleted
 
 
-@pytest.mark.parametrize("repeat", ["0", "-3"])
-def test_defect_12_bench_repeat_below_one(project, capsys, repeat):
+@pytest.mark.parametrize("repeat", ["0", "-3", "99999999999999999999999"])
+def test_defect_12_bench_repeat_outside_its_range(project, capsys, repeat):
+    # 0 printed "nan %", -3 --json emitted NaN; a re-test found 1e22 ran until killed.
     assert main(["bench", str(project / "cases" / "c.toml"), "--repeat", repeat, "--json"]) == 2
-    _one_line(capsys, f"--repeat {repeat}", "at least 1")
+    _one_line(capsys, "harness bench: argument --repeat", "is outside 1..1000")
+
+
+@pytest.mark.parametrize("command", ["gate", "report", "explain"])
+@pytest.mark.parametrize("workers, words", [("0", "outside 1..256"), ("-3", "outside 1..256"), ("100000", "outside 1..256"), ("x", "'x' is not a whole number")])
+def test_retest_workers_outside_their_range(project, capsys, command, workers, words):
+    # The re-test: --workers 100000 started 4,350 processes and exhausted 24 GB; 0 and -3 were taken silently;
+    # 'x' printed argparse's usage over three lines.
+    extra = ["--out", str(project / "r")] if command == "report" else []
+    assert main([command, str(project / "cases" / "c.toml"), "--workers", workers, *extra]) == 2
+    _one_line(capsys, f"harness {command}: argument --workers", words)
+
+
+def test_retest_never_more_workers_than_cases(project, monkeypatch):
+    from harness import pipeline
+
+    started = []
+    monkeypatch.setattr(pipeline, "worker_pool", lambda n: started.append(n) or (_ for _ in ()).throw(SystemExit))
+    with pytest.raises(SystemExit):
+        pipeline.fly_cases([str(project / "cases" / "c.toml")] * 3, workers=256)
+    assert started == [3]
+
+
+@pytest.mark.parametrize("where", ["empty", "name too long"])
+def test_retest_an_output_path_the_file_system_refuses(project, capsys, where):
+    # --out "" wrote into the current folder; a 300-character name raised OSError ENAMETOOLONG from output_problem.
+    out = "" if where == "empty" else str(project / ("a" * 300))
+    assert main(["run", str(project / "cases" / "c.toml"), "--engines", "afrc", "--out", out]) == 2
+    _one_line(capsys, "harness run: --out", "an empty path" if where == "empty" else "File name too long")
+
+
+def test_retest_a_case_name_too_long_for_a_folder(project, capsys):
+    assert main(["check", _case(project, 'name = "nesc_atmos_06"', f'name = "{"a" * 5000}"')]) == 2
+    _one_line(capsys, "case.name", "characters")
+
+
+def test_retest_a_tolerance_on_no_quantity_is_refused_in_check(project, capsys):
+    # check and run took quantity = "nope" and ignored it; gate refused it only after flying.
+    path = _case(project, 'quantity = "position_error_ft"', 'quantity = "nope"')
+    assert main(["check", path]) == 2
+    _one_line(capsys, "tolerances.", ".quantity", "nope")
 
 
 @pytest.mark.parametrize("field, old", [("case.name", 'name = "nesc_atmos_06"'), ("case.vehicle", 'vehicle = "sphere"')])
@@ -220,6 +262,7 @@ def test_defect_6_a_baseline_is_checked_before_anything_flies(project, capsys, c
     baseline.mkdir()
     if content is not None:
         (baseline / "nesc_atmos_06.json").write_bytes(content)
+    write_folder_manifest(baseline, [p.name for p in baseline.iterdir()])  # complete as a gate would leave it: the content is what is wrong
     assert main(["gate", str(project / "cases" / "c.toml"), "--baseline", str(baseline)]) == 2
     _one_line(capsys, *words)
 
@@ -337,3 +380,188 @@ def test_defect_14_view_checks_the_file_before_starting_a_viewer(tmp_path, capsy
     junk.write_bytes(bytes(range(256)) * 4)  # random bytes behaved like a recording
     assert main(["view", str(junk)]) == 2
     _one_line(capsys, "junk.rrd", "not a Rerun recording")
+
+
+def test_defect_14_the_viewer_listens_on_this_machine_only(tmp_path, monkeypatch):
+    # The viewer's default bind is 0.0.0.0: `harness view` served the
+    # recording to every network the machine is on.  The viewer reports its
+    # own listening address; headless, it needs no display.
+    import socket
+    import subprocess
+    import time
+
+    from harness.sinks import recording
+
+    exe = recording._rerun_executable()
+    if exe is None:
+        pytest.skip("no rerun executable")
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    monkeypatch.setattr(recording, "VIEWER_PORT", port)
+    rrd = tmp_path / "x.rrd"
+    rrd.write_bytes(b"RRF2")
+    log = tmp_path / "viewer.log"
+    with open(log, "wb") as f:
+        proc = subprocess.Popen([*recording.viewer_command(exe, str(rrd)), "--headless"], stdout=f, stderr=subprocess.STDOUT, env=recording._viewer_environment())
+    try:
+        deadline = time.monotonic() + 30.0
+        while "Listening for gRPC connections on" not in log.read_text(errors="replace") and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.05)
+    finally:
+        proc.kill()
+        proc.wait()
+    text = log.read_text(errors="replace")
+    assert f"Listening for gRPC connections on 127.0.0.1:{port}." in text, text[-2000:]
+
+
+def _run_afrc(project, out, *more):
+    return main(["run", str(project / "cases" / "c.toml"), "--engines", "afrc", "--out", str(out), "--no-recording", *more])
+
+
+def test_defect_7_a_second_run_into_a_folder_in_use_is_refused(project, capsys):
+    # Two runs into one folder both exited 0 and left one's afrc beside the
+    # other's jsbsim.  A run holds the folder's lock from before it flies
+    # to its manifest; the second is refused at once, naming the holder.
+    import os
+
+    out = project / "out"
+    with lock_folder(out):  # a run in this folder, still flying
+        assert _run_afrc(project, out) == 2
+        _one_line(capsys, "--out", str(out), f"another harness run (pid {os.getpid()}) is writing there")
+        assert not (out / "afrc.parquet").exists()
+        assert main(["gate", str(project / "cases" / "c.toml"), "--update-baseline", str(out)]) == 2
+        _one_line(capsys, "--update-baseline", "another harness run")
+        for command in (["report", str(project / "cases" / "c.toml"), "--out", str(out)], ["gate", str(project / "cases" / "c.toml"), "--report", str(out)],
+                        ["explain", str(project / "cases" / "c.toml"), "--cache", str(out)]):
+            assert main(command) == 2
+            _one_line(capsys, "another harness run")
+    assert _run_afrc(project, out) == 0  # released with it
+    capsys.readouterr()
+    read_manifest(out, "")
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="reads /proc")
+def test_defect_7_the_lock_holds_across_processes_and_dies_with_its_holder(project, capsys):
+    import os
+    import signal
+
+    out = project / "out"
+    proc, _child = _long_jsbsim_run(project)  # writing into project/out
+    try:
+        assert _run_afrc(project, out) == 2
+        _one_line(capsys, f"another harness run (pid {proc.pid}) is writing there")
+    finally:
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=10)
+    assert _run_afrc(project, out) == 0  # a killed holder's lock goes with it
+
+
+def test_defect_8_a_run_cut_short_while_writing_has_no_manifest(project, capsys, monkeypatch):
+    # kill -9 while run.rrd was written left every parquet and a full
+    # metrics.json, indistinguishable from --no-recording.  The manifest is
+    # removed before the first file and written after the last; what reads a
+    # folder refuses one without it.
+    from harness.sinks import files
+
+    out = project / "out"
+    assert _run_afrc(project, out) == 0
+    earlier = read_manifest(out, "")
+
+    def cut(*args, **kwargs):
+        raise KeyboardInterrupt  # as Ctrl-C, or the last moment before a kill, while the recording is written
+
+    monkeypatch.setattr("harness.sinks.recording.write_recording", cut)
+    with pytest.raises(KeyboardInterrupt):
+        files.write_outputs(_flown(project), out, recording=True)
+    assert (out / "afrc.parquet").exists() and (out / "metrics.json").exists() and not (out / files.MANIFEST).exists()
+    with pytest.raises(files.IncompleteFolder, match="no manifest.json: the harness did not finish writing it"):
+        read_manifest(out, "run it again")
+    assert earlier["complete"]
+
+
+def _flown(project):
+    from harness.pipeline import fly_loaded, load
+
+    return fly_loaded(*load(project / "cases" / "c.toml", ["afrc"]))
+
+
+def test_defect_8_an_interrupt_in_flight_leaves_the_earlier_run_intact(project, capsys, monkeypatch):
+    out = project / "out"
+    assert _run_afrc(project, out) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("harness.pipeline.fly_loaded", interrupted)
+    assert main(["run", str(project / "cases" / "c.toml"), "--engines", "afrc", "--out", str(out)]) == 130
+    assert capsys.readouterr().err.strip().splitlines() == ["harness run: interrupted"]
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    read_manifest(out, "")
+
+
+@pytest.mark.parametrize("damage", ["no manifest", "a file changed", "a listed file gone", "unfinished"])
+def test_defect_8_gate_refuses_a_baseline_folder_without_a_complete_manifest(project, capsys, damage):
+    import json
+
+    baseline = project / "baseline"
+    baseline.mkdir()
+    (baseline / "nesc_atmos_06.json").write_text(json.dumps({"case": "nesc_atmos_06", "pairs": {}}))
+    write_folder_manifest(baseline, ["nesc_atmos_06.json"])
+    manifest = baseline / "manifest.json"
+    words = {"no manifest": "no manifest.json", "a file changed": "changed since the harness wrote it",
+             "a listed file gone": "listed in manifest.json but missing", "unfinished": "not a complete manifest"}[damage]
+    if damage == "no manifest":
+        manifest.unlink()
+    elif damage == "a file changed":
+        (baseline / "nesc_atmos_06.json").write_text(json.dumps({"case": "nesc_atmos_06", "pairs": {"x": {}}}))
+    elif damage == "a listed file gone":
+        (baseline / "nesc_atmos_06.json").unlink()
+    else:
+        manifest.write_text(manifest.read_text().replace('"complete": true', '"complete": false'))
+    assert main(["gate", str(project / "cases" / "c.toml"), "--baseline", str(baseline)]) == 2
+    _one_line(capsys, "--baseline", words, "--update-baseline")
+
+
+def test_fuzz_a_control_character_in_a_value_cannot_break_or_colour_the_line(project, capsys):
+    # Found by tests/test_hostile_fuzz.py: a path with a carriage return
+    # printed as two lines; a terminal escape would have coloured it.
+    path = _case(project, 'path = "harness:nesc_data/Atmos_06_sim_01.csv.gz"', 'path = "a\\rb\\u001b[31mc\\u2028d"')
+    assert main(["check", path]) == 2
+    line = _one_line(capsys, "recorded[0].path", "a\\rb\\x1b[31mc\\u2028d")
+    assert "\x1b" not in line and "\r" not in line
+
+
+def test_fuzz_a_step_too_small_to_count_is_refused(project, capsys):
+    # Found by the fuzz: dt_s = 5e-324 made output_dt_s / dt_s infinite and check raised OverflowError.
+    assert main(["check", _case(project, "dt_s = 0.001 ", "dt_s = 5e-324 ")]) == 2
+    _one_line(capsys, "case.dt_s", "inf steps, over the limit")
+
+
+def test_retest_an_interrupt_a_compile_swallowed_still_interrupts(project, capsys, monkeypatch):
+    # The re-test: Ctrl-C or SIGTERM during numba's compile landed in
+    # llvmlite's ctypes callback ("Exception ignored ... KeyboardInterrupt"),
+    # afrc failed, jsbsim flew on and a complete manifest (exit 1) replaced
+    # the earlier run.  Now the interrupt is remembered and acted on.
+    import importlib
+    import signal
+
+    from harness.engines import ENGINES
+
+    out = project / "out"
+    assert _run_afrc(project, out) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    module, function = ENGINES["afrc"].runner.split(":")
+
+    def compiling(*args, **kwargs):
+        try:
+            signal.raise_signal(signal.SIGINT)  # the real signal, through the harness's handler ...
+        except KeyboardInterrupt:
+            pass  # ... landing in a callback that swallows it
+        raise RuntimeError("no compiled object yet for <derivative>")  # and the compile then fails
+
+    monkeypatch.setattr(importlib.import_module(module), function, compiling)
+    assert main(["run", str(project / "cases" / "c.toml"), "--engines", "afrc", "--out", str(out)]) == 130
+    assert capsys.readouterr().err.strip().splitlines() == ["harness run: interrupted"]
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before

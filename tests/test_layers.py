@@ -18,7 +18,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "harness"
 # Bottom to top, as the README's layout section lists them.  A module may
 # import its own package and any layer below its own, never one above.
 LAYERS = (
-    ("harness.jit", "harness.childio", "harness.engines.registry"),  # leaves: import nothing of the harness
+    ("harness.jit", "harness.childio", "harness.interrupts", "harness.engines.registry"),  # leaves: import nothing of the harness
     ("harness.models",),
     ("harness.afrc",),
     ("harness.case",),

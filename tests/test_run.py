@@ -15,7 +15,7 @@ import pytest
 from harness.engines import common as flight
 from harness import vehicle
 from harness.models.air_data import AIR_PROPERTIES, AirData
-from harness.sinks.files import write_parquet
+from harness.sinks.files import read_manifest, write_parquet
 
 pytestmark = pytest.mark.jsbsim  # these run JSBSim
 
@@ -61,8 +61,13 @@ def test_run_writes_the_trajectories(tmp_path):
     assert proc.returncode == 0, proc.stderr
     # (the case's recorded engines, the NESC SIMs, still differ from afrc)
     recorded = [f"recorded_sim{k:02d}.parquet" for k in range(1, 7)]
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["afrc.parquet", "band.parquet", "diff.parquet", "metrics.json", "model_diff.parquet", "notes.txt", *recorded]
-    assert f"wrote afrc.parquet, {', '.join(recorded)}, band.parquet, diff.parquet, model_diff.parquet, metrics.json in" in proc.stdout
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".harness.lock", "afrc.parquet", "band.parquet", "diff.parquet", "manifest.json", "metrics.json",
+                                                         "model_diff.parquet", "notes.txt", *recorded]
+    assert f"wrote afrc.parquet, {', '.join(recorded)}, band.parquet, diff.parquet, model_diff.parquet, metrics.json and manifest.json in" in proc.stdout
+    manifest = read_manifest(tmp_path, "")  # every file it lists there, with its sha256
+    assert sorted(manifest["files"]) == ["afrc.parquet", "band.parquet", "diff.parquet", "metrics.json", "model_diff.parquet", *recorded]
+    assert manifest["exit_status"] == 0 and manifest["engines"] == {"afrc": {"status": "ok"}} and manifest["asked"]["recording"] is False
+    assert manifest["provenance"]["case_file"].endswith("nesc_atmos_06.toml") and len(manifest["provenance"]["case_file_sha256"]) == 64
 
 
 def test_run_bad_case_exits_2(tmp_path):
@@ -91,6 +96,13 @@ def test_engine_failure_is_reported_and_the_others_run(tmp_path):
     assert "afrc ... FAILED: LatitudeLimitError" in proc.stdout and "89.9 deg" in proc.stdout
     assert not (tmp_path / "out" / "afrc.parquet").exists()
     assert (tmp_path / "out" / "reference.parquet").exists()
+    # and the folder says so (issue 14, defect 8: metrics.json did not)
+    metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())
+    manifest = read_manifest(tmp_path / "out", "")
+    for record in (metrics, manifest):
+        assert record["engines"]["reference"] == {"status": "ok"}
+        assert record["engines"]["afrc"]["status"] == "failed" and "LatitudeLimitError" in record["engines"]["afrc"]["error"]
+    assert manifest["exit_status"] == 1
 
 
 def test_bench_json():

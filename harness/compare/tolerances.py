@@ -12,6 +12,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from harness.case import CaseError
+from harness.compare.differences import DIFFERENCE_QUANTITIES
+
 
 @dataclass
 class Check:
@@ -26,6 +29,15 @@ class Check:
     baseline: float | None = None
     passed: bool = True
     why: str = ""
+
+
+def check_quantities(case) -> None:
+    """CaseError for a tolerance on a quantity no pair's differences have
+    (asked by check and before flying, not found by the gate afterwards)."""
+    for t in case.tolerances:
+        if t.quantity not in DIFFERENCE_QUANTITIES:
+            raise CaseError(case.path, f"tolerances.{t.name}.quantity",
+                            f"{t.quantity!r} is no difference quantity (harness/compare/differences.py: {', '.join(DIFFERENCE_QUANTITIES)})")
 
 
 def metric_value(metrics: dict, pair: str, quantity: str, metric: str) -> float:

@@ -347,8 +347,8 @@ def play(recording: Recording, times) -> pd.DataFrame:
     t = recording.frame["time"].to_numpy()
     if t[0] > times[0] + TIME_TOL_S or t[-1] < times[-1] - TIME_TOL_S or len(t) < 2:
         raise RecordedError(
-            f"{recording.path}: recorded {recording.name!r}: its time spans [{t[0]:.9g}, {t[-1]:.9g}] s, "
-            f"the case needs [{times[0]:.9g}, {times[-1]:.9g}] s"
+            f"{recording.path}: its time spans [{t[0]:.9g}, {t[-1]:.9g}] s, "
+            f"the case needs [{times[0]:.9g}, {times[-1]:.9g}] s (case.duration_s)"
         )
     at = np.clip(times, t[0], t[-1])
     out = {"time": times}

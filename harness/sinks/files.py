@@ -3,21 +3,67 @@ recorded engine's at the output times (`recorded_<name>.parquet`) and the
 band of them (`band.parquet`), the pairs' differences (`diff.parquet`), the
 same-point model differences (`model_diff.parquet`), `metrics.json` and the
 Rerun recording (`run.rrd`), each written atomically (a failure never
-leaves a partial file)."""
+leaves a partial file), and last `manifest.json`: what was asked, each
+engine's status, every file written with its sha256, the exit status.  A
+folder without a complete manifest is a run that did not finish (killed,
+interrupted, or still writing); `read_manifest` refuses it.  A run holds
+the folder's lock file (`lock_folder`) from before it flies until its
+manifest is written, so two runs into one folder never mix.
+"""
 
 from __future__ import annotations
 
+import fcntl
+import hashlib
 import json
 import os
 import tempfile
+from datetime import datetime, timezone
 from pathlib import Path
 
 from harness import compare
 from harness.engines import ENGINES
 
 # Every file a run may write into its folder (and RECORDED_FILES).
-OUTPUT_FILES = (*(f"{e}.parquet" for e in ENGINES), "band.parquet", "diff.parquet", "model_diff.parquet", "metrics.json", "run.rrd")
+MANIFEST = "manifest.json"
+LOCK = ".harness.lock"
+OUTPUT_FILES = (*(f"{e}.parquet" for e in ENGINES), "band.parquet", "diff.parquet", "model_diff.parquet", "metrics.json", "run.rrd", MANIFEST)
 RECORDED_FILES = "recorded_*.parquet"
+
+
+class FolderBusy(RuntimeError):
+    """Another harness process holds the folder's lock."""
+
+
+class IncompleteFolder(ValueError):
+    """A folder whose manifest is missing, unfinished or contradicted by
+    its files, in one line naming the folder."""
+
+
+class lock_folder:
+    """An exclusive lock on `folder` (an flock on its LOCK file, which
+    holds the holder's pid and command), taken at once or FolderBusy; released on exit
+    and by the kernel when the process dies, however it dies."""
+
+    def __init__(self, folder: Path, what: str = "run"):
+        folder = Path(folder)
+        folder.mkdir(parents=True, exist_ok=True)
+        self._fd = os.open(folder / LOCK, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(self._fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            pid, _, command = os.read(self._fd, 64).decode(errors="replace").strip().partition(" ")
+            os.close(self._fd)
+            raise FolderBusy(f"{folder}: another harness {command or 'command'} (pid {pid or '?'}) is writing there; "
+                             "wait for it to finish or choose another folder") from None
+        os.ftruncate(self._fd, 0)
+        os.write(self._fd, f"{os.getpid()} {what}\n".encode())
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        os.close(self._fd)  # releases the flock; the file stays (removing it would race a waiting opener)
 
 
 def write_outputs(result, out: Path, recording: bool = True) -> list[str]:
@@ -28,6 +74,7 @@ def write_outputs(result, out: Path, recording: bool = True) -> list[str]:
     never mixes two runs."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    (out / MANIFEST).unlink(missing_ok=True)  # first: from here until the new one, the folder is marked unfinished
     for name in OUTPUT_FILES:
         (out / name).unlink(missing_ok=True)
     for stale in out.glob(RECORDED_FILES):
@@ -54,6 +101,55 @@ def write_outputs(result, out: Path, recording: bool = True) -> list[str]:
 
         write_recording(written("run.rrd"), result)
     return files
+
+
+def write_manifest(out: Path, result, files, asked: dict, exit_status: int) -> None:
+    """A run's manifest.json, its last file: the provenance, what was
+    asked, each engine's status and error, every file with bytes and
+    sha256, and the exit status the command returns."""
+    write_folder_manifest(out, files, case=result.name, provenance=result.provenance, asked=asked,
+                          engines=result.engine_status(), exit_status=exit_status)
+
+
+def write_folder_manifest(folder: Path, files, **fields) -> None:
+    """manifest.json in `folder`: `fields`, the finishing time, and every
+    one of `files` (names in the folder) with its bytes and sha256."""
+    folder = Path(folder)
+    write_json({**fields, "finished_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+                "files": {name: {"bytes": (folder / name).stat().st_size, "sha256": sha256(folder / name)} for name in files},
+                "complete": True}, folder / MANIFEST)
+
+
+def read_manifest(folder: Path, make_again: str) -> dict:
+    """A finished folder's manifest, every file it lists present with its
+    sha256; IncompleteFolder (saying how to `make_again`) otherwise."""
+    folder = Path(folder)
+    path = folder / MANIFEST
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise IncompleteFolder(f"{folder}: no {MANIFEST}: the harness did not finish writing it (killed or interrupted), or did not write it; {make_again}") from None
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise IncompleteFolder(f"{path}: not a manifest: {exc}; {make_again}") from None
+    files = data.get("files") if isinstance(data, dict) else None
+    if not isinstance(files, dict) or data.get("complete") is not True or not all(isinstance(f, dict) and isinstance(f.get("sha256"), str) for f in files.values()):
+        raise IncompleteFolder(f"{path}: not a complete manifest; {make_again}")
+    for name, entry in files.items():
+        if Path(name).name != name:
+            raise IncompleteFolder(f"{path}: lists {name!r}, which is not a file of the folder; {make_again}")
+        if not (folder / name).is_file():
+            raise IncompleteFolder(f"{folder / name}: listed in {MANIFEST} but missing; {make_again}")
+        if sha256(folder / name) != entry["sha256"]:
+            raise IncompleteFolder(f"{folder / name}: changed since the harness wrote it (its sha256 is not the manifest's); {make_again}")
+    return data
+
+
+def sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
 
 
 def atomic_write(path: Path, write) -> None:

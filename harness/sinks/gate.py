@@ -13,7 +13,7 @@ from xml.sax.saxutils import escape, quoteattr
 
 from harness.compare import tolerances
 from harness.compare.tolerances import Check
-from harness.sinks.files import write_json
+from harness.sinks.files import MANIFEST, IncompleteFolder, read_manifest, write_folder_manifest, write_json
 
 
 def judge(result, baseline: dict | None) -> list[Check]:
@@ -32,19 +32,27 @@ def read_baselines(folder: Path, names, create: bool = False) -> dict[str, dict]
     `folder`, read and checked before anything flies.  A missing folder or
     file is an error unless `create` (the gate is writing the baseline now:
     a case without one is judged without it); so is a file that is not
-    JSON, not of this shape, or of another case."""
+    JSON, not of this shape, or of another case, and a folder whose
+    manifest (written last by --update-baseline) is missing, unfinished or
+    contradicted by its files: an interrupted or hand-mixed baseline."""
     folder = Path(folder)
     if not folder.is_dir():
         if create:
             return {}
         raise BaselineError(f"--baseline {folder}: no such folder (make one with --update-baseline {folder})")
+    try:
+        listed = read_manifest(folder, f"make it again with --update-baseline {folder}")["files"]
+    except IncompleteFolder as exc:
+        if create:
+            return {}  # being made again: every case is judged without one
+        raise BaselineError(f"--baseline {exc}") from None
     out = {}
     for name in names:
         path = folder / f"{name}.json"
-        if not path.is_file():
+        if path.name not in listed:
             if create:
                 continue
-            raise BaselineError(f"{path}: no baseline for case {name} (make one with --update-baseline {folder})")
+            raise BaselineError(f"{path}: no baseline for case {name} in {folder / MANIFEST} (make one with --update-baseline {folder})")
         try:
             data = json.loads(path.read_text(encoding="utf-8"))
         except (OSError, UnicodeDecodeError, ValueError) as exc:
@@ -61,8 +69,29 @@ def read_baselines(folder: Path, names, create: bool = False) -> dict[str, dict]
     return out
 
 
-def save_baseline(folder: Path, result) -> None:
-    write_json({"case": result.name, "pairs": result.metrics}, folder / f"{result.name}.json")
+def start_baseline(folder: Path) -> list[str]:
+    """Before --update-baseline writes into `folder`: the baselines of its
+    complete manifest that are still as it lists them (kept in the new
+    manifest), and the manifest removed, so that until `finish_baseline`
+    the folder reads as unfinished."""
+    folder = Path(folder)
+    try:
+        kept = [n for n in read_manifest(folder, "")["files"] if n.endswith(".json")]
+    except IncompleteFolder:
+        kept = []
+    (folder / MANIFEST).unlink(missing_ok=True)
+    return kept
+
+
+def save_baseline(folder: Path, result) -> str:
+    name = f"{result.name}.json"
+    write_json({"case": result.name, "pairs": result.metrics}, Path(folder) / name)
+    return name
+
+
+def finish_baseline(folder: Path, files) -> None:
+    """The baseline folder's manifest, written last."""
+    write_folder_manifest(folder, sorted(set(files)), what="harness gate baselines")
 
 
 def junit(results, checks: dict[str, list[Check]]) -> str:

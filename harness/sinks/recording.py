@@ -72,6 +72,7 @@ from harness.models.units import RAD_PER_DEG
 APPLICATION_ID = "harness"
 TIMELINE = "sim_time"
 VIEWER_PORT = 9876  # Rerun's default gRPC port
+VIEWER_BIND = "127.0.0.1"  # the viewer's own default, 0.0.0.0, serves the recording to every network the machine is on
 
 # Fixed colour (RGB) per engine name, the same in every view (the registry's,
 # matplotlib's tab10 order).  Unknown names get a colour of _EXTRA_COLORS chosen by a hash
@@ -485,10 +486,20 @@ def _port_open(port: int, timeout_s: float = 1.0) -> bool:
         return False
 
 
-def _spawn_viewer(rec) -> None:
+def viewer_command(exe: str, *sources: str) -> list[str]:
+    """The `rerun` viewer's command line: listening on this machine only."""
+    return [exe, "--bind", VIEWER_BIND, "--port", str(VIEWER_PORT), *sources]
+
+
+def _viewer_environment() -> dict:
+    return dict(os.environ, RERUN_APP_ONLY="true")  # the executable itself, not the SDK's Python wrapper
+
+
+def _spawn_viewer(rec, wait_s: float = 10.0) -> None:
     """Start a viewer (or reuse one on VIEWER_PORT) and stream `rec` to it;
-    RuntimeError if that cannot work here."""
-    import rerun as rr
+    RuntimeError if that cannot work here.  Not rr.spawn: it cannot tell
+    the viewer to listen on this machine only."""
+    import time
 
     problem = _display_problem()
     if problem:
@@ -496,9 +507,17 @@ def _spawn_viewer(rec) -> None:
     exe = _rerun_executable()
     if exe is None:
         raise RuntimeError("cannot open a Rerun viewer: the `rerun` executable of rerun-sdk is not installed")
-    rr.spawn(port=VIEWER_PORT, connect=False, executable_path=exe, recording=rec)
     if not _port_open(VIEWER_PORT):
-        raise RuntimeError(f"cannot open a Rerun viewer: {exe} did not start listening on port {VIEWER_PORT}")
+        try:
+            subprocess.Popen([*viewer_command(exe), "--expect-data-soon"], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL, env=_viewer_environment(), start_new_session=True)  # outlives the run, as a viewer should
+        except OSError as exc:
+            raise RuntimeError(f"cannot start the Rerun viewer {exe}: {exc}") from None
+        deadline = time.monotonic() + wait_s
+        while not _port_open(VIEWER_PORT, timeout_s=0.2):
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"cannot open a Rerun viewer: {exe} did not start listening on port {VIEWER_PORT} in {wait_s:g} s")
+            time.sleep(0.1)
     rec.connect_grpc(f"rerun+http://127.0.0.1:{VIEWER_PORT}/proxy")
 
 
@@ -524,10 +543,9 @@ def view(path, wait: bool = True) -> None:
     exe = _rerun_executable()
     if exe is None:
         raise RuntimeError(f"cannot open a Rerun viewer for {path}: the `rerun` executable of rerun-sdk is not installed")
-    env = dict(os.environ, RERUN_APP_ONLY="true")
     with tempfile.TemporaryFile() as log:
         try:
-            proc = subprocess.Popen([exe, str(path)], stdout=subprocess.DEVNULL, stderr=log, env=env, start_new_session=not wait)
+            proc = subprocess.Popen(viewer_command(exe, str(path)), stdout=subprocess.DEVNULL, stderr=log, env=_viewer_environment(), start_new_session=not wait)
         except OSError as exc:
             raise RuntimeError(f"cannot start the Rerun viewer {exe}: {exc}") from None
         try:
