@@ -1,0 +1,89 @@
+"""The compiled code is the source's (issue 19, 3): numba keyed its cache
+on the modification time of the jitted function's own file, so with a 0.1 %
+change to the J2 term in harness/models/gravity.py every test_afrc_compiled
+test still passed on the old machine code.  harness.jit keys it on the whole
+package's source."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numba
+import pytest
+
+from harness import jit
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _copy_package(tmp_path) -> Path:
+    dest = tmp_path / "harness"
+    shutil.copytree(ROOT / "harness", dest, ignore=shutil.ignore_patterns("__pycache__"))
+    return dest
+
+
+@pytest.mark.kernel
+def test_the_key_follows_every_source_file_and_comes_back_with_it(tmp_path):
+    package = _copy_package(tmp_path)
+    key = jit.source_key(package)
+    assert key == jit.source_key(ROOT / "harness") == jit.SOURCE_KEY
+    for name in ("models/gravity.py", "vehicle/tape.py", "afrc/derivc.py"):  # files a kernel inlines, not the kernel's own
+        path = package / name
+        text = path.read_text()
+        path.write_text(text.replace("1.0", "1.001", 1))
+        assert jit.source_key(package) != key, name
+        path.write_text(text)
+        assert jit.source_key(package) == key, name
+
+
+@pytest.mark.kernel
+def test_the_cache_lives_under_the_key_and_the_callers_numba_is_untouched():
+    assert jit.CACHE_DIR.name == f"numba-{jit.SOURCE_KEY}"
+    before = numba.config.CACHE_DIR
+    square = jit.njit(lambda x: x * x)
+    assert square(3.0) == 9.0 and numba.config.CACHE_DIR == before
+    assert str(square._cache._cache_path).startswith(str(jit.CACHE_DIR))
+
+
+PROBE = """
+import sys
+from harness.engines import ENGINES
+from harness.case import load_case
+from harness.vehicle import load_vehicle
+import dataclasses
+case = load_case(sys.argv[1])
+case = dataclasses.replace(case, duration_s=1.0)
+frame = ENGINES["afrc"].fly(case, load_vehicle(case.root, case.vehicle))
+print(repr(float(frame["altitudeMsl_ft"].iloc[-1])))
+"""
+
+
+@pytest.mark.slow
+def test_an_edited_model_runs_edited_and_a_reverted_one_runs_as_before(tmp_path):
+    # The compiled AFRC loop in a copy of the package: fly, change gravity's
+    # J2 by 0.1 %, fly (it must fly the change), put it back, fly (the first
+    # result, bit for bit).  Three compilations: about half a minute.
+    package = _copy_package(tmp_path)
+    (tmp_path / "cases").symlink_to(ROOT / "cases")
+    (tmp_path / "aircraft").symlink_to(ROOT / "aircraft")
+    gravity = package / "models" / "gravity.py"
+    text = gravity.read_text()
+
+    def fly():
+        proc = subprocess.run([sys.executable, "-c", PROBE, str(tmp_path / "cases" / "nesc_atmos_06.toml")], cwd=tmp_path,
+                              capture_output=True, text=True, timeout=300, env={"PYTHONPATH": str(tmp_path), "PATH": "/usr/bin:/bin"})
+        assert proc.returncode == 0, proc.stderr
+        return float(proc.stdout.split()[-1])
+
+    first = fly()
+    edited = text.replace("def tp_brackets(s, rho, zonal):", "def tp_brackets(s, rho, zonal):\n    zonal = zonal * 1.001", 1)
+    assert edited != text
+    gravity.write_text(edited)
+    changed = fly()
+    gravity.write_text(text)
+    again = fly()
+    assert changed != first  # 0.1 % of every zonal term: about 1e-5 ft of a 1 s drop
+    assert again == first
