@@ -111,10 +111,10 @@ def test_position_decomposition_of_a_known_shift():
     for k, axis in enumerate("XYZ"):
         a[f"gePosition_ft_{axis}"] = shifted[:, k]
     diff = compare.trajectory_differences(a, b, case.planet)
-    np.testing.assert_allclose(diff["position_radial_ft"], 1.0, atol=1e-8)
-    np.testing.assert_allclose(diff["position_along_ft"], 2.0, atol=1e-8)
-    np.testing.assert_allclose(diff["position_cross_ft"], 3.0, atol=1e-8)
-    np.testing.assert_allclose(diff["position_error_ft"], math.sqrt(14.0), atol=1e-8)
+    np.testing.assert_allclose(diff["position_radial_ft"], 1.0, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(diff["position_along_ft"], 2.0, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(diff["position_cross_ft"], 3.0, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(diff["position_error_ft"], math.sqrt(14.0), rtol=0, atol=1e-8)
 
 
 def test_attitude_error_and_euler_wrap():
@@ -131,7 +131,7 @@ def test_attitude_error_and_euler_wrap():
     b["eulerAngle_deg_Yaw"] = 0.1
     diff = compare.trajectory_differences(a, b, case.planet)
     np.testing.assert_allclose(diff["attitude_error_rad"], angle, rtol=0, atol=4 * np.finfo(float).eps)  # the formula's floor
-    np.testing.assert_allclose(diff["euler_deg_Yaw"], -0.2, atol=1e-10)
+    np.testing.assert_allclose(diff["euler_deg_Yaw"], -0.2, rtol=0, atol=1e-10)
 
 
 def test_metrics():

@@ -140,12 +140,17 @@ def _random_states(n):
         yield r, v
 
 
+BETA_TOL_RAD = 4e-15  # 8 ulp of pi; measured 4.4e-16 (2 ulp) over the 300 states
+
+
 def test_adbarv_against_vector_geometry_and_round_trip():
     for r, v in _random_states(300):
         alpha, delta, beta, az, rr, vv = entry.eci_to_adbarv(r, v)
         north, east, down = _lv_axes(r)
         # beta: the angle from r to v; A: clockwise from north, of v's horizontal part
-        assert beta == pytest.approx(math.acos(np.dot(r, v) / (np.linalg.norm(r) * np.linalg.norm(v))), abs=1e-7)
+        # (atan2 of |r x v| and r.v: acos of the cosine loses half the digits near 0 and pi, which the
+        # 1e-7 rad once written here allowed for; this oracle is good to a few ulp everywhere)
+        assert beta == pytest.approx(math.atan2(np.linalg.norm(np.cross(r, v)), np.dot(r, v)), abs=BETA_TOL_RAD)
         assert az == pytest.approx(math.atan2(np.dot(v, east), np.dot(v, north)), abs=1e-12)
         assert delta == pytest.approx(math.asin(r[2] / np.linalg.norm(r)), abs=1e-12)
         r2, v2 = entry.adbarv_to_eci(alpha, delta, beta, az, rr, vv)

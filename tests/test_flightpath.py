@@ -163,7 +163,7 @@ def test_a_right_bank_turns_right():
     # AFE lift is negative: at bank +90 deg it points LEFT, so psi falls;
     # the wind z axis at bank +90 points west for a northbound path
     T = T_lv2b_point_mass(0.0, 0.0, math.radians(90.0), 0.0)
-    np.testing.assert_allclose(T[2], [0.0, -1.0, 0.0], atol=1e-15)
+    np.testing.assert_allclose(T[2], [0.0, -1.0, 0.0], rtol=0, atol=1e-15)
     r, dec, v = 2.1e7, 0.0, 25000.0
     turn = flightpath.seed001_rates(r, dec, v, 0.0, 0.0, 0.0, 0.0, -100.0, math.radians(90.0), 1.0, 32.0, 0.0, 0.0)[5]
     assert turn > 0.0  # lift up (Z_w < 0) at bank +90 turns a northbound vehicle east

@@ -33,7 +33,7 @@ def test_run_writes_the_trajectories(tmp_path):
     frames = {e: pd.read_parquet(tmp_path / f"{e}.parquet") for e in ("afrc", "reference")}
     for name, frame in frames.items():
         assert len(frame) == 301
-        np.testing.assert_allclose(frame["time"], np.arange(301) * 0.1, atol=1e-12)
+        np.testing.assert_allclose(frame["time"], np.arange(301) * 0.1, rtol=0, atol=1e-12)
         for col in ("gePosition_ft_X", "eiPosition_ft_Z", "feVelocity_ft_s_Z", "altitudeMsl_ft", "latitude_deg", "longitude_deg",
                     "localGravity_ft_s2", "eulerAngle_deg_Yaw", "eulerAngleLv_deg_Pitch", "bodyAngularRateWrtEi_deg_s_Roll",
                     "airDensity_slug_ft3", "speedOfSound_ft_s", "mach", "dynamicPressure_lbf_ft2", "aero_bodyForce_lbf_X",
@@ -43,8 +43,12 @@ def test_run_writes_the_trajectories(tmp_path):
         assert (tmp_path / f"{name}.parquet").stat().st_mode & 0o044  # readable like any file
     assert "tp_RUh" in frames["afrc"].columns and "tp_RUh" not in frames["reference"].columns
     assert set(frames["reference"].columns) <= set(frames["afrc"].columns)
-    # the drop: both end 13,715 ft lower, within 1e-5 ft of each other
-    assert frames["afrc"]["altitudeMsl_ft"].iloc[-1] == pytest.approx(16284.447, abs=1e-3)
+    # the drop: both end 13,715 ft lower, inside the published band of NESC
+    # SIMs 04-06 at t = 30 s (16284.4438 to 16284.4544 ft; the run plays
+    # them back into recorded_simNN.parquet), within 1e-5 ft of each other
+    sims = [pd.read_parquet(tmp_path / f"recorded_sim{k:02d}.parquet")["altitudeMsl_ft"].iloc[-1] for k in (4, 5, 6)]
+    for frame in frames.values():
+        assert min(sims) <= frame["altitudeMsl_ft"].iloc[-1] <= max(sims), (frame["altitudeMsl_ft"].iloc[-1], sims)
     assert abs(frames["afrc"]["altitudeMsl_ft"].iloc[-1] - frames["reference"]["altitudeMsl_ft"].iloc[-1]) < 1e-5
     assert list(tmp_path.glob(".*tmp")) == []
     # the comparison sinks

@@ -62,7 +62,14 @@ def test_tape_forces_equal_the_closures_bit_for_bit(kind, name, variant_root):  
 
 
 def test_one_machine_code_for_every_vehicle():
-    """No vehicle costs a compilation: the interpreter has one signature."""
+    """No vehicle costs a compilation: the interpreter has one signature
+    (two vehicles evaluated here, so that the test holds alone and in any
+    order; it asserted 0 == 1 when run alone)."""
+    rng = np.random.default_rng(7)
+    for name in ("nesc_sphere", "hl10_rocket"):
+        extra = ("fcs/thrust-lbs", "fcs/elevator-pos-rad", "fcs/aileron-pos-rad") if name == "hl10_rocket" else ()
+        vehicle = load_vehicle(ROOT, name, extra)
+        vehicle_tape.forces(tuple(random_air(rng)), vehicle_tape.compile_vehicle(the_case(vehicle, ()), vehicle).tape)
     assert len(vehicle_tape.forces.signatures) == 1
 
 
