@@ -183,3 +183,88 @@ def test_jsbsim_computes_each_frame_with_the_inputs_of_its_own_time():
     # and back (a few ulp): 1e-9 relative is the identity check's limit, and
     # one step of the ramp (1e-4 rad of elevator) moves the moment ~1e-3
     assert worst < 1e-9
+
+
+# The identity check's limits as specified (harness/compare/identity.py's
+# docstring, from the issue that asked for it), not as the code has them:
+# a loosened limit fails the test below.
+IDENTITY_LIMITS = {"position": 1e-6, "velocity": 1e-9, "attitude": 1e-12, "rates": 1e-12, "mass": 1e-9, "cg": 1e-9, "inertia": 1e-9,
+                   "aero_force": 1e-9, "aero_moment": 1e-9, "external_force": 1e-9, "external_moment": 1e-9}
+
+
+@functools.cache
+def _hl10_at_t0():
+    """afrc's and JSBSim's first rows on hl10_boost (thrust, aerodynamic
+    forces and moments, a CG off the origin: no identity row is zero)."""
+    case = _short(ROOT / "cases" / "hl10_boost.toml", 0.1)
+    vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
+    return case, vehicle, engines.ENGINES["afrc"](case, vehicle), engine_jsbsim.run_jsbsim(case)
+
+
+def _perturbed(quantity: str, fraction: float):
+    """The hl10 t = 0 frames with afrc's (or JSBSim's mass properties)
+    moved by `fraction` of the quantity's identity limit, in its own terms."""
+    import copy
+    import math
+
+    case, vehicle, a, j = _hl10_at_t0()
+    a, j = a.copy(), j.copy()
+    j.attrs = copy.deepcopy(j.attrs)
+    d = fraction * IDENTITY_LIMITS[quantity]
+    info = j.attrs["jsbsim"]
+    weight = vehicle.weight_lbs
+    moment = weight * max(vehicle.wingspan_ft, vehicle.chord_ft, 1.0)
+
+    def bump(column, amount):
+        a.loc[0, column] = a.loc[0, column] + amount
+
+    def scale_of(prefix, axes, floor):
+        return max(max(abs(a.loc[0, f"{prefix}{k}"]), abs(j.loc[0, f"{prefix}{k}"])) for k in axes) if floor is None else max(
+            floor, *(max(abs(a.loc[0, f"{prefix}{k}"]), abs(j.loc[0, f"{prefix}{k}"])) for k in axes))
+
+    if quantity == "position":
+        bump("gePosition_ft_X", d)
+    elif quantity == "velocity":
+        bump("feVelocity_ft_s_Y", d)
+    elif quantity == "attitude":  # q_ecef2b composed with a turn of d about body x
+        q = np.array([a.loc[0, f"quatEcefToBody_{k}"] for k in range(4)])
+        t = np.array([math.cos(d / 2.0), math.sin(d / 2.0), 0.0, 0.0])
+        w0, x0, y0, z0 = q
+        w1, x1, y1, z1 = t
+        turned = [w0 * w1 - x0 * x1 - y0 * y1 - z0 * z1, w0 * x1 + x0 * w1 + y0 * z1 - z0 * y1,
+                  w0 * y1 - x0 * z1 + y0 * w1 + z0 * x1, w0 * z1 + x0 * y1 - y0 * x1 + z0 * w1]
+        for k in range(4):
+            a.loc[0, f"quatEcefToBody_{k}"] = turned[k]
+    elif quantity == "rates":
+        bump("bodyAngularRateWrtEi_deg_s_Pitch", math.degrees(d))
+    elif quantity == "mass":
+        info["mass_slug"] *= 1.0 + d
+    elif quantity == "cg":
+        info["cg_in"] = [c + d * max(abs(x) for x in info["cg_in"]) * (k == 0) for k, c in enumerate(info["cg_in"])]
+    elif quantity == "inertia":
+        big = max(abs(x) for row in info["inertia_slug_ft2"] for x in row)
+        info["inertia_slug_ft2"] = [[x + d * big * (r == c == 1) for c, x in enumerate(row)] for r, row in enumerate(info["inertia_slug_ft2"])]
+    else:
+        prefix, axes, floor = {"aero_force": ("aero_bodyForce_lbf_", "XYZ", weight), "aero_moment": ("aero_bodyMoment_ftlbf_", "LMN", moment),
+                               "external_force": ("external_bodyForce_lbf_", "XYZ", weight),
+                               "external_moment": ("external_bodyMoment_ftlbf_", "LMN", moment)}[quantity]
+        bump(f"{prefix}{axes[0]}", d * scale_of(prefix, axes, floor))
+    return identity.check(case, vehicle, a, j)
+
+
+@pytest.mark.parametrize("quantity", identity.QUANTITIES)
+def test_every_identity_row_fails_just_past_its_limit_and_passes_just_inside(quantity):
+    # Issue 19, 2: loosening any limit but mass 1e4x, or comparing an
+    # engine with itself, left every test green.  On hl10_boost at t = 0 the
+    # two engines agree far inside every limit; moving afrc's side (or
+    # JSBSim's mass properties) by 1.5x the specified limit must fail that
+    # row alone, by 0.5x must pass.
+    case, vehicle, a, j = _hl10_at_t0()
+    base = {r["quantity"]: r for r in identity.check(case, vehicle, a, j)}
+    assert list(base) == list(IDENTITY_LIMITS) and base[quantity]["limit"] == IDENTITY_LIMITS[quantity]
+    assert base[quantity]["difference"] < 0.05 * IDENTITY_LIMITS[quantity], identity.table(list(base.values()))
+    past = {r["quantity"]: r for r in _perturbed(quantity, 1.5)}
+    assert [q for q, r in past.items() if not r["passed"]] == [quantity], identity.table(list(past.values()))
+    assert 1.4 < past[quantity]["difference"] / IDENTITY_LIMITS[quantity] < 1.6
+    inside = {r["quantity"]: r for r in _perturbed(quantity, 0.5)}
+    assert all(r["passed"] for r in inside.values()), identity.table(list(inside.values()))
