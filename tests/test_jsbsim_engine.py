@@ -268,3 +268,45 @@ def test_every_identity_row_fails_just_past_its_limit_and_passes_just_inside(qua
     assert 1.4 < past[quantity]["difference"] / IDENTITY_LIMITS[quantity] < 1.6
     inside = {r["quantity"]: r for r in _perturbed(quantity, 0.5)}
     assert all(r["passed"] for r in inside.values()), identity.table(list(inside.values()))
+
+
+def _off_equator(lat_gd_deg: float, seconds: float = 2.0):
+    """NESC case 6's sphere dropped at `lat_gd_deg` (J2, rotating WGS-84)."""
+    case = _short(ROOT / "cases" / "nesc_atmos_06.toml", seconds)
+    return dataclasses.replace(case, initial=dataclasses.replace(case.initial, lat_gd_deg=lat_gd_deg), recorded=(), band=None, tolerances=())
+
+
+# JSBSim's J2 (FGInertial::GetGravityJ2) is code independent of the
+# harness's TP eq. (98); the NESC cases sit on the equator, where the
+# polar component of eq. (98) vanishes and a 0.1 % error in it was caught
+# by no test against another program.  Measured here: at JSBSim's own
+# positions the two agree to 3.6e-15 ft/s^2 (2 ulp of 32 ft/s^2); a 0.1 %
+# change of J2 moves gravity by 3e-5 to 5e-5 ft/s^2 at these latitudes.
+SAME_POINT_GRAVITY_FTPS2 = 3e-14
+
+
+@pytest.mark.parametrize("lat_gd_deg", [35.0, 45.0, 60.0])
+def test_gravity_off_the_equator_is_jsbsims_at_the_same_points(lat_gd_deg):
+    from harness.models import gravity
+
+    case = _off_equator(lat_gd_deg)
+    frame = engine_jsbsim.run_jsbsim(case)
+    r = frame[["gePosition_ft_X", "gePosition_ft_Y", "gePosition_ft_Z"]].to_numpy()
+    jsbsim_g = frame[["gravityEcef_ft_s2_X", "gravityEcef_ft_s2_Y", "gravityEcef_ft_s2_Z"]].to_numpy()
+    ours = np.array([gravity.gravity_ecef(p, case.planet, "J2") for p in r])
+    assert np.abs(jsbsim_g[:, 2]).min() > 10.0  # the polar component is there: 19 to 28 ft/s^2
+    assert np.abs(ours - jsbsim_g).max() <= SAME_POINT_GRAVITY_FTPS2, np.abs(ours - jsbsim_g).max()
+
+
+def test_the_off_equator_trajectories_agree_with_jsbsim():
+    # afrc and JSBSim flying the 45 deg drop: J2 x 1.001 would part them by
+    # 0.5 * 4e-5 ft/s^2 * (2 s)^2 = 8e-5 ft.  They agree to JSBSim's own
+    # integration error, which the reference measures: JSBSim - reference
+    # 2.69e-6 ft here, 2.60e-6 ft at the equator, reached in the first 0.5 s
+    # and flat after; afrc - reference 1.1e-8 ft.
+    case = _off_equator(45.0)
+    vehicle = load_vehicle(case.root, case.vehicle)
+    result = pipeline.compare_flown(pipeline.fly(case, vehicle, ["afrc", "jsbsim"]), vehicle)
+    m = result.metrics["afrc-jsbsim"]
+    assert m["position_error_ft"]["max"] < 5e-6, m["position_error_ft"]
+    assert m["gravity_magnitude_ftps2"]["max"] < 1e-10, m["gravity_magnitude_ftps2"]
