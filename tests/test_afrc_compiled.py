@@ -1,7 +1,11 @@
 """The compiled AFRC engine (harness.afrc.compiled) held to its stored
 trajectories, tests/data/afrc_trajectories.npz (every float column; NESC
 cases 1-10 for 3 s and hl10_boost for 20 s with tp_rk2, 2 s with rk2 and
-rk4): a regression pin, not an independent reference.
+rk4): a regression pin, not an independent reference (the names say so).
+The same cases are held to independent references elsewhere: NESC cases
+1-10 against the published SIMs' band (tests/test_against_nesc.py) and
+every case against the ECI reference engine by its [tolerances]
+(tests/test_gate.py's `harness gate cases/`).
 
 History: the file first held the trajectories of the pure-Python engine
 the compiled one replaced, which the compiled engine flew bit for bit on
@@ -44,7 +48,7 @@ def fly(name: str, method: str, rows: int):
 
 
 @pytest.mark.parametrize("name,method", RUNS, ids=[f"{n}-{m}" for n, m in RUNS])
-def test_compiled_trajectories_equal_the_pure_python_ones(name, method):
+def test_regression_pin_the_trajectories_equal_their_stored_ones(name, method):
     columns = list(STORED[f"{name}/{method}/columns"])
     want = STORED[f"{name}/{method}/values"]
     frame, timing, case = fly(name, method, len(want))
