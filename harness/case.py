@@ -72,6 +72,7 @@ BAND_METRICS = ("band_ratio",)
 # A recorded file inside the package (the NESC data): "harness:<path>".
 PACKAGE_PREFIX = "harness:"
 
+MAX_CASE_BYTES = 1 << 20  # a case file: the shipped ones are 3-6 kB (a 300 MB one took 22 s to refuse)
 MAX_NAME_CHARS = 100  # a case's, engine's or band's name: well under a file name's 255 bytes with its prefixes
 _NAME_RE = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")
 _WORD_RE = re.compile(r"[a-z0-9][a-z0-9_-]*")
@@ -829,6 +830,10 @@ def load_case(path, root: Path | None = None) -> Case:
     """Read, validate and resolve the case file at `path`."""
     path = Path(path)
     try:
+        if not path.is_file():  # /dev/zero, a FIFO: read forever or block
+            raise CaseError(path, None, "not a regular file")
+        if path.stat().st_size > MAX_CASE_BYTES:
+            raise CaseError(path, None, f"{path.stat().st_size} bytes, over the limit of {MAX_CASE_BYTES} for a case file")
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise CaseError(path, None, f"cannot read: {exc.strerror}") from None

@@ -38,12 +38,13 @@ def child_environment() -> dict:
     return dict(os.environ, **{PARENT_PID_VARIABLE: str(os.getpid())})
 
 
-def die_with_parent() -> None:
+def die_with_parent(parent: int | None = None) -> None:
     """First thing in a child: on Linux, ask for SIGKILL when the parent
     dies (prctl PR_SET_PDEATHSIG), then exit at once if it died already
     (before the request).  A harness killed by `kill -9`, CI's timeout or
-    Ctrl-C leaves no JSBSim running, writing into a folder nobody removes."""
-    parent = os.environ.get(PARENT_PID_VARIABLE)
+    Ctrl-C leaves no JSBSim running, writing into a folder nobody removes.
+    `parent`: its pid (default: the environment's, child_environment)."""
+    parent = parent if parent is not None else os.environ.get(PARENT_PID_VARIABLE)
     if sys.platform.startswith("linux"):
         import ctypes
         import signal

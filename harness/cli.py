@@ -18,6 +18,7 @@ import sys
 from pathlib import Path
 
 from harness.case import CaseError, load_case, render_case
+from harness.interrupts import EXIT_INTERRUPTED
 from harness.vehicle import load_vehicle
 from harness.vehicle.check import VehicleError, check_loads
 
@@ -31,7 +32,7 @@ def _error(command: str, message: str) -> None:
     character of the message escaped (a file name or value with a newline,
     a carriage return or a terminal escape cannot break the line, overwrite
     it or colour the terminal)."""
-    print(f"harness {command}: {printable(message)}", file=sys.stderr)
+    print(f"harness{' ' + command if command else ''}: {printable(message)}", file=sys.stderr)
 
 
 def printable(text: str) -> str:
@@ -91,6 +92,8 @@ def output_problem(path, kind: str = "folder", inside=()) -> str | None:
         return _output_problem(Path(path), kind, inside)
     except OSError as exc:  # a name too long for the file system, a loop of links, ...
         return f"{path} cannot be used: {exc.strerror or exc}"
+    except RecursionError:  # pathlib.mkdir recurses once per missing folder
+        return f"{str(path)[:80]}...: over {sys.getrecursionlimit()} folders deep"
 
 
 def _output_problem(path: Path, kind: str, inside) -> str | None:
@@ -162,14 +165,14 @@ def _lock(command: str, flag: str, folder: Path):
 
 
 def _run(args) -> int:
-    from harness.sinks.files import OUTPUT_FILES
+    from harness.sinks.files import OUTPUT_FILES, RUN, foreign_folder
 
     loaded = _load_or_complain("run", args)
     if loaded is None:
         return EXIT_BAD_INPUT
     case = loaded[0]
     out = Path(args.out) if args.out else Path("out") / case.name
-    problem = output_problem(out, "folder", OUTPUT_FILES)
+    problem = output_problem(out, "folder", OUTPUT_FILES) or foreign_folder(out, RUN)
     if problem:
         _error("run", f"--out: {problem}")
         return EXIT_BAD_INPUT
@@ -222,10 +225,13 @@ def _run_locked(args, loaded, out: Path) -> int:
     interrupts.check()  # an interrupt that an engine's compile swallowed: the earlier run stays as it was
     try:
         files = write_outputs(result, out, recording=not args.no_recording)
+        write_manifest(out, result, files, {"engines": list(names), "recording": not args.no_recording, "command": "run"}, status)
     except RuntimeError as exc:  # Rerun disabled
         _error("run", f"{case.name}: {exc}")
         return EXIT_RUN_FAILED
-    write_manifest(out, result, files, {"engines": list(names), "recording": not args.no_recording, "command": "run"}, status)
+    except OSError as exc:  # a full disk, a folder gone meanwhile
+        _error("run", f"{case.name}: cannot write the outputs in {out}: {exc.strerror or exc}; the folder has no manifest")
+        return EXIT_RUN_FAILED
     if live is not None:
         try:
             live.finish(result)
@@ -347,6 +353,7 @@ def _gate(args) -> int:
     import contextlib
 
     from harness.pipeline import expand
+    from harness.sinks.files import BASELINES, foreign_folder
 
     paths = expand(args.cases)
     if not paths:
@@ -355,6 +362,10 @@ def _gate(args) -> int:
     problems = [f"{flag}: {p}" for flag, value, kind in (("--junit", args.junit, "file"), ("--report", args.report, "folder"),
                                                           ("--update-baseline", args.update_baseline, "folder"))
                 if value and (p := output_problem(value, kind))]
+    if args.junit and not problems and not args.junit.endswith(".xml"):  # not a baseline's .json or a run's manifest by a slip
+        problems.append(f"--junit: {args.junit}: a JUnit file ends in .xml")
+    if args.update_baseline and (p := foreign_folder(Path(args.update_baseline), BASELINES)):
+        problems.append(f"--update-baseline: {p}")
     for p in problems:
         _error("gate", f"{p}")
     if problems or _missing("gate", args.cases):
@@ -563,7 +574,7 @@ class _Parser(argparse.ArgumentParser):
     """argparse, its errors in one line (exit 2) like every other refusal."""
 
     def error(self, message):
-        _error(self.prog.removeprefix("harness "), f"{message} (see {self.prog} --help)")
+        _error(self.prog.partition(" ")[2], f"{message} (see {self.prog} --help)")
         raise SystemExit(EXIT_BAD_INPUT)
 
 
@@ -636,9 +647,6 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-EXIT_INTERRUPTED = 130  # 128 + SIGINT, as a shell reports it
-
-
 def main(argv: list[str] | None = None) -> int:
     from harness import interrupts
 
@@ -657,11 +665,17 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         _error(command, "interrupted")
         return EXIT_INTERRUPTED
+    except OSError as exc:  # the machine, not the input: a full disk, a folder removed meanwhile
+        _error(command, f"{exc.filename + ': ' if exc.filename else ''}{exc.strerror or exc}")
+        return EXIT_RUN_FAILED
 
 
 def entry() -> None:
-    """The `harness` command (and `python -m harness`): main's exit status."""
+    """The `harness` command (harness/__main__.py): main's exit status."""
+    from harness import interrupts
+
     code = main()
+    interrupts.finished(code)
     if code == EXIT_INTERRUPTED:
         # An interrupted process exits at once: the interpreter's shutdown
         # can wait forever on what the interrupt cut short (seen once in
@@ -673,6 +687,3 @@ def entry() -> None:
         os._exit(code)
     sys.exit(code)
 
-
-if __name__ == "__main__":
-    entry()

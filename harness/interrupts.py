@@ -9,11 +9,47 @@ unwinds as Ctrl-C does, children and temporary files with it."""
 
 from __future__ import annotations
 
+import os
 import signal
+import sys
 import threading
 from contextlib import contextmanager
 
 _received: int | None = None
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, as a shell reports it
+
+
+def _exit_now(message: bytes, code: int):
+    def handler(_signum, _frame):
+        if message:
+            os.write(2, message)
+        os._exit(code)
+
+    return handler
+
+
+def early() -> None:
+    """Before the command line is imported (about a second of imports, in
+    which Python's default would print a KeyboardInterrupt traceback and
+    SIGTERM would end the process without a word): one line, exit 130."""
+    for s in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(s, _exit_now(b"harness: interrupted\n", EXIT_INTERRUPTED))
+
+
+def finished(code: int) -> None:
+    """After the command's work: an interrupt during the interpreter's
+    shutdown exits with the command's own status at once (the folder is
+    complete by then), instead of a traceback from an atexit callback."""
+    for s in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(s, _exit_now(b"", code))
+
+
+def _quiet_unraisable(previous):
+    def hook(unraisable):
+        if not isinstance(unraisable.exc_value, KeyboardInterrupt):  # the swallowed interrupt: remembered, not printed
+            previous(unraisable)
+
+    return hook
 
 
 def _handler(signum, _frame):
@@ -32,9 +68,11 @@ def handled():
         return
     _received = None
     previous = {s: signal.signal(s, _handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    hook, sys.unraisablehook = sys.unraisablehook, _quiet_unraisable(sys.unraisablehook)
     try:
         yield
     finally:
+        sys.unraisablehook = hook
         for s, h in previous.items():
             signal.signal(s, h)
 

@@ -32,6 +32,7 @@ import pandas as pd
 
 from harness import compare, interrupts
 from harness.case import Case, CaseError, load_case, output_times
+from harness.childio import die_with_parent
 from harness.compare import band as bands, identity, tolerances
 from harness.compare.trajectory import with_entry_columns
 from harness.engines import ENGINES, IDENTITY_PAIR, POINT_MASS_ENGINES, model_engine, pairs
@@ -324,8 +325,14 @@ def _fly_in_worker(path: str, then=None, keep_frames: bool = True, engines=None)
     return result
 
 
-def _ignore_interrupts() -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the whole process group: the parent answers it
+def _worker_init(parent: int) -> None:
+    """A worker leaves Ctrl-C to the parent (it reaches the whole process
+    group), dies of the SIGTERM the parent stops it with (not the parent's
+    inherited handler, under which a worker blocked on its queue outlived
+    an interrupted gate), and dies with the parent however it dies."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    die_with_parent(parent)
 
 
 @contextmanager
@@ -333,7 +340,7 @@ def worker_pool(workers: int):
     """A ProcessPoolExecutor whose workers leave Ctrl-C to the parent and
     are stopped, not waited for, when the parent is interrupted (a
     flight in progress would hold the exit up for its whole length)."""
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupts)
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init, initargs=(os.getpid(),))
     try:
         yield pool
     except BaseException:

@@ -6,12 +6,13 @@ never a traceback."""
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 
 import pytest
 
 from harness.cli import main
-from harness.sinks.files import lock_folder, read_manifest, write_folder_manifest
+from harness.sinks.files import read_manifest, write_folder_manifest
 
 pytestmark = pytest.mark.kernel  # refusals before any flight: no JSBSim run, seconds
 
@@ -419,16 +420,30 @@ def _run_afrc(project, out, *more):
     return main(["run", str(project / "cases" / "c.toml"), "--engines", "afrc", "--out", str(out), "--no-recording", *more])
 
 
+@contextlib.contextmanager
+def _held_elsewhere(folder):
+    """`folder`'s lock held by another process for the duration; its pid."""
+    import subprocess
+    import sys
+
+    code = f"from harness.sinks.files import lock_folder; l = lock_folder({str(folder)!r}); print('held', flush=True); input()"
+    proc = subprocess.Popen([sys.executable, "-c", code], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env={"PYTHONPATH": str(ROOT)})
+    try:
+        assert proc.stdout.readline().strip() == "held"
+        yield proc.pid
+    finally:
+        proc.kill()
+        proc.wait()
+
+
 def test_defect_7_a_second_run_into_a_folder_in_use_is_refused(project, capsys):
     # Two runs into one folder both exited 0 and left one's afrc beside the
     # other's jsbsim.  A run holds the folder's lock from before it flies
     # to its manifest; the second is refused at once, naming the holder.
-    import os
-
     out = project / "out"
-    with lock_folder(out):  # a run in this folder, still flying
+    with _held_elsewhere(out) as holder:  # a run in this folder, still flying (a POSIX lock: another process)
         assert _run_afrc(project, out) == 2
-        _one_line(capsys, "--out", str(out), f"another harness run (pid {os.getpid()}) is writing there")
+        _one_line(capsys, "--out", str(out), f"another harness run (pid {holder}) is writing there")
         assert not (out / "afrc.parquet").exists()
         assert main(["gate", str(project / "cases" / "c.toml"), "--update-baseline", str(out)]) == 2
         _one_line(capsys, "--update-baseline", "another harness run")
@@ -565,3 +580,173 @@ def test_retest_an_interrupt_a_compile_swallowed_still_interrupts(project, capsy
     assert main(["run", str(project / "cases" / "c.toml"), "--engines", "afrc", "--out", str(out)]) == 130
     assert capsys.readouterr().err.strip().splitlines() == ["harness run: interrupted"]
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+# --------------------------------------------------------------------------
+# The second hostile re-test (about 190 tries): what it found, each held.
+
+
+def _slow_gate_case(project, limit_s=None):
+    text = (project / "cases" / "c.toml").read_text().replace('name = "nesc_atmos_06"', 'name = "slow"')
+    text = text.replace("duration_s = 1.0", "duration_s = 30.0").replace("dt_s = 0.001 ", "dt_s = 0.000001 ")
+    engines = 'engines = ["afrc", "jsbsim"]' + (f"\nwall_time_limit_s = {limit_s}" if limit_s else "")
+    text = text.replace('engines = ["afrc", "reference", "jsbsim"]', engines)
+    path = project / "cases" / "slow.toml"
+    path.write_text(text[: text.index("[tolerances.")])
+    return path
+
+
+def _descendants(pid: int) -> set[int]:
+    children = {int(p.name) for p in Path("/proc").iterdir() if p.name.isdigit() and _ppid(p) == pid}
+    return children.union(*(_descendants(c) for c in children)) if children else set()
+
+
+def _ppid(proc_dir: Path) -> int | None:
+    try:
+        return int(next(ln.split()[1] for ln in (proc_dir / "status").read_text().splitlines() if ln.startswith("PPid:")))
+    except (OSError, StopIteration):
+        return None
+
+
+def _alive(pid: int) -> bool:
+    try:
+        return "zombie" not in Path(f"/proc/{pid}/status").read_text()
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="reads /proc")
+@pytest.mark.parametrize("how", ["SIGINT", "SIGTERM"])
+def test_retest2_an_interrupted_gate_leaves_no_worker_and_no_lock(project, how):
+    # An interrupted gate (report, explain) left a worker alive, parent 1,
+    # holding the --update-baseline folder's flock: the next run was refused
+    # naming a dead pid.
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    path = _slow_gate_case(project)
+    baseline = project / "baseline"
+    proc = subprocess.Popen([sys.executable, "-m", "harness", "gate", str(path), "--update-baseline", str(baseline), "--workers", "1"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+    deadline = time.monotonic() + 60.0
+    while not _descendants(proc.pid) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(2.0)  # the worker flies
+    workers = _descendants(proc.pid)
+    assert workers
+    os.kill(proc.pid, getattr(signal, how))
+    _out, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130 and err.strip().splitlines() == ["harness gate: interrupted"], err
+    deadline = time.monotonic() + 10.0
+    while any(_alive(w) for w in workers) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not any(_alive(w) for w in workers), "a worker outlived the gate"
+    free = subprocess.run([sys.executable, "-c", f"from harness.sinks.files import lock_folder; lock_folder({str(baseline)!r})"],
+                          capture_output=True, text=True, env={"PYTHONPATH": str(ROOT)})
+    assert free.returncode == 0, free.stderr
+
+
+@pytest.mark.parametrize("how", ["SIGINT", "SIGTERM"])
+def test_retest2_an_interrupt_while_the_command_line_imports_is_one_line(project, how):
+    # 0.2-0.6 s after start, SIGINT printed a 25-43 line KeyboardInterrupt
+    # traceback from the imports, SIGTERM ended the run without a word.
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "harness", "run", str(project / "cases" / "c.toml"), "--out", str(project / "out")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+    time.sleep(0.3)
+    os.kill(proc.pid, getattr(signal, how))
+    _out, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130 and len(err.strip().splitlines()) == 1 and err.strip().endswith(": interrupted"), (proc.returncode, err)
+
+
+def test_retest2_a_swallowed_interrupt_is_not_printed():
+    # llvmlite's ctypes callback reported the KeyboardInterrupt it swallowed
+    # in 9 lines of "Exception ignored ...": remembered, not printed.
+    import io
+    import sys
+    import types
+
+    from harness import interrupts
+
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), interrupts.handled():
+        sys.unraisablehook(types.SimpleNamespace(exc_type=KeyboardInterrupt, exc_value=KeyboardInterrupt(), exc_traceback=None,
+                                                 err_msg="Exception ignored on calling ctypes callback function", object=None))
+    assert err.getvalue() == ""
+
+
+def test_retest2_an_output_folder_deeper_than_python_recurses(project, capsys):
+    # A --out 1,000 folders deep raised RecursionError in pathlib.mkdir (6,948 lines).
+    out = project.joinpath(*(["b"] * 1990))
+    assert _run_afrc(project, out) == 2
+    _one_line(capsys, "harness run: --out", "folders deep")
+
+
+def test_retest2_a_full_disk_is_one_line_and_no_manifest(project, capsys, monkeypatch):
+    # ENOSPC while writing a parquet: a 42-line traceback.  (Simulated: a
+    # test mounts no file system.)
+    import errno
+
+    from harness.sinks import files
+
+    def full(frame, path):
+        raise OSError(errno.ENOSPC, "No space left on device", str(path))
+
+    monkeypatch.setattr(files, "write_parquet", full)
+    out = project / "out"
+    assert _run_afrc(project, out) == 1
+    _one_line(capsys, "cannot write the outputs", "No space left on device", "the folder has no manifest")
+    assert not (out / "manifest.json").exists()
+
+
+@pytest.mark.parametrize("where", ["/dev/zero", "big"])
+def test_retest2_a_case_file_that_is_no_case_file(project, capsys, where):
+    # `run /dev/zero` read until 12.9 GB; a 300 MB file took 22.5 s to refuse.
+    path = where
+    if where == "big":
+        path = str(project / "cases" / "big.toml")
+        Path(path).write_text("# " + "x" * (2 << 20) + "\n")
+    assert main(["check", path]) == 2
+    _one_line(capsys, path, "not a regular file" if where == "/dev/zero" else "over the limit")
+
+
+def test_retest2_report_of_a_case_past_its_wall_time(project, capsys):
+    # report raised KeyError 'settings' on a case that never came back.
+    path = _slow_gate_case(project, limit_s=1)
+    out = project / "report"
+    assert main(["report", str(path), "--out", str(out)]) == 1
+    assert "Not flown: case: exceeded its wall-time limit of 1 s" in (out / "report.md").read_text()
+
+
+def test_retest2_folders_keep_to_their_kind(project, capsys):
+    # --junit onto a baseline's .json, --update-baseline into a run's folder:
+    # each overwrote the other's file or manifest.
+    import json
+
+    run_folder = project / "out"
+    assert _run_afrc(project, run_folder) == 0
+    capsys.readouterr()
+    case = str(project / "cases" / "c.toml")
+    assert main(["gate", case, "--update-baseline", str(run_folder)]) == 2
+    _one_line(capsys, "--update-baseline", "holds a run folder", "not a gate baselines one")
+    baseline = project / "baseline"
+    baseline.mkdir()
+    (baseline / "manifest.json").write_text(json.dumps({"what": "harness gate baselines", "files": {}, "complete": True}))
+    assert _run_afrc(project, baseline) == 2
+    _one_line(capsys, "--out", "holds a gate baselines folder")
+    assert main(["gate", case, "--junit", str(baseline / "nesc_atmos_06.json")]) == 2
+    _one_line(capsys, "--junit", "ends in .xml")
+
+
+def test_retest2_an_unknown_command_names_the_program_once(capsys):
+    assert main(["frob"]) == 2
+    line = _one_line(capsys, "invalid choice")
+    assert line.startswith("harness: ") and not line.startswith("harness harness")

@@ -13,6 +13,7 @@ manifest is written, so two runs into one folder never mix.
 
 from __future__ import annotations
 
+import errno
 import fcntl
 import hashlib
 import json
@@ -31,6 +32,21 @@ OUTPUT_FILES = (*(f"{e}.parquet" for e in ENGINES), "band.parquet", "diff.parque
 RECORDED_FILES = "recorded_*.parquet"
 
 
+RUN, BASELINES = "harness run", "harness gate baselines"  # what a manifest says its folder holds
+
+
+def foreign_folder(folder: Path, what: str) -> str | None:
+    """Why `folder` cannot take `what`: its manifest says it holds
+    something else (a run's outputs, a gate's baselines), or None."""
+    try:
+        held = json.loads((Path(folder) / MANIFEST).read_text(encoding="utf-8")).get("what")
+    except (OSError, UnicodeDecodeError, ValueError, AttributeError):
+        return None  # no manifest (or none of ours): nothing there to overwrite by mistake
+    if held and held != what:
+        return f"{folder} holds a {held.removeprefix('harness ')} folder ({MANIFEST}), not a {what.removeprefix('harness ')} one: choose another folder"
+    return None
+
+
 class FolderBusy(RuntimeError):
     """Another harness process holds the folder's lock."""
 
@@ -41,17 +57,23 @@ class IncompleteFolder(ValueError):
 
 
 class lock_folder:
-    """An exclusive lock on `folder` (an flock on its LOCK file, which
-    holds the holder's pid and command), taken at once or FolderBusy; released on exit
-    and by the kernel when the process dies, however it dies."""
+    """An exclusive lock on `folder` (a POSIX record lock on its LOCK file,
+    which holds the holder's pid and command), taken at once or FolderBusy;
+    released on exit and by the kernel when the process dies, however it
+    dies.  Not flock: its lock belongs to the open file, which every forked
+    worker of a gate or report shares, so a worker that outlived an
+    interrupted parent kept the folder locked."""
 
     def __init__(self, folder: Path, what: str = "run"):
         folder = Path(folder)
         folder.mkdir(parents=True, exist_ok=True)
         self._fd = os.open(folder / LOCK, os.O_RDWR | os.O_CREAT, 0o644)
         try:
-            fcntl.flock(self._fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
+            fcntl.lockf(self._fd, fcntl.LOCK_EX | fcntl.LOCK_NB)  # a POSIX lock: a forked worker does not inherit it
+        except OSError as exc:
+            if exc.errno not in (errno.EACCES, errno.EAGAIN):
+                os.close(self._fd)
+                raise
             pid, _, command = os.read(self._fd, 64).decode(errors="replace").strip().partition(" ")
             os.close(self._fd)
             raise FolderBusy(f"{folder}: another harness {command or 'command'} (pid {pid or '?'}) is writing there; "
@@ -107,7 +129,7 @@ def write_manifest(out: Path, result, files, asked: dict, exit_status: int) -> N
     """A run's manifest.json, its last file: the provenance, what was
     asked, each engine's status and error, every file with bytes and
     sha256, and the exit status the command returns."""
-    write_folder_manifest(out, files, case=result.name, provenance=result.provenance, asked=asked,
+    write_folder_manifest(out, files, what=RUN, case=result.name, provenance=result.provenance, asked=asked,
                           engines=result.engine_status(), exit_status=exit_status)
 
 

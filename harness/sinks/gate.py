@@ -13,7 +13,7 @@ from xml.sax.saxutils import escape, quoteattr
 
 from harness.compare import tolerances
 from harness.compare.tolerances import Check
-from harness.sinks.files import MANIFEST, IncompleteFolder, read_manifest, write_folder_manifest, write_json
+from harness.sinks.files import BASELINES, MANIFEST, IncompleteFolder, read_manifest, write_folder_manifest, write_json
 
 
 def judge(result, baseline: dict | None) -> list[Check]:
@@ -91,7 +91,7 @@ def save_baseline(folder: Path, result) -> str:
 
 def finish_baseline(folder: Path, files) -> None:
     """The baseline folder's manifest, written last."""
-    write_folder_manifest(folder, sorted(set(files)), what="harness gate baselines")
+    write_folder_manifest(folder, sorted(set(files)), what=BASELINES)
 
 
 def junit(results, checks: dict[str, list[Check]]) -> str:

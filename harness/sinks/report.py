@@ -377,6 +377,8 @@ def _case_blocks(r):
     out = []
     if r.get("bad_input"):
         return [("p", f"Unusable input: {r['error']}")]
+    if "settings" not in r:  # it never came back: past its wall-time limit, or its worker died
+        return [("p", f"Not flown: {r['error']}")]
     s = r["settings"]
     out.append(("p", f"{r.get('title', '')}.  Verifies: {', '.join(r['verifies'])}."))
     if r.get("error"):
