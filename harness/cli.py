@@ -19,7 +19,6 @@ from pathlib import Path
 
 from harness.case import CaseError, load_case, render_case
 from harness.interrupts import EXIT_INTERRUPTED
-from harness.vehicle import load_vehicle
 from harness.vehicle.check import VehicleError, check_loads
 
 EXIT_OK = 0
@@ -56,7 +55,9 @@ def _check(args) -> int:
             case = load_case(Path(path))
             tolerances.check_quantities(case)
             vehicle = check_loads(case.root, case.vehicle)
-            load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])  # and the harness's own reader, as run has it
+            from harness.pipeline import vehicle_for
+
+            vehicle_for(case)  # and the harness's own reader, as run has it
             if case.recorded:
                 from harness.pipeline import play_recorded
 

@@ -112,13 +112,26 @@ class Result:
         return out
 
 
+def vehicle_for(case: Case) -> Vehicle:
+    """The case's vehicle as the harness reads it, its inputs supplied;
+    CaseError for an input the aircraft file reads nowhere (a schedule on
+    fcs/no-such flew nothing, silently)."""
+    vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
+    used = set(vehicle.input_properties) | set(vehicle.declared_properties)
+    for i, schedule in enumerate(case.inputs):
+        if schedule.property not in used:
+            raise CaseError(case.path, f"inputs[{i}].property", f"{schedule.property!r} is read by nothing in "
+                            f"aircraft/{case.vehicle}/{case.vehicle}.xml (it reads: {', '.join(sorted(used)) or 'no input'})")
+    return vehicle
+
+
 def load(path, engines=None) -> tuple[Case, Vehicle, list[str]]:
     """The case, its vehicle and the engines to fly (`engines`: names, or
     None for the case's own); BadInput on any problem."""
     try:
         case = path if isinstance(path, Case) else load_case(Path(path))
         tolerances.check_quantities(case)
-        vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
+        vehicle = vehicle_for(case)
         play_recorded(case)
     except (CaseError, VehicleError, recorded_engines.RecordedError) as exc:
         raise BadInput(str(exc)) from None

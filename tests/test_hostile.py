@@ -750,3 +750,16 @@ def test_retest2_an_unknown_command_names_the_program_once(capsys):
     assert main(["frob"]) == 2
     line = _one_line(capsys, "invalid choice")
     assert line.startswith("harness: ") and not line.startswith("harness harness")
+
+
+def test_retest2_an_input_the_aircraft_reads_nowhere(tmp_path, capsys):
+    # hl10_boost with its thrust schedule on fcs/no-such: check and run
+    # exited 0 and the vehicle flew without thrust.
+    (tmp_path / "aircraft").symlink_to(ROOT / "aircraft")
+    (tmp_path / "cases").mkdir()
+    path = tmp_path / "cases" / "hl10.toml"
+    text = (ROOT / "cases" / "hl10_boost.toml").read_text()
+    assert 'property = "fcs/thrust-lbs"' in text
+    path.write_text(text.replace('property = "fcs/thrust-lbs"', 'property = "fcs/no-such"', 1))
+    assert main(["check", str(path)]) == 2
+    _one_line(capsys, "inputs[0].property", "'fcs/no-such' is read by nothing in aircraft/hl10_rocket/hl10_rocket.xml")
