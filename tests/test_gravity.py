@@ -122,9 +122,12 @@ def test_table1_coefficients():
 
 
 def test_seed001_legendre_coefficient_formula_has_a_typo():
-    # Seed 001 writes T_jt = (-1)^t (2j-2t)! / 2t! (j-t)! (j-2t)!; the
-    # Legendre coefficients (numpy's, independent) need 2^j t! in the
+    # A document check first (it calls no harness code; issue 19 asked that
+    # it say so): seed 001 writes T_jt = (-1)^t (2j-2t)! / 2t! (j-t)! (j-2t)!;
+    # the Legendre coefficients (numpy's, independent) need 2^j t! in the
     # denominator: read as (2t)!, P_20 would be 6 s^2 - ... instead of 1.5 s^2.
+    # So the harness takes the TP's recursion, eqs. (78)-(80), instead; the
+    # end of the test holds that to numpy's polynomials.
     from numpy.polynomial import legendre
 
     for j in range(2, 9):
@@ -134,6 +137,9 @@ def test_seed001_legendre_coefficient_formula_has_a_typo():
             assert right == pytest.approx(coeffs[j - 2 * t], rel=1e-14)
     as_printed = math.factorial(4) / (math.factorial(0) * math.factorial(2) * math.factorial(2))
     assert as_printed != pytest.approx(legendre.leg2poly([0, 0, 1])[2])
+    s = np.linspace(-1.0, 1.0, 201)
+    for j, p_j in enumerate(gravity.legendre(8, s)):
+        np.testing.assert_allclose(p_j, legendre.legval(s, [0] * j + [1]), rtol=0, atol=4e-15)  # |P_j| <= 1: a few ulp
 
 
 def test_jsbsim_replica_equals_tp_j2_for_jsbsim_constants():
