@@ -830,7 +830,7 @@ def load_case(path, root: Path | None = None) -> Case:
     """Read, validate and resolve the case file at `path`."""
     path = Path(path)
     try:
-        if not path.is_file():  # /dev/zero, a FIFO: read forever or block
+        if path.exists() and not path.is_file():  # /dev/zero, a FIFO: read forever or block; a folder
             raise CaseError(path, None, "not a regular file")
         if path.stat().st_size > MAX_CASE_BYTES:
             raise CaseError(path, None, f"{path.stat().st_size} bytes, over the limit of {MAX_CASE_BYTES} for a case file")
