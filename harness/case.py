@@ -667,7 +667,7 @@ def _resolve_recorded(raw, where: _Where, case_path: Path, engines: tuple[str, .
             w.child("name").fail(f"{name!r} is already an engine of this case")
         path = resolve_recorded_path(fields["path"], case_path)
         if not path.is_file():
-            w.child("path").fail(f"no file {path}")
+            w.child("path").fail(f"{path}: not a regular file" if path.exists() else f"no file {path}")
         columns, units = (_string_table(tables[k], w.child(k)) if k in tables else {} for k in _RECORDED_TABLES)
         out.append(Recorded(name, path, fields["label"] or name, columns, units, fields["path"]))
     return tuple(out)
@@ -820,7 +820,7 @@ def with_recorded(case: Case, name: str, path) -> Case:
     if name in taken:
         where.fail(f"{name!r} is already an engine of {case.name}")
     if not Path(path).is_file():
-        where.fail(f"no file {path}")
+        where.fail(f"{path}: not a regular file" if Path(path).exists() else f"no file {path}")
     from dataclasses import replace
 
     return replace(case, recorded=(*case.recorded, Recorded(name, Path(path).resolve(), name, {}, {}, str(path))))
@@ -834,7 +834,7 @@ def load_case(path, root: Path | None = None) -> Case:
             raise CaseError(path, None, "not a regular file")
         if path.stat().st_size > MAX_CASE_BYTES:
             raise CaseError(path, None, f"{path.stat().st_size} bytes, over the limit of {MAX_CASE_BYTES} for a case file")
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")  # a byte-order mark, as some editors write, is no TOML statement
     except OSError as exc:
         raise CaseError(path, None, f"cannot read: {exc.strerror}") from None
     except UnicodeDecodeError:

@@ -354,7 +354,7 @@ def _gate(args) -> int:
     import contextlib
 
     from harness.pipeline import expand
-    from harness.sinks.files import BASELINES, foreign_folder
+    from harness.sinks.files import BASELINES, REPORT, foreign_folder
 
     paths = expand(args.cases)
     if not paths:
@@ -367,6 +367,8 @@ def _gate(args) -> int:
         problems.append(f"--junit: {args.junit}: a JUnit file ends in .xml")
     if args.update_baseline and (p := foreign_folder(Path(args.update_baseline), BASELINES)):
         problems.append(f"--update-baseline: {p}")
+    if args.report and (p := foreign_folder(Path(args.report), REPORT)):
+        problems.append(f"--report: {p}")
     for p in problems:
         _error("gate", f"{p}")
     if problems or _missing("gate", args.cases):
@@ -451,12 +453,13 @@ def _gate_locked(args, paths) -> int:
 
 def _report(args) -> int:
     from harness.pipeline import expand
+    from harness.sinks.files import REPORT, foreign_folder
 
     paths = expand(args.cases)
     if not paths:
         _error("report", "no case files given")
         return EXIT_BAD_INPUT
-    problem = output_problem(args.out, "folder")
+    problem = output_problem(args.out, "folder") or foreign_folder(Path(args.out), REPORT)
     if problem:
         _error("report", f"--out: {problem}")
     if problem or _missing("report", args.cases):  # before the earlier report is replaced
@@ -660,8 +663,14 @@ def main(argv: list[str] | None = None) -> int:
         if getattr(args, option, None) == "":  # Path("") is ".": the outputs would land in the current folder
             _error(command, f"--{option.replace('_', '-')}: an empty path")
             return EXIT_BAD_INPUT
+    import warnings
+
     try:
-        with interrupts.handled():
+        with interrupts.handled(), warnings.catch_warnings():
+            # numpy's overflow and invalid-value warnings are not for the
+            # user: a state they make non-finite stops its engine, naming the
+            # quantity and time (harness.engines.common.require_finite)
+            warnings.simplefilter("ignore", RuntimeWarning)
             return args.run(args)
     except KeyboardInterrupt:
         _error(command, "interrupted")

@@ -37,11 +37,12 @@ def early() -> None:
 
 
 def finished(code: int) -> None:
-    """After the command's work: an interrupt during the interpreter's
-    shutdown exits with the command's own status at once (the folder is
-    complete by then), instead of a traceback from an atexit callback."""
-    for s in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(s, _exit_now(b"", code))
+    """After the command's work (its folder complete): SIGINT and SIGTERM
+    are blocked for the interpreter's shutdown, so the process ends with the
+    command's own status, not a traceback from an atexit callback or, once
+    Python has put the default handlers back late in its finalization, a
+    death by the signal.  A blocked signal still pending at exit is dropped."""
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
 
 
 def _quiet_unraisable(previous):

@@ -763,3 +763,78 @@ def test_retest2_an_input_the_aircraft_reads_nowhere(tmp_path, capsys):
     path.write_text(text.replace('property = "fcs/thrust-lbs"', 'property = "fcs/no-such"', 1))
     assert main(["check", str(path)]) == 2
     _one_line(capsys, "inputs[0].property", "'fcs/no-such' is read by nothing in aircraft/hl10_rocket/hl10_rocket.xml")
+
+
+# --------------------------------------------------------------------------
+# The third hostile re-test (186 tries: 0 hangs, 0 folders that look
+# complete): its five tracebacks and the rest, each held.
+
+
+def test_retest3_a_recorded_file_too_large_to_interpolate(project, capsys):
+    # altitudeMsl_ft alternating +-1e308: CubicSpline's ValueError as a
+    # 46-line traceback in run, 9 lines of warnings in check.
+    import gzip
+
+    source = ROOT / "harness" / "nesc_data" / "Atmos_06_sim_01.csv.gz"
+    lines = gzip.decompress(source.read_bytes()).decode().splitlines()
+    header = lines[0].split(",")
+    k = header.index("altitudeMsl_ft")
+    rows = [ln.split(",") for ln in lines[1:]]
+    for i, row in enumerate(rows):
+        row[k] = "1e308" if i % 2 else "-1e308"
+    bad = project / "huge.csv"
+    bad.write_text("\n".join([lines[0], *(",".join(r) for r in rows)]) + "\n")
+    path = _case(project, 'path = "harness:nesc_data/Atmos_06_sim_01.csv.gz"', f'path = "{bad}"')
+    assert main(["check", path]) == 2
+    _one_line(capsys, "recorded[0] 'sim01'", "column 'altitudeMsl_ft'", "finite")
+
+
+@pytest.mark.parametrize("manifest", ["deep", "/dev/zero"])
+def test_retest3_a_run_folder_with_a_hostile_manifest_is_written_anew(project, capsys, manifest):
+    # manifest.json nested 100,000 deep: RecursionError; a link to /dev/zero: MemoryError.
+    out = project / "out"
+    out.mkdir()
+    if manifest == "deep":
+        (out / "manifest.json").write_text("[" * 100000 + "]" * 100000)
+    else:
+        (out / "manifest.json").symlink_to("/dev/zero")
+    assert _run_afrc(project, out) == 0
+    assert read_manifest(out, "")["complete"]
+
+
+def test_retest3_baselines_that_cannot_judge(project, capsys):
+    # A NaN metric passed every regression check ("value > NaN" is never
+    # true); a run folder given as --baseline was advised to be made with
+    # --update-baseline, which then refuses it.
+    import json
+
+    baseline = project / "baseline"
+    baseline.mkdir()
+    (baseline / "nesc_atmos_06.json").write_text(json.dumps({"case": "nesc_atmos_06", "pairs": {"afrc-jsbsim": {"position_error_ft": {"max": float("nan")}}}}))
+    write_folder_manifest(baseline, ["nesc_atmos_06.json"], what="harness gate baselines")
+    case = str(project / "cases" / "c.toml")
+    assert main(["gate", case, "--baseline", str(baseline)]) == 2
+    _one_line(capsys, "not a baseline")
+    run_folder = project / "out"
+    assert _run_afrc(project, run_folder) == 0
+    capsys.readouterr()
+    assert main(["gate", case, "--baseline", str(run_folder)]) == 2
+    _one_line(capsys, "--baseline", "holds a run folder")
+    assert main(["report", case, "--out", str(run_folder)]) == 2
+    _one_line(capsys, "--out", "holds a run folder")
+
+
+def test_retest3_a_case_file_with_a_byte_order_mark(project, capsys):
+    path = project / "cases" / "c.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + path.read_bytes())
+    assert main(["check", str(path)]) == 0
+
+
+def test_retest3_a_signal_during_the_shutdown_keeps_the_status():
+    # After "wrote ...": SIGTERM ended the process with 143, SIGINT without a line.
+    import subprocess
+    import sys
+
+    code = "import os, signal; from harness import interrupts; interrupts.finished(0); os.kill(os.getpid(), signal.SIGTERM); os.kill(os.getpid(), signal.SIGINT)"
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env={"PYTHONPATH": str(ROOT)}, timeout=60)
+    assert proc.returncode == 0 and proc.stderr == "", (proc.returncode, proc.stderr)

@@ -359,10 +359,14 @@ def play(recording: Recording, times) -> pd.DataFrame:
         wrapped = column in WRAPPED
         if wrapped:
             v = np.unwrap(v, period=360.0)
-        if parse_name(column)[0] in CUBIC and len(t) > 2:
-            played = CubicSpline(t, v)(at)
-        else:
-            played = np.interp(at, t, v)
+        try:
+            with np.errstate(all="ignore"):  # an overflow is the ValueError below, said once
+                if parse_name(column)[0] in CUBIC and len(t) > 2:
+                    played = CubicSpline(t, v)(at)
+                else:
+                    played = np.interp(at, t, v)
+        except ValueError as exc:  # values that are not finite, or so large their slopes are not
+            raise RecordedError(f"{recording.path}: column {column!r}: {exc}") from None
         if wrapped:  # only what is outside: wrap_deg itself rounds to ulp(180 deg)
             played = np.where((played > 180.0) | (played <= -180.0), wrap_deg(played), played)
         out[column] = played

@@ -32,15 +32,38 @@ OUTPUT_FILES = (*(f"{e}.parquet" for e in ENGINES), "band.parquet", "diff.parque
 RECORDED_FILES = "recorded_*.parquet"
 
 
-RUN, BASELINES = "harness run", "harness gate baselines"  # what a manifest says its folder holds
+RUN, BASELINES, REPORT = "harness run", "harness gate baselines", "harness report"  # what a manifest says its folder holds (a report writes none)
+
+
+MAX_JSON_BYTES = 16 << 20  # a manifest or baseline: a few kB (metrics.json of a NESC case: 40 kB)
+
+
+def read_small_json(path: Path):
+    """A harness JSON file (a manifest, a baseline), ValueError for anything
+    that is none: not a regular file (a link to /dev/zero read without
+    end), over MAX_JSON_BYTES, not UTF-8, not JSON, nested past Python's
+    recursion limit.  FileNotFoundError when it is not there."""
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(path)
+    if not path.is_file():
+        raise ValueError("not a regular file")
+    if path.stat().st_size > MAX_JSON_BYTES:
+        raise ValueError(f"{path.stat().st_size} bytes, over {MAX_JSON_BYTES}")
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError:
+        raise ValueError("not UTF-8 text") from None
+    except RecursionError:
+        raise ValueError("nested too deeply") from None
 
 
 def foreign_folder(folder: Path, what: str) -> str | None:
     """Why `folder` cannot take `what`: its manifest says it holds
     something else (a run's outputs, a gate's baselines), or None."""
     try:
-        held = json.loads((Path(folder) / MANIFEST).read_text(encoding="utf-8")).get("what")
-    except (OSError, UnicodeDecodeError, ValueError, AttributeError):
+        held = read_small_json(Path(folder) / MANIFEST).get("what")
+    except (OSError, ValueError, AttributeError):
         return None  # no manifest (or none of ours): nothing there to overwrite by mistake
     if held and held != what:
         return f"{folder} holds a {held.removeprefix('harness ')} folder ({MANIFEST}), not a {what.removeprefix('harness ')} one: choose another folder"
@@ -148,10 +171,10 @@ def read_manifest(folder: Path, make_again: str) -> dict:
     folder = Path(folder)
     path = folder / MANIFEST
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
+        data = read_small_json(path)
     except FileNotFoundError:
         raise IncompleteFolder(f"{folder}: no {MANIFEST}: the harness did not finish writing it (killed or interrupted), or did not write it; {make_again}") from None
-    except (OSError, UnicodeDecodeError, ValueError) as exc:
+    except (OSError, ValueError) as exc:
         raise IncompleteFolder(f"{path}: not a manifest: {exc}; {make_again}") from None
     files = data.get("files") if isinstance(data, dict) else None
     if not isinstance(files, dict) or data.get("complete") is not True or not all(isinstance(f, dict) and isinstance(f.get("sha256"), str) for f in files.values()):

@@ -7,13 +7,13 @@ and the others are still judged.
 
 from __future__ import annotations
 
-import json
+import math
 from pathlib import Path
 from xml.sax.saxutils import escape, quoteattr
 
 from harness.compare import tolerances
 from harness.compare.tolerances import Check
-from harness.sinks.files import BASELINES, MANIFEST, IncompleteFolder, read_manifest, write_folder_manifest, write_json
+from harness.sinks.files import BASELINES, MANIFEST, IncompleteFolder, foreign_folder, read_manifest, read_small_json, write_folder_manifest, write_json
 
 
 def judge(result, baseline: dict | None) -> list[Check]:
@@ -40,6 +40,9 @@ def read_baselines(folder: Path, names, create: bool = False) -> dict[str, dict]
         if create:
             return {}
         raise BaselineError(f"--baseline {folder}: no such folder (make one with --update-baseline {folder})")
+    foreign = foreign_folder(folder, BASELINES)
+    if foreign:
+        raise BaselineError(f"--baseline {foreign}")
     try:
         listed = read_manifest(folder, f"make it again with --update-baseline {folder}")["files"]
     except IncompleteFolder as exc:
@@ -54,12 +57,12 @@ def read_baselines(folder: Path, names, create: bool = False) -> dict[str, dict]
                 continue
             raise BaselineError(f"{path}: no baseline for case {name} in {folder / MANIFEST} (make one with --update-baseline {folder})")
         try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, UnicodeDecodeError, ValueError) as exc:
+            data = read_small_json(path)
+        except (OSError, ValueError) as exc:
             raise BaselineError(f"{path}: not a baseline: {exc}") from None
         pairs = data.get("pairs") if isinstance(data, dict) else None
         if not isinstance(pairs, dict) or not all(
-            isinstance(q, dict) and all(isinstance(m, dict) and all(isinstance(m.get(k, 0.0), (int, float)) for k in ("max", "final", "rms")) for m in q.values())
+            isinstance(q, dict) and all(isinstance(m, dict) and all(_finite_number(m.get(k, 0.0)) for k in ("max", "final", "rms")) for m in q.values())
             for q in pairs.values()
         ):
             raise BaselineError(f"{path}: not a baseline: expected {{\"case\": ..., \"pairs\": {{pair: {{quantity: {{max, final, rms}}}}}}}}")
@@ -81,6 +84,11 @@ def start_baseline(folder: Path) -> list[str]:
         kept = []
     (folder / MANIFEST).unlink(missing_ok=True)
     return kept
+
+
+def _finite_number(x) -> bool:
+    # NaN passed: the regression check "value > NaN" can never fail
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
 def save_baseline(folder: Path, result) -> str:
