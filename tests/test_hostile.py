@@ -355,7 +355,12 @@ def test_defect_8_an_interrupt_is_one_line(project, how):
     _out, err = proc.communicate(timeout=30)
     assert proc.returncode == 130 and "Traceback" not in err, err
     assert err.strip().splitlines() == ["harness run: interrupted"], err
-    assert not Path(f"/proc/{child}").exists() or "zombie" in Path(f"/proc/{child}/status").read_text()
+    import time
+
+    deadline = time.monotonic() + 5.0  # the kill reaches it when it is next scheduled: on a loaded machine, not at once
+    while _alive(child) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not _alive(child), "the JSBSim child outlived the interrupted harness"
 
 
 def test_defect_1_gate_fails_a_case_past_its_wall_time_limit_and_runs_the_others(project, capsys):
