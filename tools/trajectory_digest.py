@@ -53,7 +53,7 @@ def digest_cases(cases: list[Path]) -> dict:
     for case in cases:
         with tempfile.TemporaryDirectory() as tmp:
             run = subprocess.run(
-                [sys.executable, "-m", "harness.cli", "run", str(case), "--no-recording", "--out", tmp],
+                [sys.executable, "-m", "harness", "run", str(case), "--no-recording", "--out", tmp],
                 capture_output=True, text=True, cwd=ROOT,
             )
             print(f"{case.name}: exit {run.returncode}", file=sys.stderr)
