@@ -814,6 +814,8 @@ def with_recorded(case: Case, name: str, path) -> Case:
     """`case` with one more recorded engine (`harness run --recorded
     NAME=PATH`; the path as given, relative to the working folder)."""
     where = _Where("--recorded", f"{name}={path}")
+    if len(name) > MAX_NAME_CHARS:
+        where.fail(f"{len(name)} characters, over the limit of {MAX_NAME_CHARS} (a name becomes a file or folder name)")
     if not _ENGINE_NAME_RE.fullmatch(name):
         where.fail(f"{name!r} is not a valid name (a letter, then letters, digits or '_')")
     taken = (*case.engines, *ENGINES, *(r.name for r in case.recorded), *((case.band.name,) if case.band else ()))

@@ -685,7 +685,7 @@ def entry() -> None:
     from harness import interrupts
 
     code = main()
-    interrupts.finished(code)
+    interrupts.finished()
     if code == EXIT_INTERRUPTED:
         # An interrupted process exits at once: the interpreter's shutdown
         # can wait forever on what the interrupt cut short (seen once in

@@ -36,13 +36,16 @@ def early() -> None:
         signal.signal(s, _exit_now(b"harness: interrupted\n", EXIT_INTERRUPTED))
 
 
-def finished(code: int) -> None:
+def finished() -> None:
     """After the command's work (its folder complete): SIGINT and SIGTERM
-    are blocked for the interpreter's shutdown, so the process ends with the
-    command's own status, not a traceback from an atexit callback or, once
-    Python has put the default handlers back late in its finalization, a
-    death by the signal.  A blocked signal still pending at exit is dropped."""
-    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    are ignored for the interpreter's shutdown, so the process ends with the
+    command's own status, not a traceback from an atexit callback.
+    Ignored, not handled or blocked: Python puts its own handlers back to
+    the default late in its finalization, and a mask holds for one thread
+    while a signal may land on any (numba's, pyarrow's, rerun's); it leaves
+    SIG_IGN alone.  SIGKILL still ends a shutdown that hangs."""
+    for s in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(s, signal.SIG_IGN)
 
 
 def _quiet_unraisable(previous):

@@ -809,7 +809,7 @@ def test_retest3_a_run_folder_with_a_hostile_manifest_is_written_anew(project, c
 
 def test_retest3_baselines_that_cannot_judge(project, capsys):
     # A NaN metric passed every regression check ("value > NaN" is never
-    # true); a run folder given as --baseline was advised to be made with
+    # true), and a NaN value every limit; a run folder given as --baseline was advised to be made with
     # --update-baseline, which then refuses it.
     import json
 
@@ -818,8 +818,9 @@ def test_retest3_baselines_that_cannot_judge(project, capsys):
     (baseline / "nesc_atmos_06.json").write_text(json.dumps({"case": "nesc_atmos_06", "pairs": {"afrc-jsbsim": {"position_error_ft": {"max": float("nan")}}}}))
     write_folder_manifest(baseline, ["nesc_atmos_06.json"], what="harness gate baselines")
     case = str(project / "cases" / "c.toml")
-    assert main(["gate", case, "--baseline", str(baseline)]) == 2
-    _one_line(capsys, "not a baseline")
+    assert main(["gate", case, "--baseline", str(baseline)]) == 1  # (a NaN where no tolerance looks is a quantity the pair has not got)
+    out = capsys.readouterr().out
+    assert "afrc_vs_jsbsim_position" in out and "the baseline's value is nan: make the baseline again" in out
     run_folder = project / "out"
     assert _run_afrc(project, run_folder) == 0
     capsys.readouterr()
@@ -840,6 +841,72 @@ def test_retest3_a_signal_during_the_shutdown_keeps_the_status():
     import subprocess
     import sys
 
-    code = "import os, signal; from harness import interrupts; interrupts.finished(0); os.kill(os.getpid(), signal.SIGTERM); os.kill(os.getpid(), signal.SIGINT)"
+    # (from another thread too: a mask held for the main thread only, and the
+    # fourth re-test's signals landed on numba's or pyarrow's threads)
+    code = ("import os, signal, threading; from harness import interrupts; interrupts.finished(); "
+            "t = threading.Thread(target=lambda: (os.kill(os.getpid(), signal.SIGTERM), os.kill(os.getpid(), signal.SIGINT))); t.start(); t.join()")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env={"PYTHONPATH": str(ROOT)}, timeout=60)
     assert proc.returncode == 0 and proc.stderr == "", (proc.returncode, proc.stderr)
+
+
+def test_retest3_a_nan_metric_fails_its_tolerance(project):
+    # NaN > limit is false: a NaN metric passed every tolerance.
+    from harness.case import load_case
+    from harness.compare import tolerances
+
+    case = load_case(project / "cases" / "c.toml")
+    metrics = {}
+    for t in case.tolerances:
+        metrics.setdefault("-".join(t.pair), {})[t.quantity] = {"max": 0.0, "final": 0.0, "rms": 0.0, "band_ratio": 0.0}
+    t = case.tolerances[0]
+    metrics["-".join(t.pair)][t.quantity][t.metric] = float("nan")
+    checks = tolerances.judge(case, metrics)
+    assert [c.name for c in checks if not c.passed] == [t.name] and "no limit can judge it" in checks[0].why
+
+
+# The fourth re-test (134 tries: 0 hangs, 0 tracebacks, 0 folders that look
+# complete, 0 orphans), its other findings held.
+
+
+def test_retest4_a_recorded_name_too_long_is_refused_before_flying(project, capsys):
+    assert main(["run", str(project / "cases" / "c.toml"), "--engines", "afrc", "--out", str(project / "out"),
+                 "--recorded", f"{'a' * 300}={ROOT / 'harness' / 'nesc_data' / 'Atmos_06_sim_01.csv.gz'}"]) == 2
+    _one_line(capsys, "--recorded", "300 characters, over the limit of 100")
+    assert not (project / "out" / "afrc.parquet").exists()
+
+
+def test_retest4_a_recorded_header_with_a_column_twice(project, capsys):
+    import gzip
+
+    text = gzip.decompress((ROOT / "harness" / "nesc_data" / "Atmos_06_sim_01.csv.gz").read_bytes()).decode()
+    header, rest = text.split("\n", 1)
+    bad = project / "twice.csv"
+    bad.write_text(header.replace("latitude_deg", "altitudeMsl_ft", 1) + "\n" + rest)
+    path = _case(project, 'path = "harness:nesc_data/Atmos_06_sim_01.csv.gz"', f'path = "{bad}"')
+    assert main(["check", path]) == 2
+    _one_line(capsys, "column 'altitudeMsl_ft' appears 2 times")
+
+
+def test_retest4_a_baseline_of_negative_magnitudes(project, capsys):
+    import json
+
+    baseline = project / "baseline"
+    baseline.mkdir()
+    (baseline / "nesc_atmos_06.json").write_text(json.dumps({"case": "nesc_atmos_06", "pairs": {"afrc-jsbsim": {"position_error_ft": {"max": -1.0}}}}))
+    write_folder_manifest(baseline, ["nesc_atmos_06.json"], what="harness gate baselines")
+    assert main(["gate", str(project / "cases" / "c.toml"), "--baseline", str(baseline)]) == 2
+    _one_line(capsys, "not a baseline")
+
+
+def test_retest4_jsbsims_geodesy_failing_inside_the_earth_fails_the_engine(project):
+    # alt -999,999 ft at 99,999 ft/s down: JSBSim's altitude came out NaN and
+    # the run exited 0 with jsbsim "ok".
+    import subprocess
+    import sys
+
+    path = _case(project, "alt_gd_ft = 30000.0", "alt_gd_ft = -999999.0")
+    path = _case(project, "v_down_fps = 0.0", "v_down_fps = 99999.0")
+    proc = subprocess.run([sys.executable, "-m", "harness", "run", path, "--engines", "jsbsim", "--out", str(project / "out"), "--no-recording"],
+                          capture_output=True, text=True, timeout=300, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+    assert proc.returncode == 1 and "Traceback" not in proc.stdout + proc.stderr, proc.stdout + proc.stderr
+    assert "NonFiniteState: JSBSim's geodetic" in proc.stdout, proc.stdout

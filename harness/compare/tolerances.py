@@ -10,6 +10,7 @@ the limit is not called a regression).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from harness.case import CaseError
@@ -54,7 +55,9 @@ def judge(case, metrics: dict, baseline: dict | None = None) -> list[Check]:
         pair = "-".join(t.pair)
         value = metric_value(metrics, pair, t.quantity, t.metric)
         check = Check(case.name, t.name, pair, t.quantity, t.metric, value, t.limit, t.reason)
-        if value > t.limit:
+        if not math.isfinite(value):  # NaN > limit is false: it passed every limit
+            check.passed, check.why = False, f"the metric is {value}: no limit can judge it"
+        elif value > t.limit:
             check.passed, check.why = False, f"{value:.3g} exceeds the limit {t.limit:.3g}"
         if baseline is not None:
             try:
@@ -62,7 +65,10 @@ def judge(case, metrics: dict, baseline: dict | None = None) -> list[Check]:
             except KeyError:
                 old = None
             check.baseline = old
-            if old is not None and value > old * (1.0 + t.regression) + 1e-6 * t.limit:
+            if old is not None and not math.isfinite(old):  # value > NaN is false: the regression check could never fail
+                check.passed = False
+                check.why = (check.why + "; " if check.why else "") + f"the baseline's value is {old}: make the baseline again"
+            elif old is not None and value > old * (1.0 + t.regression) + 1e-6 * t.limit:
                 check.passed = False
                 check.why = (check.why + "; " if check.why else "") + f"grew from the baseline {old:.3g} by more than {100 * t.regression:g} %"
         checks.append(check)

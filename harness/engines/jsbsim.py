@@ -125,6 +125,9 @@ def _row(fdm, case: Case) -> dict:
         eulerAngle_deg_Pitch=fdm["attitude/theta-deg"],
         eulerAngle_deg_Yaw=float(rotations.wrap_deg(fdm["attitude/psi-deg"])),  # JSBSim's is in [0, 360)
     )
+    # (deep inside the Earth JSBSim's geodesy gives NaN from a finite state: it was written out as a flight)
+    require_finite(fdm["simulation/sim-time-sec"], "JSBSim's ", geodetic_latitude_deg=row["latitude_deg"], geodetic_altitude_ft=row["altitudeMsl_ft"],
+                   euler_angles_deg=[row["eulerAngle_deg_Roll"], row["eulerAngle_deg_Pitch"], row["eulerAngle_deg_Yaw"]])
     return row
 
 

@@ -280,6 +280,9 @@ def read(name: str, path, label: str = "", columns: dict | None = None, units_of
 
 def _read(name: str, path: Path, label: str, mapping: dict, units_of: dict) -> Recording:
     header, values, digits = _read_table(path)
+    twice = sorted({h for h in header if header.count(h) > 1})
+    if twice:  # the first was taken and the other silently dropped
+        raise RecordedError(f"column {twice[0]!r} appears {header.count(twice[0])} times in the header")
     mapped = {file_col: harness for harness, file_col in mapping.items()}
     for harness, file_col in mapping.items():
         if file_col not in values:
@@ -292,7 +295,7 @@ def _read(name: str, path: Path, label: str, mapping: dict, units_of: dict) -> R
         raise RecordedError(f"time column {time_col!r} is not finite everywhere")
     if np.any(np.diff(t) <= 0.0):
         k = int(np.argmax(np.diff(t) <= 0.0))
-        raise RecordedError(f"time is not strictly increasing at row {k + 2} ({t[k]!r} then {t[k + 1]!r} s)")
+        raise RecordedError(f"time is not strictly increasing at row {k + 2} ({float(t[k])!r} then {float(t[k + 1])!r} s)")
     t, time_resolution_s, note = _time_base(t)
     out, resolution, ignored = {"time": t}, {}, []
     for file_col in values:

@@ -7,7 +7,6 @@ and the others are still judged.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from xml.sax.saxutils import escape, quoteattr
 
@@ -62,7 +61,8 @@ def read_baselines(folder: Path, names, create: bool = False) -> dict[str, dict]
             raise BaselineError(f"{path}: not a baseline: {exc}") from None
         pairs = data.get("pairs") if isinstance(data, dict) else None
         if not isinstance(pairs, dict) or not all(
-            isinstance(q, dict) and all(isinstance(m, dict) and all(_finite_number(m.get(k, 0.0)) for k in ("max", "final", "rms")) for m in q.values())
+            isinstance(q, dict) and all(isinstance(m, dict) and all(_number(m.get(k, 0.0)) for k in ("max", "final", "rms"))
+                                        and not (m.get("max", 0.0) < 0.0 or m.get("rms", 0.0) < 0.0) for m in q.values())  # magnitudes
             for q in pairs.values()
         ):
             raise BaselineError(f"{path}: not a baseline: expected {{\"case\": ..., \"pairs\": {{pair: {{quantity: {{max, final, rms}}}}}}}}")
@@ -86,9 +86,10 @@ def start_baseline(folder: Path) -> list[str]:
     return kept
 
 
-def _finite_number(x) -> bool:
-    # NaN passed: the regression check "value > NaN" can never fail
-    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+def _number(x) -> bool:
+    # NaN is a quantity a pair has not got (a point mass's attitude); a NaN
+    # where a tolerance looks fails that check (harness.compare.tolerances)
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
 
 
 def save_baseline(folder: Path, result) -> str:
