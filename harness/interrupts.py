@@ -76,6 +76,7 @@ def handled():
     try:
         yield
     finally:
+        _received = None  # outside, check() has nothing to act on (a library caller's later flights)
         sys.unraisablehook = hook
         for s, h in previous.items():
             signal.signal(s, h)

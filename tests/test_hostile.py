@@ -518,6 +518,9 @@ def test_defect_8_an_interrupt_in_flight_leaves_the_earlier_run_intact(project, 
     assert main(["run", str(project / "cases" / "c.toml"), "--engines", "afrc", "--out", str(out)]) == 130
     assert capsys.readouterr().err.strip().splitlines() == ["harness run: interrupted"]
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    from harness import interrupts
+
+    interrupts.check()  # forgotten once the command is over: a later flight in this process is not interrupted (CI: seed 3287027431)
     read_manifest(out, "")
 
 
@@ -585,6 +588,9 @@ def test_retest_an_interrupt_a_compile_swallowed_still_interrupts(project, capsy
     assert main(["run", str(project / "cases" / "c.toml"), "--engines", "afrc", "--out", str(out)]) == 130
     assert capsys.readouterr().err.strip().splitlines() == ["harness run: interrupted"]
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    from harness import interrupts
+
+    interrupts.check()  # forgotten once the command is over: a later flight in this process is not interrupted (CI: seed 3287027431)
 
 
 # --------------------------------------------------------------------------
