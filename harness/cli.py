@@ -83,14 +83,21 @@ def _check(args) -> int:
     return status
 
 
-def output_problem(path, kind: str = "folder", inside=()) -> str | None:
+def output_problem(path, kind: str = "folder", inside=(), holds: str | None = None) -> str | None:
     """Why `path` cannot take a command's output (a `kind` "folder" or
     "file"), or None; asked before anything flies.  `inside`: the names a
-    folder will receive, none of which may be a folder there."""
+    folder will receive, none of which may be a folder there; `holds`: what
+    the folder is for (harness.sinks.files RUN, BASELINES, REPORT), which a
+    folder whose manifest says it holds another is not."""
     if not str(path):
         return "an empty path (name a folder; . for this one)" if kind == "folder" else "an empty path"
     try:
-        return _output_problem(Path(path), kind, inside)
+        problem = _output_problem(Path(path), kind, inside)
+        if problem is None and holds is not None:
+            from harness.sinks.files import foreign_folder
+
+            problem = foreign_folder(Path(path), holds)
+        return problem
     except OSError as exc:  # a name too long for the file system, a loop of links, ...
         return f"{path} cannot be used: {exc.strerror or exc}"
     except RecursionError:  # pathlib.mkdir recurses once per missing folder
@@ -166,14 +173,14 @@ def _lock(command: str, flag: str, folder: Path):
 
 
 def _run(args) -> int:
-    from harness.sinks.files import OUTPUT_FILES, RUN, foreign_folder
+    from harness.sinks.files import OUTPUT_FILES, RUN
 
     loaded = _load_or_complain("run", args)
     if loaded is None:
         return EXIT_BAD_INPUT
     case = loaded[0]
     out = Path(args.out) if args.out else Path("out") / case.name
-    problem = output_problem(out, "folder", OUTPUT_FILES) or foreign_folder(out, RUN)
+    problem = output_problem(out, "folder", OUTPUT_FILES, holds=RUN)
     if problem:
         _error("run", f"--out: {problem}")
         return EXIT_BAD_INPUT
@@ -185,6 +192,7 @@ def _run(args) -> int:
 
 
 def _run_locked(args, loaded, out: Path) -> int:
+    from harness import interrupts
     from harness.compare import identity
     from harness.pipeline import fly_loaded
     from harness.sinks.files import write_manifest, write_outputs
@@ -221,8 +229,6 @@ def _run_locked(args, loaded, out: Path) -> int:
     bad = identity.failures(result.identity) if result.identity is not None else []
     if bad:
         status = EXIT_RUN_FAILED
-    from harness import interrupts
-
     interrupts.check()  # an interrupt that an engine's compile swallowed: the earlier run stays as it was
     try:
         files = write_outputs(result, out, recording=not args.no_recording)
@@ -354,21 +360,17 @@ def _gate(args) -> int:
     import contextlib
 
     from harness.pipeline import expand
-    from harness.sinks.files import BASELINES, REPORT, foreign_folder
+    from harness.sinks.files import BASELINES, REPORT
 
     paths = expand(args.cases)
     if not paths:
         _error("gate", "no case files given")
         return EXIT_BAD_INPUT
-    problems = [f"{flag}: {p}" for flag, value, kind in (("--junit", args.junit, "file"), ("--report", args.report, "folder"),
-                                                          ("--update-baseline", args.update_baseline, "folder"))
-                if value and (p := output_problem(value, kind))]
-    if args.junit and not problems and not args.junit.endswith(".xml"):  # not a baseline's .json or a run's manifest by a slip
-        problems.append(f"--junit: {args.junit}: a JUnit file ends in .xml")
-    if args.update_baseline and (p := foreign_folder(Path(args.update_baseline), BASELINES)):
-        problems.append(f"--update-baseline: {p}")
-    if args.report and (p := foreign_folder(Path(args.report), REPORT)):
-        problems.append(f"--report: {p}")
+    junit_problem = args.junit and (output_problem(args.junit, "file") or (
+        None if args.junit.endswith(".xml") else f"{args.junit}: a JUnit file ends in .xml"))  # not a baseline's .json or a manifest by a slip
+    problems = [f"--junit: {junit_problem}"] if junit_problem else []
+    problems += [f"{flag}: {p}" for flag, value, holds in (("--report", args.report, REPORT), ("--update-baseline", args.update_baseline, BASELINES))
+                 if value and (p := output_problem(value, "folder", holds=holds))]
     for p in problems:
         _error("gate", f"{p}")
     if problems or _missing("gate", args.cases):
@@ -453,13 +455,13 @@ def _gate_locked(args, paths) -> int:
 
 def _report(args) -> int:
     from harness.pipeline import expand
-    from harness.sinks.files import REPORT, foreign_folder
+    from harness.sinks.files import REPORT
 
     paths = expand(args.cases)
     if not paths:
         _error("report", "no case files given")
         return EXIT_BAD_INPUT
-    problem = output_problem(args.out, "folder") or foreign_folder(Path(args.out), REPORT)
+    problem = output_problem(args.out, "folder", holds=REPORT)
     if problem:
         _error("report", f"--out: {problem}")
     if problem or _missing("report", args.cases):  # before the earlier report is replaced

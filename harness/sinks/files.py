@@ -108,7 +108,7 @@ class lock_folder:
         return self
 
     def __exit__(self, *exc):
-        os.close(self._fd)  # releases the flock; the file stays (removing it would race a waiting opener)
+        os.close(self._fd)  # releases the lock; the file stays (removing it would race a waiting opener)
 
 
 def write_outputs(result, out: Path, recording: bool = True) -> list[str]:
