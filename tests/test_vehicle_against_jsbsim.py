@@ -429,10 +429,19 @@ def test_a_point_mass_adds_by_the_parallel_axis_theorem(tmp_path):
     assert v.inertia_slug_ft2[0, 2] == pytest.approx(-Ixz, rel=1e-14)
 
 
-def test_unit_slug_is_not_quite_a_slug():
+def test_unit_slug_is_not_quite_a_slug(tmp_path):
     """docs/jsbsim.md: unit="SLUG" goes through kilograms (14.59390 kg per
-    slug, 0.45359237 kg per lb) and comes out 0.99999978 slug."""
-    assert 14.59390 / 0.45359237 / 32.174049 == pytest.approx(0.99999978, abs=1e-8)
+    slug, 0.45359237 kg per lb) and comes out 0.99999978 slug.  A point mass
+    of 1 "SLUG" on a 1-slug vehicle, read by the harness and by JSBSim: both
+    give 1.99999978 slug, the documented figure (to its 8 decimals), and
+    agree with each other to the last bit."""
+    pm = """<pointmass name="m"> <weight unit="SLUG"> 1 </weight>
+      <location unit="IN"> <x> 100 </x> <y> 0 </y> <z> 0 </z> </location> </pointmass>"""
+    v = _one_axis_vehicle(tmp_path, "slug", "", mass_extra=pm)
+    assert v.mass_slug - 1.0 == pytest.approx(0.99999978, rel=0, abs=0.5e-8)
+    wheel = Wheel(tmp_path, "slug")
+    wheel.place(states(1, 0)[0], {})
+    assert wheel.fdm["inertia/mass-slugs"] == v.mass_slug
 
 
 # --------------------------------------------------------------------------
