@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from harness.models import gravity, planet, rotations
+from harness.models import geodesy, gravity, planet, rotations
 from harness.engines import reference
 from harness.compare import trajectory
 from harness.afrc import conversions, derivc, integrator, state as S
@@ -19,6 +19,7 @@ pytestmark = pytest.mark.kernel  # the pure models against their oracles: no JSB
 
 WGS84 = planet.preset("wgs84")
 ROUND = WGS84.replace(semiminor_ft=WGS84.semimajor_ft, rotation_rad_s=0.0)
+CALM = (0.0, 0.0, 0.0)  # no wind, no shear (ft/s, (ft/s)/ft)
 
 
 def no_forces(air):
@@ -79,6 +80,22 @@ def test_kepler_orbit_second_order_convergence_of_the_tp_integrator():
     assert errors[1] < 40.0  # ft after 26 million ft of flight at dt = 1 s
 
 
+def test_kepler_orbit_second_order_convergence_of_the_midpoint_rk2():
+    # The true midpoint RK2 (eqs. (235)-(237)), two derivatives a step, on
+    # the same orbit: its error falls 4x when dt halves, and it differs from
+    # the TP's modified RK2 (which shares its order but not its constant).
+    # Measured: 81.78, 20.45, 5.11 ft at 2719, 5437, 10874 steps.
+    p = params(ROUND)
+    x0 = kepler_start(p)
+    errors = []
+    for n in (2719, 5437, 10874):
+        x, integ = fly(x0, p, PERIOD_S / n, n, "rk2")
+        assert integ.evaluations == 2 * n
+        errors.append(np.linalg.norm(conversions.physical_state(x, p)["r_ecef_ft"] - analytic_position(PERIOD_S)))
+    assert 3.9 < errors[0] / errors[1] < 4.1 and 3.9 < errors[1] / errors[2] < 4.1
+    assert 20.0 < errors[1] < 21.0  # ft: the TP's modified RK2 makes 30.7 ft here
+
+
 def test_kepler_orbit_rk4_and_reference_close_the_orbit():
     # RK4 at dt = 1 s: (n dt)^4 R ~ 3e-5 ft per radian; measured 2e-6 ft.
     # The reference (DOP853, rtol 1e-12): measured 6e-5 ft.
@@ -88,7 +105,7 @@ def test_kepler_orbit_rk4_and_reference_close_the_orbit():
     x, _ = fly(x0, p, PERIOD_S / n, n, "rk4")
     assert np.linalg.norm(conversions.physical_state(x, p)["r_ecef_ft"] - analytic_position(PERIOD_S)) < 1e-4
     ps0 = conversions.physical_state(x0, p)
-    model = reference.ReferenceModel(ROUND, "point", 1.0, np.diag([1.0, 2.0, 3.0]), no_forces)
+    model = reference.ReferenceModel(ROUND, "point", 1.0, np.diag([1.0, 2.0, 3.0]), no_forces, CALM, CALM)
     y0 = reference.initial_state(ps0["r_ecef_ft"], ps0["v_ecef_rel_fps"], ps0["T_ecef2b"], ps0["w_ib_b_rad_s"], ROUND)
     times = [0.0, PERIOD_S / 4, PERIOD_S / 2, PERIOD_S]
     for t, y in zip(times, reference.integrate(model, y0, times, 1e-12, 1e-9)):
@@ -104,7 +121,7 @@ def test_j8_orbit_afrc_against_the_reference():
     v_ned = (V_CIRC * math.cos(INCLINATION), V_CIRC * math.sin(INCLINATION) - (WGS84.semimajor_ft + 1e6) * WGS84.rotation_rad_s, 0.0)
     x0 = conversions.initial_state(0.0, 0.0, 1.0e6, (0.0, 0.0, 0.0), "ned", v_ned, "eci", (0.0, 0.0, 0.0), WGS84, p)
     ps0 = conversions.physical_state(x0, p)
-    model = reference.ReferenceModel(WGS84, "J8", 1.0, np.diag([1.0, 2.0, 3.0]), no_forces)
+    model = reference.ReferenceModel(WGS84, "J8", 1.0, np.diag([1.0, 2.0, 3.0]), no_forces, CALM, CALM)
     y0 = reference.initial_state(ps0["r_ecef_ft"], ps0["v_ecef_rel_fps"], ps0["T_ecef2b"], ps0["w_ib_b_rad_s"], WGS84)
     n = 5400
     x, _ = fly(x0, p, 1.0, n, "rk4")
@@ -130,7 +147,7 @@ def test_torque_free_body_reference_conserves_momentum_and_energy():
     # Inertial angular momentum T_b2eci J w and kinetic energy w.J w / 2 of a
     # free body are constant; DOP853 at rtol 1e-12 holds both to 1e-10.
     J = inertia_matrix(*BRICK)
-    model = reference.ReferenceModel(ROUND, "point", 0.155404754, J, no_forces)
+    model = reference.ReferenceModel(ROUND, "point", 0.155404754, J, no_forces, CALM, CALM)
     w0 = np.radians([10.0, 20.0, 30.0])
     y0 = np.concatenate([[R0_FT, 0, 0], [0, V_CIRC, 0], [1.0, 0, 0, 0], w0])
     times = list(np.linspace(0.0, 30.0, 7))
@@ -152,7 +169,7 @@ def test_torque_free_body_afrc_attitude_matches_the_reference(method, dt, bound_
     v_ned = (0.0, V_CIRC, 0.0)
     x0 = conversions.initial_state(0.3, 0.2, 1.0e6, (0.1, 0.2, 0.3), "ned", v_ned, "eci", tuple(np.radians([10.0, 20.0, 30.0])), ROUND, p)
     ps0 = conversions.physical_state(x0, p)
-    model = reference.ReferenceModel(ROUND, "point", 0.155404754, inertia_matrix(*BRICK), no_forces)
+    model = reference.ReferenceModel(ROUND, "point", 0.155404754, inertia_matrix(*BRICK), no_forces, CALM, CALM)
     y0 = reference.initial_state(ps0["r_ecef_ft"], ps0["v_ecef_rel_fps"], ps0["T_ecef2b"], ps0["w_ib_b_rad_s"], ROUND)
     (y,) = reference.integrate(model, y0, [0.0, 30.0], 1e-12, 1e-9)[1:]
     x, _ = fly(x0, p, dt, round(30.0 / dt), method)
@@ -300,3 +317,21 @@ def test_derived_rates_against_finite_differences_of_the_trajectory(root):
         h = case.output_dt_s
         five_point = (-f[4:] + 8 * f[3:-1] - 8 * f[1:-3] + f[:-4]) / (12 * h)
         assert np.max(np.abs(five_point - frame[rate].to_numpy()[2:-2])) < bound, column
+
+
+@pytest.mark.parametrize("wind, shear", [((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)), ((-1e-3,) * 3, (-1e-3,) * 3), ((0.0, 20.0, 0.0), (0.0, 3e-3, 0.0))])
+def test_the_wind_is_zero_only_when_the_case_has_none(wind, shear):
+    # wind_lv skips its geodesy when every component and shear is zero; any
+    # other wind (six equal negative numbers included) is the geodetic NED
+    # wind at the geodetic height, rotated into the lv-frame about east: a
+    # rotation, so its east component and its length are kept.
+    pl = planet.preset("wgs84")
+    p = derivc.Params(pl.semimajor_ft, pl.semiminor_ft, pl.gm_ft3_s2, pl.rotation_rad_s, (), 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0, wind, shear, no_forces)
+    r_ecef = geodesy.geodetic_to_ecef(math.radians(40.0), 0.3, 10_000.0, pl)
+    r_ft, lat_gc, _ = (float(v) for v in geodesy.geocentric(r_ecef))
+    alt_gd_ft = float(geodesy.ecef_to_geodetic(r_ecef, pl, "bisection")[2])
+    ned = np.asarray(wind) + np.asarray(shear) * alt_gd_ft
+    lv = np.array(derivc.wind_lv(lat_gc, r_ft, p.constants()))
+    assert abs(lv[1] - ned[1]) <= 1e-12 * (1.0 + abs(ned[1]))  # ft/s: round-off of the height
+    assert abs(np.linalg.norm(lv) - np.linalg.norm(ned)) <= 1e-12 * (1.0 + np.linalg.norm(ned))
+    assert (np.linalg.norm(lv) == 0.0) == (not any(wind) and not any(shear))

@@ -235,6 +235,16 @@ def test_polar_axis_and_centre_conventions():
         assert lat == 0.0 and alt == -A_FT
 
 
+@pytest.mark.parametrize("z_ft", [1e-300, 1e3, B_FT - 1e4, B_FT + 1.0, -(B_FT + 30000.0), 3.0 * B_FT])
+def test_the_bisection_oracle_on_the_polar_axis(z_ft):
+    # On the axis the nearest point of the ellipse is the pole: the height is
+    # |z| - b, one subtraction, to the last bit -- from the centre of the
+    # Earth (where the bisection's bracket would hold the equator's point
+    # instead, 2.1e7 ft off) to three radii out.
+    lat, _, alt = geodesy.ecef_to_geodetic(np.array([0.0, 0.0, z_ft]), WGS84, "bisection")
+    assert lat == math.copysign(math.pi / 2, z_ft) and alt == abs(z_ft) - B_FT
+
+
 def test_unknown_method_is_an_error():
     with pytest.raises(ValueError, match="unknown geodesy method"):
         geodesy.ecef_to_geodetic(np.array([A_FT, 0.0, 0.0]), WGS84, "bowring")

@@ -114,6 +114,28 @@ def test_lv_components_eqs_104_110():
     assert np.max(np.abs(g_lv - rotated * [1, 0, 1]) / scale[:, None]) < 1e-15
 
 
+@pytest.mark.parametrize("model", ["J2", "J8", "jsbsim"])
+def test_the_afrc_kernel_lv_forms_against_the_potential_gradient(model):
+    # The forms the AFRC derivative calls (gravity_lv_kernel: TP eqs.
+    # (96)-(101) into (108) and (110); gravity_lv_jsbsim: JSBSim's J2
+    # formula), from R and the geocentric latitude alone, against the
+    # oracle's ECEF gradient rotated into the geocentric lv-frame (eq. (103)),
+    # at every point of _points (the poles and the equator included).  Bound
+    # 1e-13 of |g|, as for the ECEF form; east is 0 by eq. (109).
+    pl = JSB if model == "jsbsim" else WGS84
+    degree = 2 if model == "jsbsim" else int(model[1:])
+    r_ft, lat_gc, lon = geodesy.geocentric(POINTS)
+    for p, r, lam, mu in zip(POINTS, r_ft, lat_gc, lon):
+        if model == "jsbsim":
+            north, down = gravity.gravity_lv_jsbsim(float(r), float(lam), pl.gm_ft3_s2, pl.semimajor_ft, pl.zonal(2)[0])
+        else:
+            north, down = gravity.gravity_lv_scalar(float(r), float(lam), pl.gm_ft3_s2, pl.semimajor_ft, pl.zonal(degree))
+        ref = np.array([float(v) for v in oracles.potential_gradient(*p, pl.gm_ft3_s2, pl.semimajor_ft, _j_by_degree(pl, degree))])
+        ref_lv = rotations.T_ecef2lv(float(lam), float(mu)) @ ref
+        scale = np.linalg.norm(ref)
+        assert abs(north - ref_lv[0]) < 1e-13 * scale and abs(down - ref_lv[2]) < 1e-13 * scale, (model, p)
+
+
 def test_table1_coefficients():
     # TP eq. (75) on Table 1's C_n0 reproduces Table 1's printed J_n (9 digits).
     printed = [1.08262999e-3, -2.53215307e-6, -1.61098761e-6, -2.35785649e-7, 5.43169846e-7, -3.32376398e-7, -1.77210399e-7]

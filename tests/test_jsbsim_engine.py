@@ -270,6 +270,23 @@ def test_every_identity_row_fails_just_past_its_limit_and_passes_just_inside(qua
     assert all(r["passed"] for r in inside.values()), identity.table(list(inside.values()))
 
 
+def test_the_identity_table_gives_every_row_its_verdict():
+    # What a run prints when the check fails: one line per quantity, each
+    # with its difference, its limit and its verdict (ok, FAILS, or the
+    # case's reason for an expected difference).
+    rows = [
+        {"quantity": "position", "difference": 2.5e-7, "limit": 1e-6, "unit": "ft", "passed": True, "expected": None},
+        {"quantity": "velocity", "difference": 3e-9, "limit": 1e-9, "unit": "ft/s", "passed": False, "expected": None},
+        {"quantity": "aero_force", "difference": 0.02, "limit": 1e-9, "unit": "relative", "passed": False, "expected": "t = 0 air data"},
+    ]
+    lines = identity.table(rows).splitlines()
+    assert len(lines) == 4 and "afrc - jsbsim" in lines[0]
+    assert lines[1].split() == ["position", "2.5e-07", "1e-06", "ft", "ok"]
+    assert lines[2].split() == ["velocity", "3e-09", "1e-09", "ft/s", "FAILS"]
+    assert lines[3].split()[:4] == ["aero_force", "0.02", "1e-09", "relative"] and lines[3].endswith("expected: t = 0 air data")
+    assert identity.failures(rows) == [rows[1]]
+
+
 def _off_equator(lat_gd_deg: float, seconds: float = 2.0):
     """NESC case 6's sphere dropped at `lat_gd_deg` (J2, rotating WGS-84)."""
     case = _short(ROOT / "cases" / "nesc_atmos_06.toml", seconds)

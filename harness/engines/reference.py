@@ -42,7 +42,7 @@ class ReferenceModel:
     """Right-hand side of the ECI equations for one case."""
 
     def __init__(self, planet: Planet, gravity_model: str, mass_slug: float, inertia_slug_ft2, force_model: ForceFunction,
-                 wind_ned_fps=(0.0, 0.0, 0.0), wind_shear_ned_per_s=(0.0, 0.0, 0.0), point_mass: PointMass | None = None):
+                 wind_ned_fps, wind_shear_ned_per_s, point_mass: PointMass | None = None):
         self.planet = planet
         self.point_mass = point_mass
         self.gravity_model = gravity_model

@@ -154,12 +154,12 @@ def _geometric_ft(hgp_ft: float) -> float:
 
 
 def _table_temperature_r(hgp_ft: float) -> float:
-    """FGStandardAtmosphere::GetTemperature of a geopotential height: FGTable::
-    GetValue, clamped at both ends, or the first layer extrapolated below 0.
-    (At a breakpoint FGTable takes the layer below with Factor 1; for this
-    table that equals the layer above with Factor 0, bit for bit.)"""
-    if hgp_ft < 0.0:
-        return T_BREAK_R[0] + hgp_ft * LAPSE_LAYER_R_FT[0]
+    """FGStandardAtmosphere::GetTemperature of a geopotential height at or
+    above 0 ft': FGTable::GetValue, clamped at the top.  Only the layer
+    bases come here (TMB_LAYER_R, whose round trips stay >= 0); JSBSim's
+    extrapolation below 0 ft' is us1976's own.  (At a breakpoint FGTable
+    takes the layer below with Factor 1; for this table that equals the
+    layer above with Factor 0, bit for bit.)"""
     if hgp_ft >= H_BREAK_FT[N_LAYER]:
         return T_BREAK_R[N_LAYER]
     b = 0

@@ -1,0 +1,123 @@
+"""The reference (truth) engine held to independent references in the
+default run: on short flights it must agree with the AFRC engine (the TP's
+equations, a formulation that shares none of its equations of motion) and
+with the point-mass flight-path engine (seed 001), through aerodynamics,
+wind shear, body rates relative to the air, step inputs and the zonal
+terms beyond J2; and its bookkeeping (output times, timing, the name of a
+part that is not finite, stops at input breakpoints) must say what it did.
+
+The 30 s NESC comparisons of the reference run only under `pytest -m slow`
+(tests/test_against_nesc.py); the mutation check (tools/mutation.py) found
+that, without these, changes to the reference's air-relative velocity,
+height, dynamic pressure or gravity-model choice went unnoticed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from harness import pipeline
+from harness.case import load_case
+from harness.engines import reference
+from harness.engines.common import NonFiniteState, Timing
+from harness.models import planet
+
+ROOT = Path(__file__).resolve().parent.parent
+ROUND = planet.preset("wgs84").replace(rotation_rad_s=0.0)
+CALM = (0.0, 0.0, 0.0)  # no wind, no shear (ft/s, (ft/s)/ft)
+
+
+def _flown(name: str, seconds: float, engines: list[str]):
+    case = load_case(ROOT / "cases" / f"{name}.toml")
+    case = dataclasses.replace(case, duration_s=seconds, recorded=(), band=None, tolerances=())
+    result = pipeline.fly_loaded(case, pipeline.vehicle_for(case), engines)
+    assert result.failure is None, result.failure
+    return result
+
+
+# name, seconds, the independent engine, position bound (ft), attitude bound
+# (rad), and the measured differences: the AFRC engine's truncation (its
+# TP RK2, second order) or, for the point mass, round-off; bounds ~4x them
+FLIGHTS = [
+    # the tumbling brick with aerodynamic damping: rates relative to the air,
+    # the aero moments, J2 on the rotating WGS-84
+    ("nesc_atmos_03", 10.0, "afrc", 1e-7, 2e-7, "TP RK2 at dt = 0.001 s; measured 2.2e-8 ft, 6.3e-8 rad"),
+    # the sphere in a wind shear: drag off the vertical, wind in height
+    ("nesc_atmos_08", 10.0, "afrc", 1e-6, None, "TP RK2 at dt = 0.001 s; measured 2.6e-7 ft"),
+    # the lifting body's boost: lift, thrust, step inputs, J2
+    ("hl10_boost", 20.0, "afrc", 1.5e-3, 5e-5, "TP RK2 at dt = 0.005 s; measured 3.8e-4 ft, 2.0e-5 rad"),
+    # the point-mass entry: J4, a prescribed bank, the reference in point-mass mode
+    ("afe_entry", 40.0, "flightpath", 3e-7, None, "seed 001's equations vs the ECI ones, round-off; measured 6.6e-8 ft"),
+]
+
+
+@pytest.mark.parametrize("name, seconds, other, position_ft, attitude_rad, why", FLIGHTS, ids=[f[0] for f in FLIGHTS])
+def test_the_reference_flies_beside_an_independent_engine(name, seconds, other, position_ft, attitude_rad, why):
+    result = _flown(name, seconds, [other, "reference"])
+    d = result.differences[f"{other}-reference"]
+    assert np.max(d["position_error_ft"]) < position_ft, why
+    if attitude_rad is not None:
+        assert np.max(d["attitude_error_rad"]) < attitude_rad, why
+    frame = result.frames["reference"]
+    np.testing.assert_array_equal(frame["time"].to_numpy(), result.case.output_times())
+    # the gravitation each reports, at points under a micro-foot apart (hl10:
+    # 1.5e-3 ft, 5e-11 ft/s^2 of gradient): the same field
+    g_columns = [f"gravityEcef_ft_s2_{a}" for a in "XYZ"]
+    g_other, g_ref = result.frames[other][g_columns].to_numpy(), frame[g_columns].to_numpy()
+    assert np.max(np.abs(g_other - g_ref)) < 1e-9  # ft/s^2
+
+
+def test_the_reference_counts_its_steps_and_times_only_its_integration(monkeypatch):
+    # Writing a row is not timed: made to take 50 ms a row, the 6 rows'
+    # 0.3 s must be outside timing.seconds.
+    case = dataclasses.replace(load_case(ROOT / "cases" / "nesc_atmos_06.toml"), duration_s=0.5)
+    row = reference.trajectory_row
+
+    def slow_row(*args, **kwargs):
+        time.sleep(0.05)
+        return row(*args, **kwargs)
+
+    monkeypatch.setattr(reference, "trajectory_row", slow_row)
+    timing = Timing()
+    t0 = time.perf_counter()
+    frame = reference.run_reference(case, pipeline.vehicle_for(case), timing)
+    wall_s = time.perf_counter() - t0
+    assert len(frame) == len(case.output_times()) == 6
+    assert timing.steps == round(case.duration_s / case.dt_s) == 500
+    assert timing.evaluations > 0
+    assert 0.0 < timing.seconds < wall_s - 6 * 0.05, (timing.seconds, wall_s)
+
+
+def test_the_reference_stops_at_an_input_breakpoint():
+    # A step in the force at t = 0.3 s: with a stop there DOP853 integrates
+    # each side of it exactly (the solution is a polynomial on each side);
+    # stepping over it would leave an error of the order of its tolerance.
+    step_s, force_lbf = 0.3, 1.0
+
+    def force_model(air):
+        return (force_lbf if air.t_s >= step_s else 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+    r0 = 1e9  # far out: gravity and the atmosphere are nothing here
+    model = reference.ReferenceModel(ROUND.replace(gm_ft3_s2=0.0), "point", 1.0, np.eye(3), force_model, CALM, CALM)
+    y0 = reference.initial_state([r0, 0.0, 0.0], [0.0, 0.0, 0.0], np.eye(3), [0.0, 0.0, 0.0], ROUND)
+    times = [0.0, 1.0]
+    y_stop = reference.integrate(model, y0, times, 1e-6, 1e-3, breaks_s=[step_s])[-1]
+    exact = 0.5 * force_lbf * (1.0 - step_s) ** 2  # x - r0 at t = 1 s
+    assert abs(y_stop[0] - r0 - exact) < 1e-12 * r0
+    y_over = reference.integrate(model, y0, times, 1e-6, 1e-3)[-1]
+    assert abs(y_over[0] - r0 - exact) > 1e-6  # stepped over, the step is smeared
+
+
+@pytest.mark.parametrize("loads, part", [((math.nan, 0.0, 0.0, 0.0, 0.0, 0.0), "velocity eci fps"),
+                                         ((0.0, 0.0, 0.0, 0.0, math.nan, 0.0), "body rates rad s")])
+def test_a_derivative_that_is_not_finite_is_named(loads, part):
+    model = reference.ReferenceModel(ROUND, "point", 1.0, np.eye(3), lambda air: loads, CALM, CALM)
+    y0 = reference.initial_state([ROUND.semimajor_ft + 1e5, 0.0, 0.0], [100.0, 0.0, 0.0], np.eye(3), [0.1, 0.0, 0.0], ROUND)
+    with pytest.raises(NonFiniteState, match=f"the derivative of the {part} is not finite"):
+        model.rhs(0.0, y0)
