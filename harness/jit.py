@@ -26,9 +26,12 @@ import hashlib
 import os
 import shutil
 import time
+import types
 from pathlib import Path
 
 import numba
+from numba.core import serialize
+from numba.core.caching import FunctionCache
 from numba.extending import register_jitable
 
 PACKAGE = Path(__file__).resolve().parent
@@ -78,14 +81,64 @@ except OSError:
 _remove_stale(CACHE_DIR.parent)
 
 
+def _code_digest(code) -> str:
+    """sha256 of a code object's bytecode, names and constants (nested code
+    included), the same in every process (marshal's output is not: it marks
+    objects by their reference counts, and sets of strings have the process's
+    hash order)."""
+    digest = hashlib.sha256(code.co_code)
+    digest.update(repr((code.co_names, code.co_varnames, code.co_freevars)).encode())
+    for const in code.co_consts:
+        if isinstance(const, types.CodeType):
+            digest.update(_code_digest(const).encode())
+        elif isinstance(const, frozenset):
+            digest.update(repr(sorted(map(repr, const))).encode())
+        else:
+            digest.update(repr(const).encode())
+    return digest.hexdigest()
+
+
+def _closure_digest(fn) -> str:
+    """sha256 of what a closure captures, the same in every process: a
+    captured jitted function by its Python function's name, code and own
+    captures, anything else by numba's pickle of it."""
+    digest = hashlib.sha256()
+    for cell in fn.__closure__ or ():
+        value = getattr(cell.cell_contents, "py_func", cell.cell_contents)
+        if isinstance(value, types.FunctionType):
+            digest.update(f"{value.__module__}.{value.__qualname__}".encode())
+            digest.update(_code_digest(value.__code__).encode())
+            digest.update(_closure_digest(value).encode())
+        else:
+            digest.update(serialize.dumps(value))
+    return digest.hexdigest()
+
+
+class _ClosureCache(FunctionCache):
+    """numba's cache of a closure, keyed so that a new process finds it.
+    numba keys a closure on the pickle of what it captures, and a captured
+    jitted function pickles with a random uuid (numba issue #6264): each
+    process compiled the AFRC loop again (3.4 s) and added a copy to the
+    cache.  Here a captured function counts by its code; the rest of the
+    key is numba's (the signature, the machine, the closure's bytecode)."""
+
+    def _index_key(self, sig, codegen):
+        code = hashlib.sha256(self._py_func.__code__.co_code).hexdigest()
+        return (sig, codegen.magic_tuple(), (code, _closure_digest(self._py_func)))
+
+
 def njit(fn):
     """numba.njit(cache=True) with the cache in CACHE_DIR (numba reads its
     CACHE_DIR when the function is decorated; it is set for that moment only,
-    leaving a caller's own numba functions where they were)."""
+    leaving a caller's own numba functions where they were), a closure's
+    cache keyed by _ClosureCache."""
     saved = numba.config.CACHE_DIR
     numba.config.CACHE_DIR = str(CACHE_DIR)
     try:
-        return numba.njit(cache=True)(fn)
+        dispatcher = numba.njit(cache=True)(fn)
+        if fn.__closure__:
+            dispatcher._cache = _ClosureCache(fn)
+        return dispatcher
     finally:
         numba.config.CACHE_DIR = saved
 

@@ -87,3 +87,29 @@ def test_an_edited_model_runs_edited_and_a_reverted_one_runs_as_before(tmp_path)
     again = fly()
     assert changed != first  # 0.1 % of every zonal term: about 1e-5 ft of a 1 s drop
     assert again == first
+
+
+LOADS = PROBE + """
+from harness.afrc import compiled
+from harness.vehicle import tape
+kernel = compiled.kernel(tape.forces)
+print(sum(kernel.advance.stats.cache_misses.values()), sum(kernel.advance.stats.cache_hits.values()))
+"""
+
+
+def test_a_new_process_loads_the_compiled_loop_instead_of_compiling_it():
+    # numba keyed a closure's cache on the pickle of what it captures, and a
+    # captured jitted function pickles with a random uuid (numba issue
+    # #6264): every process compiled the AFRC loop again (3.4 s a run, and
+    # a new copy in the cache each time).  The first process here may
+    # compile; the second must load it.
+    def fly():
+        proc = subprocess.run([sys.executable, "-c", LOADS, str(ROOT / "cases" / "nesc_atmos_06.toml")], cwd=ROOT,
+                              capture_output=True, text=True, timeout=300)
+        assert proc.returncode == 0, proc.stderr
+        altitude, misses, hits = proc.stdout.split()[-3:]
+        return float(altitude), int(misses), int(hits)
+
+    first = fly()
+    again = fly()
+    assert again[1:] == (0, 1) and again[0] == first[0]
