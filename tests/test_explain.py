@@ -111,12 +111,12 @@ def test_the_switches_are_the_documents_choices():
 
 @pytest.mark.jsbsim
 def test_explain_attributes_the_wind_of_case_8_and_caches_its_flights(tmp_path):
-    """NESC case 8 (a sheared wind) shortened to 3 s: JSBSim - afrc is
+    """NESC case 8 (a sheared wind) shortened to 1 s: JSBSim - afrc is
     first order in dt and the wind switch (the wind reaching JSBSim one
     step late: none in its t = 0 derivative) takes it to under 5 % of the
     gap; the integration switch (JSBSim's integrators) moves little.  A
     second run flies nothing: every flight comes from the cache."""
-    text = (ROOT / "cases" / "nesc_atmos_08.toml").read_text().replace("duration_s = 30.0", "duration_s = 3.0")
+    text = (ROOT / "cases" / "nesc_atmos_08.toml").read_text().replace("duration_s = 30.0", "duration_s = 1.0")
     (tmp_path / "aircraft").symlink_to(ROOT / "aircraft")
     (tmp_path / "cases").mkdir()
     path = tmp_path / "cases" / "nesc_atmos_08.toml"

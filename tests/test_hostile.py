@@ -313,10 +313,13 @@ def _long_jsbsim_run(project):
     import sys
     import time
 
-    _case(project, "duration_s = 1.0", "duration_s = 30.0")
-    path = _case(project, "dt_s = 0.001 ", "dt_s = 0.000001 ")  # 3e7 steps: over a minute of JSBSim
+    # its own file: c.toml stays the short case the test flies afterwards
+    text = (project / "cases" / "c.toml").read_text()
+    assert "duration_s = 1.0" in text and "dt_s = 0.001 " in text
+    path = project / "cases" / "long.toml"
+    path.write_text(text.replace("duration_s = 1.0", "duration_s = 30.0", 1).replace("dt_s = 0.001 ", "dt_s = 0.000001 ", 1))  # 3e7 steps: over a minute of JSBSim
     env = {"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"}
-    proc = subprocess.Popen([sys.executable, "-m", "harness", "run", path, "--engines", "jsbsim", "--out", str(project / "out")],
+    proc = subprocess.Popen([sys.executable, "-m", "harness", "run", str(path), "--engines", "jsbsim", "--out", str(project / "out")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     deadline = time.monotonic() + 60.0
     while time.monotonic() < deadline:
