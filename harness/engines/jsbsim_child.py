@@ -1,0 +1,161 @@
+"""JSBSim's side of the JSBSim engine (harness.engines.jsbsim): the process
+that flies the case in JSBSim and reads its properties, nothing more.
+
+Run as `python -m harness.engines.jsbsim_child OUT`: reads the pickled
+(case, planet file text, initial body rates relative to ECEF) on stdin,
+writes the pickled JSBSim readings of every output time to OUT, and one
+JSON line (timing, mass properties) on stdout.  It imports numpy, jsbsim
+and harness.case alone: the trajectory columns, the geodesy and the checks
+are the parent's, so a flight does not pay for numba and pandas twice
+(0.94 s of imports before, 0.24 s now).
+"""
+
+from __future__ import annotations
+
+import json
+import pickle
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from harness.case import JSBSIM_INTEGRATORS, Case
+from harness.childio import die_with_parent, stdout_to_stderr
+
+INTEGRATOR_PROPERTIES = {
+    "rate_rotational": "simulation/integrator/rate/rotational",
+    "rate_translational": "simulation/integrator/rate/translational",
+    "position_rotational": "simulation/integrator/position/rotational",
+    "position_translational": "simulation/integrator/position/translational",
+}
+# What the parent builds a trajectory row from (harness.engines.jsbsim._row),
+# read at every output time
+_XYZ = [f"{p}-{k}-{u}" for p, u in (("position/ecef", "ft"), ("velocities/eci", "fps"), ("velocities/ecef", "fps")) for k in "xyz"]
+PROPERTIES = tuple(_XYZ + [
+    "simulation/sim-time-sec", "velocities/pi-rad_sec", "velocities/qi-rad_sec", "velocities/ri-rad_sec",
+    "forces/fbx-weight-lbs", "forces/fby-weight-lbs", "forces/fbz-weight-lbs", "inertia/mass-slugs", "position/epa-rad",
+    "aero/qbar-psf", "aero/alpha-rad", "aero/beta-rad", "velocities/vt-fps", "velocities/mach",
+    "velocities/p-aero-rad_sec", "velocities/q-aero-rad_sec", "velocities/r-aero-rad_sec", "atmosphere/rho-slugs_ft3",
+    "position/h-sl-ft", "atmosphere/T-R", "atmosphere/P-psf", "atmosphere/a-fps",
+    "forces/fbx-aero-lbs", "forces/fby-aero-lbs", "forces/fbz-aero-lbs",
+    "moments/l-aero-lbsft", "moments/m-aero-lbsft", "moments/n-aero-lbsft",
+    "forces/fbx-external-lbs", "forces/fby-external-lbs", "forces/fbz-external-lbs",
+    "moments/l-external-lbsft", "moments/m-external-lbsft", "moments/n-external-lbsft",
+    "position/lat-geod-deg", "position/geod-alt-ft", "attitude/phi-deg", "attitude/theta-deg", "attitude/psi-deg",
+])
+
+
+class JSBSimError(RuntimeError):
+    pass
+
+
+def _reading(fdm) -> dict:
+    """The properties of PROPERTIES and JSBSim's ECEF->body matrix, now."""
+    out = {p: fdm[p] for p in PROPERTIES}
+    out["Tec2b"] = np.asarray(fdm.get_propagate().get_Tec2b())
+    return out
+
+
+def _finite(reading: dict) -> bool:
+    """Position, velocity and attitude finite: a flight stops at the first
+    reading that is not, which the parent names (harness.engines.jsbsim)."""
+    return bool(np.all(np.isfinite([reading[p] for p in _XYZ[:6]])) and np.all(np.isfinite(reading["Tec2b"])))
+
+
+def _set_wind(fdm, case: Case) -> None:
+    north, east, down = case.wind.ned_fps(fdm["position/geod-alt-ft"])
+    fdm["atmosphere/wind-north-fps"] = north
+    fdm["atmosphere/wind-east-fps"] = east
+    fdm["atmosphere/wind-down-fps"] = down
+
+
+def _set_inputs(fdm, case: Case, t_s: float) -> None:
+    for s in case.inputs:
+        fdm[s.property] = s.at(t_s)
+
+
+def fly(case: Case, planet_xml: str, w_eb_rad_s) -> tuple[list[dict], dict]:
+    """Fly the case in this process: (the readings at each output time up to
+    the first that is not finite, info dict).  `w_eb_rad_s`: the initial body
+    rates relative to ECEF (ic/p-rad_sec is Earth-relative)."""
+    import jsbsim
+
+    fdm = jsbsim.FGFDMExec(str(case.root), None)
+    fdm.set_debug_level(0)
+    with tempfile.TemporaryDirectory() as tmp:
+        planet_file = Path(tmp) / "planet.xml"
+        planet_file.write_text(planet_xml)
+        if not fdm.load_planet(str(planet_file), False):
+            raise JSBSimError("JSBSim refused the case's planet")
+    if not fdm.load_model(case.vehicle):
+        raise JSBSimError(f"JSBSim could not load aircraft/{case.vehicle}/{case.vehicle}.xml")
+    fdm["simulation/gravity-model"] = 0 if case.gravity == "point" else 1
+    fdm.set_dt(case.dt_s)
+    ini = case.initial
+    fdm["ic/terrain-elevation-ft"] = 0.0
+    fdm["ic/h-agl-ft"] = ini.alt_gd_ft  # before the latitude: docs/jsbsim.md
+    fdm["ic/lat-geod-deg"] = ini.lat_gd_deg
+    fdm["ic/long-gc-deg"] = ini.lon_deg
+    fdm["ic/phi-deg"], fdm["ic/theta-deg"], fdm["ic/psi-true-deg"] = ini.roll_deg, ini.pitch_deg, ini.yaw_deg
+    keys = ("ic/u-fps", "ic/v-fps", "ic/w-fps") if ini.velocity_frame == "body" else ("ic/vn-fps", "ic/ve-fps", "ic/vd-fps")
+    for key, value in zip(keys, ini.velocity_fps):
+        fdm[key] = value
+    fdm["ic/p-rad_sec"], fdm["ic/q-rad_sec"], fdm["ic/r-rad_sec"] = (float(w) for w in w_eb_rad_s)
+    wind0 = case.wind.ned_fps(ini.alt_gd_ft)
+    fdm["atmosphere/wind-north-fps"], fdm["atmosphere/wind-east-fps"], fdm["atmosphere/wind-down-fps"] = wind0
+    _set_inputs(fdm, case, 0.0)
+    if not fdm.run_ic():
+        raise JSBSimError("JSBSim's run_ic failed")
+    for key, name in case.integrators.jsbsim.items():  # after run_ic, which resets them
+        fdm[INTEGRATOR_PROPERTIES[key]] = JSBSIM_INTEGRATORS.index(name)
+    info = {
+        "mass_slug": fdm["inertia/mass-slugs"],
+        "cg_in": [fdm["inertia/cg-x-in"], fdm["inertia/cg-y-in"], fdm["inertia/cg-z-in"]],
+        "inertia_slug_ft2": np.asarray(fdm.get_mass_balance().get_J()).tolist(),
+        "jsbsim_version": jsbsim.__version__,
+    }
+    readings = [_reading(fdm)]
+    every = case.steps_per_output
+    times = case.output_times()
+    seconds = 0.0
+    # run_ic clears the wind: set it again; a steady wind then stays, a
+    # sheared one follows the height before every step
+    _set_wind(fdm, case)
+    sheared = any(case.wind.shear_fps_per_ft)
+    for k in range(len(times) - 1):
+        if not _finite(readings[-1]):
+            break
+        t0 = time.perf_counter()
+        for j in range(every):
+            if sheared:
+                _set_wind(fdm, case)
+            # run() advances the clock and propagates first, then computes the
+            # forces at the new state and time (FGFDMExec::Run): the inputs set
+            # now act at the end of this step, as FGScript's would
+            _set_inputs(fdm, case, (k * every + j + 1) * case.dt_s)
+            fdm.run()
+        seconds += time.perf_counter() - t0
+        readings.append(_reading(fdm))
+    info["seconds"] = seconds
+    info["steps"] = every * (len(readings) - 1)
+    return readings, info
+
+
+def main(out_path: str) -> int:
+    die_with_parent()
+    case, planet_xml, w_eb_rad_s = pickle.loads(sys.stdin.buffer.read())
+    with stdout_to_stderr():
+        try:
+            readings, info = fly(case, planet_xml, w_eb_rad_s)
+        except JSBSimError as exc:
+            print(f"{exc}", file=sys.stderr)
+            return 1
+        Path(out_path).write_bytes(pickle.dumps(readings))  # a file of the parent's, read after this process ends
+    print(json.dumps(info))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1]))
