@@ -14,9 +14,24 @@ immutable `Vehicle` (harness.vehicle.loader).
   check      JSBSim itself loads the file (harness check)
 """
 
-from harness.vehicle.functions import ENGINE_PROPERTIES
-from harness.vehicle.loader import load_vehicle
-from harness.vehicle.model import Loads, Vehicle
-from harness.vehicle.xml import VehicleError
+import importlib
 
-__all__ = ["ENGINE_PROPERTIES", "Loads", "Vehicle", "VehicleError", "load_vehicle"]
+# Each name from its module on first use (PEP 562): the JSBSim children and
+# `harness check` import harness.vehicle.check, which must not load the
+# reader and numba with the package (0.42 s a process).
+_EXPORTS = {
+    "ENGINE_PROPERTIES": "harness.vehicle.functions",
+    "load_vehicle": "harness.vehicle.loader",
+    "Loads": "harness.vehicle.model",
+    "Vehicle": "harness.vehicle.model",
+    "VehicleError": "harness.vehicle.xml",
+}
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    if name not in _EXPORTS:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(_EXPORTS[name]), name)
+    globals()[name] = value
+    return value

@@ -39,7 +39,7 @@ def check_loads(root: Path, name: str) -> LoadedVehicle:
     """Load aircraft/<name>/<name>.xml under `root` in JSBSim, in a child process."""
     env = child_environment()
     # the child must import this very package, wherever it was run from
-    package_parent = str(Path(__file__).resolve().parent.parent)
+    package_parent = str(Path(__file__).resolve().parent.parent.parent)
     env["PYTHONPATH"] = package_parent + os.pathsep + env.get("PYTHONPATH", "")
     try:
         proc = subprocess.run(
