@@ -290,6 +290,7 @@ def test_unknown_integrator():
         integrator.Integrator(params(ROUND), 0.01, "euler")
 
 
+@pytest.mark.slow  # flights at several steps (8 s); CI runs it (pytest -m slow)
 def test_derived_rates_against_finite_differences_of_the_trajectory(root):
     # h-dot (eqs. (182), (184)) and the lv Euler-angle rates (eqs. (179)-(181))
     # against a five-point central difference of the flown h and Euler

@@ -109,6 +109,7 @@ def test_the_switches_are_the_documents_choices():
         assert derivc.airmass(x, params.constants())[0][0] == pytest.approx(held, abs=1e-15)
 
 
+@pytest.mark.slow  # end to end through the command line; CI runs it (pytest -m slow)
 @pytest.mark.jsbsim
 def test_explain_attributes_the_wind_of_case_8_and_caches_its_flights(tmp_path):
     """NESC case 8 (a sheared wind) shortened to 1 s: JSBSim - afrc is

@@ -69,6 +69,7 @@ def test_a_tightened_tolerance_fails(project):
     assert [t.get("name") for t in failures] == ["afrc_vs_truth_position"]
 
 
+@pytest.mark.slow  # end to end through the command line; CI runs it (pytest -m slow)
 def test_a_baseline_regression_fails(project, tmp_path):
     baseline = tmp_path / "baseline"
     proc = run_cli("gate", str(project / "cases"), "--update-baseline", str(baseline))

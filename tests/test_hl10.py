@@ -212,6 +212,7 @@ def _differences(a, r):
     return float(np.max(np.linalg.norm(pos, axis=1))), float(np.max(np.degrees(rotations.attitude_error_rad(qa, qr))))
 
 
+@pytest.mark.slow  # flights at several steps (8 s); CI runs it (pytest -m slow)
 def test_afrc_against_the_reference_is_second_order():
     # The whole 120 s (drop, doublet, push-over, burnout, coast), compared
     # every 1 s.  Measured at the case's dt = 0.005 s: 0.0813 ft (at 120 s)

@@ -88,6 +88,7 @@ def test_run_with_a_recorded_csv(project, tmp_path):
     assert "/recorded/mysim/attitude/eulerAngle_deg" not in rec.entities
 
 
+@pytest.mark.slow  # end to end through the command line; CI runs it (pytest -m slow)
 def test_gate_and_report_with_a_recorded_engine(project, tmp_path):
     recorded = '\n[[recorded]]\nname = "mysim"\npath = "../mysim.csv"\nlabel = "my simulator"\n'
     tolerances = ('\n[tolerances.mysim_altitude]\npair = "afrc-mysim"\nquantity = "altitude_ft"\nlimit = LIMIT\n'

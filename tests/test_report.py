@@ -102,6 +102,7 @@ def test_the_markdown_has_the_same_sections_and_its_plots(report):
         assert link.startswith("plots/") and (out / link).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.slow  # end to end through the command line; CI runs it (pytest -m slow)
 def test_a_bad_case_is_named_and_the_others_still_reported(tmp_path):
     project = _project(tmp_path)
     (project / "cases" / "nesc_atmos_09.toml").unlink()  # one good case is enough here
@@ -116,6 +117,7 @@ def test_a_bad_case_is_named_and_the_others_still_reported(tmp_path):
     assert '<h2 id="case-nesc_atmos_01">' in text and "unusable input" in text
 
 
+@pytest.mark.slow  # end to end through the command line; CI runs it (pytest -m slow)
 def test_an_entry_case_shows_heating_and_loads(tmp_path):
     (tmp_path / "aircraft").symlink_to(ROOT / "aircraft")
     (tmp_path / "cases").mkdir()
