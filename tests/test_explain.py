@@ -153,9 +153,10 @@ def test_explain_attributes_the_wind_of_case_8_and_caches_its_flights(tmp_path):
     assert json.loads((out / "explain.json").read_text()) == result
 
 
-def test_an_unknown_pair_is_unusable_input():
+def test_an_unknown_pair_is_unusable_input(tmp_path):
+    # from another folder: the default cache (out/explain-cache) is made before the pair is judged
     done = subprocess.run([sys.executable, "-m", "harness", "explain", str(ROOT / "cases" / "nesc_atmos_06.toml"), "--pair", "afrc-reference"],
-                          capture_output=True, text=True, cwd=ROOT, timeout=120)
+                          capture_output=True, text=True, cwd=tmp_path, timeout=120)
     assert done.returncode == 2 and "afrc-jsbsim" in done.stderr and "Traceback" not in done.stderr
 
 
