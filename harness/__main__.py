@@ -2,7 +2,11 @@
 first (the command line's imports take about a second), then the command
 line (harness/cli.py)."""
 
-from harness import interrupts
+import time
+
+STARTED_S = time.perf_counter()  # harness bench's "import" phase counts from here
+
+from harness import interrupts  # noqa: E402 (after the clock starts)
 
 
 def entry() -> None:

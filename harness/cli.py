@@ -292,20 +292,44 @@ def _max_cell(value: float) -> str:
 _SUMMARY = ("position_error_ft", "altitude_ft", "latitude_ft", "longitude_ft", "attitude_error_rad", "gravity_magnitude_ftps2")
 
 
+def _started_s() -> float | None:
+    """When this process's `harness` command started (harness/__main__.py),
+    under either name it runs by; None when the command line is called in
+    a process that did not start there."""
+    for name in ("harness.__main__", "__main__"):
+        started = getattr(sys.modules.get(name), "STARTED_S", None)
+        if started is not None:
+            return started
+    return None
+
+
 def _bench(args) -> int:
     import tempfile
     import time
 
+    t_import = time.perf_counter()
     from harness.pipeline import compare_flown, fly, provenance
     from harness.sinks.files import write_outputs
 
+    started = _started_s()
+    phases = {"import": time.perf_counter() - (started if started is not None else t_import)}
+    t0 = time.perf_counter()
     loaded = _load_or_complain("bench", args)
     if loaded is None:
         return EXIT_BAD_INPUT
+    phases["load"] = time.perf_counter() - t0
     case, vehicle, names = loaded
     best, result = {}, None
-    for _ in range(args.repeat):
-        result = fly(case, vehicle, names)
+    marks = {}
+
+    def mark(name, frame, timing, error):  # the first run's wall time of each engine, its own imports and child included
+        marks[name] = time.perf_counter() - marks[name] if name in marks else time.perf_counter()
+
+    for k in range(args.repeat):
+        marks.clear()
+        result = fly(case, vehicle, names, on_engine=mark if k == 0 else None)
+        if k == 0:
+            phases.update({f"engine {name}": seconds for name, seconds in marks.items()})
         if result.failures:
             _error("bench", f"{case.name}: {result.failure}")
             return EXIT_RUN_FAILED
@@ -315,11 +339,20 @@ def _bench(args) -> int:
     overhead_s = float("inf")
     result.provenance = provenance(case)
     with tempfile.TemporaryDirectory() as tmp:
-        for _ in range(max(2, args.repeat)):  # the first pays the one-time imports (rerun: ~0.3 s)
+        for k in range(max(2, args.repeat)):  # the first pays the one-time imports (rerun: ~0.3 s)
             t0 = time.perf_counter()
             compare_flown(result, vehicle)
-            write_outputs(result, Path(tmp), recording=not args.no_recording)
-            overhead_s = min(overhead_s, time.perf_counter() - t0)
+            t1 = time.perf_counter()
+            write_outputs(result, Path(tmp), recording=False)
+            t2 = time.perf_counter()
+            if not args.no_recording:
+                from harness.sinks.recording import write_recording
+
+                write_recording(Path(tmp) / "run.rrd", result)
+            t3 = time.perf_counter()
+            overhead_s = min(overhead_s, t3 - t0)
+            if k == 0:  # as a run pays them
+                phases.update({"compare": t1 - t0, "files": t2 - t1, "recording": t3 - t2})
     simulation_s = sum(t.seconds for t in best.values())
     report = {
         "case": case.name,
@@ -328,6 +361,8 @@ def _bench(args) -> int:
         "engines": {n: {"us_per_step": t.us_per_step, "evaluations": t.evaluations, "seconds": t.seconds} for n, t in best.items()},
         "overhead_seconds": overhead_s,
         "overhead_fraction": overhead_s / simulation_s if simulation_s else float("nan"),
+        # the first run of the case as `harness run` pays it, phase by phase (s)
+        "phases_s": phases,
     }
     if "afrc" in best and "jsbsim" in best:
         report["afrc_over_jsbsim"] = best["afrc"].us_per_step / best["jsbsim"].us_per_step
@@ -340,6 +375,8 @@ def _bench(args) -> int:
         if "afrc_over_jsbsim" in report:
             print(f"  afrc / jsbsim per step: {report['afrc_over_jsbsim']:.2f}")
         print(f"  harness overhead (compare, parquet, Rerun): {overhead_s:.3f} s = {100 * report['overhead_fraction']:.1f} % of the simulation time")
+        print("  the first run, by phase: " + ", ".join(f"{name} {seconds:.2f} s" for name, seconds in phases.items())
+              + f"; {sum(phases.values()):.2f} s in all")
     return EXIT_OK
 
 

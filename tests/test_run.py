@@ -118,6 +118,11 @@ def test_bench_json():
     assert result["overhead_seconds"] > 0.0 and result["overhead_fraction"] == pytest.approx(result["overhead_seconds"] / simulated_s, rel=1e-12)
     assert result["engines"]["afrc"]["evaluations"] == 30001  # one DERIVC call a step, plus the seed
     assert 0.0 < result["engines"]["afrc"]["us_per_step"] < 1e4
+    # the first run as `harness run` pays it: every phase, each engine's wall time holding its integration
+    phases = result["phases_s"]
+    assert list(phases) == ["import", "load", "engine afrc", "compare", "files", "recording"]
+    assert all(seconds > 0.0 for seconds in phases.values()), phases
+    assert phases["engine afrc"] >= result["engines"]["afrc"]["seconds"]
 
 
 def test_atomic_write_leaves_nothing_on_failure(tmp_path):
