@@ -59,7 +59,7 @@ class ReferenceModel:
         earth_angle = self.planet.rotation_rad_s * t
         T_eci2ecef = rotations.T_eci2ecef(earth_angle)
         r_ecef = T_eci2ecef @ r_eci
-        v_rel_ecef = T_eci2ecef @ (v_eci - np.cross(self.omega_eci, r_eci))
+        v_rel_ecef = T_eci2ecef @ (v_eci - _cross(self.omega_eci, r_eci))
         r_ft, lat_gc, lon = (float(v) for v in geodesy.geocentric(r_ecef))
         h_ft = r_ft - float(geodesy.local_radius(lat_gc, self.planet))
         wind_ecef = np.zeros(3)
@@ -90,7 +90,7 @@ class ReferenceModel:
         g_ecef = gravity.gravity_ecef(r_ecef, self.planet, self.gravity_model)
         a_eci = T_eci2b.T @ (np.array([fx, fy, fz]) / self.mass) + T_eci2ecef.T @ g_ecef
         if self.point_mass is None:
-            w_dot = np.linalg.solve(self.J, np.array([mx, my, mz]) - np.cross(w, self.J @ w))
+            w_dot = np.linalg.solve(self.J, np.array([mx, my, mz]) - _cross(w, self.J @ w))
             ydot = np.concatenate([v_eci, a_eci, rotations.quat_rates(q, w), w_dot])
         else:
             ydot = np.concatenate([v_eci, a_eci])
@@ -115,6 +115,13 @@ class ReferenceModel:
             for name, part in _STATE_PARTS:
                 require_finite(t, "the derivative of the ", **{name: ydot[part]})
         return ydot
+
+
+def _cross(a, b) -> np.ndarray:
+    """a x b of two 3-vectors in numpy.cross's own arithmetic (the same
+    products and differences, the same bits) without its axis handling,
+    which was a sixth of the right-hand side's time."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 # y's parts: ECI position, ECI velocity, q_eci2b, inertial body rates

@@ -20,7 +20,16 @@ GIMBAL_LOCK_COS2 = 1.0e-14
 
 
 def _matrix(rows):
-    """Stack nested lists of broadcastable arrays into (..., 3, 3)."""
+    """Stack nested lists of broadcastable arrays into (..., 3, 3).  Nine
+    scalars are one matrix, built at once: the reference engine's
+    right-hand side makes three a call, and the broadcasting path cost it
+    40 % of its time (the values are placed, not computed: the same bits)."""
+    try:
+        one = np.array(rows, dtype=float)
+    except ValueError:  # arrays of several shapes: broadcast below
+        one = None
+    if one is not None and one.shape == (3, 3):
+        return one
     rows = [[np.asarray(e, dtype=float) for e in row] for row in rows]
     shape = np.broadcast_shapes(*(e.shape for row in rows for e in row))
     return np.stack([np.stack([np.broadcast_to(e, shape) for e in row], axis=-1) for row in rows], axis=-2)
