@@ -57,3 +57,13 @@ def test_a_listing_matches_its_mutant_alone():
     assert tool._listing([entry], mutant) is entry
     other = tool.Mutant("m", entry["operator"], 1, 6, "a = b + c", diff="--- a/x.py\n+++ b/x.py\n-a = b + c\n+a = b * c\n")
     assert tool._listing([entry], other) is None
+
+
+def test_mutants_inside_an_annotation_are_left_out_and_no_others():
+    tool = _tool()
+    source = "from __future__ import annotations\n\ndef f(x: dict | None = None) -> int | None:\n    return {1} | {2}\n"
+    spans = tool.annotation_spans(source)
+    inside = lambda pos: any(start <= pos < end for start, end in spans)
+    assert inside((3, 14)) and inside((3, 36))  # the two annotations' `|`
+    assert not inside((4, 15))  # a set union runs
+    assert tool.annotation_spans(source.replace("from __future__ import annotations\n", "")) == []  # evaluated there

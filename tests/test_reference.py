@@ -73,6 +73,25 @@ def test_the_reference_flies_beside_an_independent_engine(name, seconds, other, 
     assert np.max(np.abs(g_other - g_ref)) < 1e-9  # ft/s^2
 
 
+def test_at_rest_in_the_air_the_angles_are_zero_as_jsbsim_has_them():
+    # NESC case 1 at t = 0: no air velocity, so atan2 has no angle to give;
+    # JSBSim (FGAuxiliary) reports alpha = beta = 0 there, and so must the
+    # reference (TP eqs. (19), (199) with their guards)
+    result = _flown("nesc_atmos_01", 0.1, ["reference", "jsbsim"])
+    for engine in ("reference", "jsbsim"):
+        first = result.frames[engine].iloc[0]
+        assert first["trueAirspeed_ft_s"] == 0.0 and first["alpha_deg"] == 0.0 and first["beta_deg"] == 0.0, engine
+
+
+def test_the_reference_with_jsbsims_integrators_reports_the_output_times():
+    # reference_method = "jsbsim" (harness explain's emulation) steps at dt_s
+    # and reports a row every steps_per_output steps: at the case's times
+    case = dataclasses.replace(load_case(ROOT / "cases" / "nesc_atmos_06.toml"), duration_s=0.5)
+    case = dataclasses.replace(case, integrators=dataclasses.replace(case.integrators, reference_method="jsbsim"))
+    frame = reference.run_reference(case, pipeline.vehicle_for(case))
+    np.testing.assert_array_equal(frame["time"].to_numpy(), case.output_times())
+
+
 def test_the_reference_counts_its_steps_and_times_only_its_integration(monkeypatch):
     # Writing a row is not timed: made to take 50 ms a row, the 6 rows'
     # 0.3 s must be outside timing.seconds.

@@ -28,6 +28,7 @@ listing or a time limit reached, 2 bad arguments.
 from __future__ import annotations
 
 import argparse
+import ast
 import json
 import os
 import random
@@ -111,6 +112,26 @@ def _listing(listed: list[dict], mutant: Mutant) -> dict | None:
     return None
 
 
+def annotation_spans(source: str) -> list[tuple[tuple[int, int], tuple[int, int]]]:
+    """(start, end) (line, column) of every annotation, if the module never
+    evaluates them (from __future__ import annotations): a mutant there
+    cannot change what runs."""
+    tree = ast.parse(source)
+    lazy = any(isinstance(n, ast.ImportFrom) and n.module == "__future__" and any(a.name == "annotations" for a in n.names)
+               for n in tree.body)
+    if not lazy:
+        return []
+    nodes = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.arg) and node.annotation is not None:
+            nodes.append(node.annotation)
+        elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and node.returns is not None:
+            nodes.append(node.returns)
+        elif isinstance(node, ast.AnnAssign):
+            nodes.append(node.annotation)
+    return [((n.lineno, n.col_offset), (n.end_lineno, n.end_col_offset)) for n in nodes]
+
+
 def _sample(items: list, n: int, seed: int, module: str) -> list:
     """n items drawn without replacement, the same for the same seed, module
     and source; all of them for n = 0."""
@@ -154,7 +175,9 @@ def run_module(name: str, spec: dict, config: dict, args, deadline: float) -> Mo
         subprocess.run([sys.executable, "-m", "cosmic_ray.cli", "init", str(cr_config), str(session)], cwd=tree, env=env, check=True, capture_output=True)
 
         excluded = [re.compile(p) for p in config.get("operators", {}).get("exclude", [])]
-        source_lines = (tree / spec["path"]).read_text().splitlines()
+        source = (tree / spec["path"]).read_text()
+        source_lines = source.splitlines()
+        annotations = annotation_spans(source)
         listed = [e for e in config.get("equivalent", []) if e["module"] == name]
         present = {line.strip() for line in source_lines}
         run.stale = [e for e in listed if e["line"].strip() not in present]
@@ -162,7 +185,8 @@ def run_module(name: str, spec: dict, config: dict, args, deadline: float) -> Mo
             candidates = []
             for item in db.work_items:
                 mutation = item.mutations[0]
-                if any(p.search(mutation.operator_name) for p in excluded):
+                inside = any(start <= tuple(mutation.start_pos) < end for start, end in annotations)
+                if inside or any(p.search(mutation.operator_name) for p in excluded):
                     db.set_result(item.job_id, WorkResult(worker_outcome=WorkerOutcome.SKIPPED))
                     continue
                 line_no, column = mutation.start_pos
