@@ -64,18 +64,25 @@ def analytic_position(t):
     return R0_FT * (math.cos(n * t) * e1 + math.sin(n * t) * e2)
 
 
+def _orbit_errors(method: str) -> tuple[list[float], list[int]]:
+    """|r - analytic| after one orbit at 2719, 5437 and 10874 steps of
+    `method`, and the derivative evaluations each took."""
+    p = params(ROUND)
+    x0 = kepler_start(p)
+    errors, evaluations = [], []
+    for n in (2719, 5437, 10874):
+        x, integ = fly(x0, p, PERIOD_S / n, n, method)
+        evaluations.append(integ.evaluations)
+        errors.append(np.linalg.norm(conversions.physical_state(x, p)["r_ecef_ft"] - analytic_position(PERIOD_S)))
+    return errors, evaluations
+
+
 def test_kepler_orbit_second_order_convergence_of_the_tp_integrator():
     # The TP's modified RK2 over one orbit (point gravity, no atmosphere):
     # the error against the analytic orbit must fall 4x when dt halves.
     # Measured: 122.7, 30.7, 7.67 ft at 2719, 5437, 10874 steps.
-    p = params(ROUND)
-    x0 = kepler_start(p)
-    errors = []
-    for n in (2719, 5437, 10874):
-        x, integ = fly(x0, p, PERIOD_S / n, n, "tp_rk2")
-        assert integ.evaluations == n + 1  # one DERIVC call a step, plus the seed
-        r = conversions.physical_state(x, p)["r_ecef_ft"]
-        errors.append(np.linalg.norm(r - analytic_position(PERIOD_S)))
+    errors, evaluations = _orbit_errors("tp_rk2")
+    assert evaluations == [n + 1 for n in (2719, 5437, 10874)]  # one DERIVC call a step, plus the seed
     assert 3.8 < errors[0] / errors[1] < 4.2 and 3.8 < errors[1] / errors[2] < 4.2
     assert errors[1] < 40.0  # ft after 26 million ft of flight at dt = 1 s
 
@@ -85,13 +92,8 @@ def test_kepler_orbit_second_order_convergence_of_the_midpoint_rk2():
     # the same orbit: its error falls 4x when dt halves, and it differs from
     # the TP's modified RK2 (which shares its order but not its constant).
     # Measured: 81.78, 20.45, 5.11 ft at 2719, 5437, 10874 steps.
-    p = params(ROUND)
-    x0 = kepler_start(p)
-    errors = []
-    for n in (2719, 5437, 10874):
-        x, integ = fly(x0, p, PERIOD_S / n, n, "rk2")
-        assert integ.evaluations == 2 * n
-        errors.append(np.linalg.norm(conversions.physical_state(x, p)["r_ecef_ft"] - analytic_position(PERIOD_S)))
+    errors, evaluations = _orbit_errors("rk2")
+    assert evaluations == [2 * n for n in (2719, 5437, 10874)]
     assert 3.9 < errors[0] / errors[1] < 4.1 and 3.9 < errors[1] / errors[2] < 4.1
     assert 20.0 < errors[1] < 21.0  # ft: the TP's modified RK2 makes 30.7 ft here
 
