@@ -191,16 +191,16 @@ def run_module(name: str, spec: dict, config: dict, args, deadline: float) -> Mo
                     continue
                 line_no, column = mutation.start_pos
                 mutant = Mutant(name, mutation.operator_name, line_no, column, source_lines[line_no - 1].strip())
-                candidates.append((line_no, column, mutant.operator, mutation.occurrence, item.job_id, mutant))
-            candidates.sort()
+                candidates.append(((line_no, column, mutant.operator, mutation.occurrence), item.job_id, mutant))
+            candidates.sort(key=lambda c: c[0])  # by place in the file: (operator, occurrence) is unique
             run.total = len(candidates)
             if args.survivors is not None:  # the survivors of an earlier run, wherever their lines are now
                 again = {(m["operator"], m["line"], m["column"]) for m in args.survivors if m["module"] == name}
-                chosen = {c[4] for c in candidates if (c[5].operator, c[5].line, c[5].column) in again}
+                chosen = {job_id for _, job_id, m in candidates if (m.operator, m.line, m.column) in again}
             else:
-                chosen = {c[4] for c in _sample(candidates, args.per_module, args.seed, name)}
+                chosen = {job_id for _, job_id, _m in _sample(candidates, args.per_module, args.seed, name)}
             by_id = {}
-            for *_, job_id, mutant in candidates:
+            for _, job_id, mutant in candidates:
                 if job_id in chosen:
                     run.mutants.append(mutant)
                     by_id[job_id] = mutant
