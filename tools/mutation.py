@@ -278,7 +278,11 @@ def main(argv=None) -> int:
                         help="run again only the mutants that survived (or erred) in an earlier run's --json")
     args = parser.parse_args(argv)
     if args.survivors is not None:
-        args.survivors = [m for m in json.loads(args.survivors.read_text()) if m["outcome"] in ("survived", "error")]
+        try:
+            earlier = json.loads(args.survivors.read_text())
+            args.survivors = [{k: m[k] for k in ("module", "operator", "line", "column")} for m in earlier if m["outcome"] in ("survived", "error")]
+        except (OSError, ValueError, TypeError, KeyError) as exc:
+            parser.error(f"--survivors {args.survivors}: not the --json of an earlier run ({type(exc).__name__}: {exc})")
     if args.per_module < 0 or args.jobs < 1 or args.time_limit <= 0:
         parser.error("--per-module must be >= 0, --jobs >= 1, --time-limit > 0")
 
