@@ -22,7 +22,8 @@ tests run with numba's JIT off: the compiled kernels are the same source
 (harness.jit's `shared` functions), the compiled-against-source pin tests
 hold the compiled code to it, and a compile per mutant would cost ~11 s.
 Exit status: 0 all killed or listed, 1 a survivor, an error, a stale
-listing or a time limit reached, 2 bad arguments.
+listing or a time limit reached, 2 bad arguments, 130 interrupted (Ctrl-C
+or SIGTERM: the running tests are killed, the copies removed).
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 import tomllib
 from concurrent.futures import ThreadPoolExecutor
@@ -98,6 +100,41 @@ def _environment(tree: Path) -> dict:
     return env
 
 
+# Ctrl-C or SIGTERM: every running child's process group is killed, and each
+# module stops where it is (its copy of the tree is still removed)
+_RUNNING: set = set()
+_INTERRUPTED = threading.Event()
+
+
+def _interrupt(signum, frame) -> None:
+    _INTERRUPTED.set()
+    for process in list(_RUNNING):
+        try:
+            os.killpg(process.pid, signal.SIGKILL)
+        except OSError:
+            pass
+
+
+def _run(command: list[str], cwd: Path, env: dict, timeout: float | None = None) -> tuple[int, str, str]:
+    """(exit status, stdout, stderr) of `command` in its own process group,
+    which a timeout or an interrupt kills whole (pytest, cosmic-ray and the
+    JSBSim children under them).  TimeoutExpired after killing it."""
+    process = subprocess.Popen(command, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    _RUNNING.add(process)
+    try:
+        if _INTERRUPTED.is_set():
+            _interrupt(None, None)
+        try:
+            stdout, stderr = process.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.communicate()
+            raise
+        return process.returncode, stdout, stderr
+    finally:
+        _RUNNING.discard(process)
+
+
 def _test_command(tests: list[str]) -> list[str]:
     return [sys.executable, "-m", "pytest", "-x", "-q", "--no-header", "-p", "no:randomly", "-p", "no:cacheprovider", *tests]
 
@@ -156,10 +193,13 @@ def run_module(name: str, spec: dict, config: dict, args, deadline: float) -> Mo
 
         command = _test_command(spec["tests"])
         baseline_start = time.monotonic()
-        baseline = subprocess.run(command, cwd=tree, env=env, capture_output=True, text=True)
+        status, stdout, _ = _run(command, tree, env)
         baseline_s = time.monotonic() - baseline_start
-        if baseline.returncode != 0:
-            run.error = "the unmutated tests fail:\n" + baseline.stdout[-2000:]
+        if _INTERRUPTED.is_set():
+            run.error = "interrupted"
+            return run
+        if status != 0:
+            run.error = "the unmutated tests fail:\n" + stdout[-2000:]
             return run
 
         cr_config = Path(tmp) / "cosmic-ray.toml"
@@ -208,19 +248,15 @@ def run_module(name: str, spec: dict, config: dict, args, deadline: float) -> Mo
                     db.set_result(job_id, WorkResult(worker_outcome=WorkerOutcome.SKIPPED))
 
         remaining_s = deadline - time.monotonic()
-        if remaining_s > 0:
-            process = subprocess.Popen(
-                [sys.executable, "-m", "cosmic_ray.cli", "exec", str(cr_config), str(session)],
-                cwd=tree, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True,
-            )
+        if remaining_s > 0 and not _INTERRUPTED.is_set():
             try:
-                _, stderr = process.communicate(timeout=remaining_s)
-                if process.returncode != 0:
-                    run.error = f"cosmic-ray exec exit {process.returncode}: {stderr[-2000:]}"
+                status, _, stderr = _run([sys.executable, "-m", "cosmic_ray.cli", "exec", str(cr_config), str(session)], tree, env, remaining_s)
+                if status != 0:
+                    run.error = f"cosmic-ray exec exit {status}: {stderr[-2000:]}"
             except subprocess.TimeoutExpired:
-                os.killpg(process.pid, signal.SIGKILL)
-                process.communicate()
                 run.error = "the time limit was reached"
+        if _INTERRUPTED.is_set():  # before or during the mutants: what failed after it is its doing
+            run.error = "interrupted"
             # a mutant is put back on disk after its tests; a killed exec may leave one behind,
             # but this copy of the tree is thrown away
 
@@ -294,6 +330,8 @@ def main(argv=None) -> int:
         parser.error(f"unknown module(s) {', '.join(unknown)}; known: {', '.join(modules)}")
 
     deadline = time.monotonic() + args.time_limit
+    signal.signal(signal.SIGINT, _interrupt)
+    signal.signal(signal.SIGTERM, _interrupt)
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         futures = [pool.submit(run_module, n, modules[n], config, args, deadline) for n in names]
         runs = []
@@ -304,6 +342,8 @@ def main(argv=None) -> int:
                   f"{run.count('survived')} survived ({run.seconds:.0f} s){'  ' + run.error.splitlines()[0] if run.error else ''}",
                   file=sys.stderr, flush=True)
 
+    if _INTERRUPTED.is_set():
+        print("mutation.py: interrupted; the table is of what ran before it", file=sys.stderr)
     print(table(runs))
     failed = False
     for run in runs:
@@ -323,7 +363,7 @@ def main(argv=None) -> int:
             print(f"\n{run.name}: {not_run} mutants not run")
     if args.json:
         args.json.write_text(json.dumps([asdict(m) for r in runs for m in r.mutants], indent=1))
-    return 1 if failed else 0
+    return 130 if _INTERRUPTED.is_set() else 1 if failed else 0
 
 
 if __name__ == "__main__":
