@@ -140,3 +140,21 @@ def test_a_derivative_that_is_not_finite_is_named(loads, part):
     y0 = reference.initial_state([ROUND.semimajor_ft + 1e5, 0.0, 0.0], [100.0, 0.0, 0.0], np.eye(3), [0.1, 0.0, 0.0], ROUND)
     with pytest.raises(NonFiniteState, match=f"the derivative of the {part} is not finite"):
         model.rhs(0.0, y0)
+
+
+@pytest.mark.parametrize("name", ["hl10_boost", "nesc_atmos_08", "afe_entry"])
+def test_the_compiled_right_hand_side_is_the_python_one(name):
+    # The engine's right-hand side runs compiled around the vehicle tape; its
+    # output rows come from the Python force model.  Both must be the one
+    # function, bit for bit, at the states of a flight: lift, thrust and
+    # step inputs (hl10), a wind shear (case 8), a point mass's prescribed
+    # bank (afe_entry).  Who is right is the flights' tests above.
+    case = load_case(ROOT / "cases" / f"{name}.toml")
+    vehicle = pipeline.vehicle_for(case)
+    compiled, y0, _ = reference.case_model(case, vehicle)
+    python, _, _ = reference.case_model(case, vehicle, compiled=False)
+    assert compiled.compiled is not None and python.compiled is None
+    times = case.output_times()[:5]
+    for t, y in zip(times, reference.integrate(compiled, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft)):
+        for dt in (0.0, 0.37 * case.dt_s):  # between breakpoints too
+            np.testing.assert_array_equal(compiled.rhs(t + dt, y), python.rhs(t + dt, y))

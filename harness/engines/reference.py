@@ -1,26 +1,22 @@
 """The reference (truth) engine: the same vehicle, planet, gravity,
 atmosphere and force model as the AFRC engine, in a formulation that shares
 none of its equations of motion: ECI Cartesian position and velocity, the
-ECI->body quaternion and the inertial body rates, integrated by scipy's
-DOP853 at a tight tolerance.
-
-  y[0:3]   r_eci_ft    position, ECI (= ECEF at t = 0)
-  y[3:6]   v_eci_fps   inertial velocity, ECI axes
-  y[6:10]  q_eci2b     body attitude relative to ECI, scalar first
-  y[10:13] w_ib_b      body rate relative to ECI, body axes, rad/s
-
-Equations: r' = v; v' = T_b2eci F/m + T_ecef2eci g_ecef(r_ecef) (Newton in
-an inertial frame); q' = 1/2 q (x) [0, w] (rotations.quat_rates); the Euler
-equation I w' = M - w x I w solved with numpy.linalg.solve.
+ECI->body quaternion and the inertial body rates (harness.engines.eci, its
+equations, compiled), integrated by scipy's DOP853 at a tight tolerance.
 
 Point-mass mode (a case with [point_mass]): y is y[0:6] alone, and the
 attitude is the one the case prescribes relative to the air-relative
 velocity (harness.engines.common.T_lv2b_point_mass), with no body rates.
+
+Why scipy's DOP853 around a compiled right-hand side, not a compiled
+integrator: on NESC case 6 scipy's own work is 11 us an evaluation
+(measured with a right-hand side of no work), 2.9 us a step of the case;
+the one compiled DOP853 on PyPI (numbakit-ode 0.5, 2022) fails on its
+first call with numba 0.68.
 """
 
 from __future__ import annotations
 
-import math
 import time
 
 import numpy as np
@@ -28,100 +24,67 @@ import pandas as pd
 from scipy.integrate import solve_ivp
 
 from harness.afrc import multistep
-from harness.models import geodesy, gravity, rotations
+from harness.models import geodesy, rotations
 from harness.models.air_data import AirData, ForceFunction
-from harness.models.atmosphere import us1976
 from harness.case import Case, PointMass
-from harness.engines.common import RowStream, T_lv2b_point_mass, Timing, initial_physical, path_angles, reported_geodesy, require_finite, trajectory_row
+from harness.engines import eci
+from harness.engines.common import RowStream, Timing, initial_physical, reported_geodesy, require_finite, trajectory_row
 from harness.models.planet import Planet
 from harness.vehicle import Vehicle
+from harness.vehicle import tape as vehicle_tape
 from harness.vehicle.forces import ForceModel
 
 
 class ReferenceModel:
-    """Right-hand side of the ECI equations for one case."""
+    """Right-hand side of the ECI equations (harness.engines.eci) for one
+    case, around a Python force model; given the vehicle's `tape`
+    (harness.vehicle.tape, the same forces bit for bit) the right-hand side
+    runs compiled around it, the outputs still from `force_model`."""
 
     def __init__(self, planet: Planet, gravity_model: str, mass_slug: float, inertia_slug_ft2, force_model: ForceFunction,
-                 wind_ned_fps, wind_shear_ned_per_s, point_mass: PointMass | None = None):
+                 wind_ned_fps, wind_shear_ned_per_s, point_mass: PointMass | None = None, tape: vehicle_tape.Tape | None = None):
         self.planet = planet
         self.point_mass = point_mass
-        self.gravity_model = gravity_model
-        self.mass = mass_slug
-        self.J = np.asarray(inertia_slug_ft2, dtype=float)
         self.force_model = force_model
-        self.wind = np.asarray(wind_ned_fps, dtype=float)
-        self.shear = np.asarray(wind_shear_ned_per_s, dtype=float)
-        self.omega_eci = np.array([0.0, 0.0, planet.rotation_rad_s])
+        self.constants = eci.constants(planet, gravity_model, mass_slug, inertia_slug_ft2, wind_ned_fps, wind_shear_ned_per_s, point_mass)
+        self.tape = tape
+        self.compiled = eci.kernel(vehicle_tape.forces) if tape is not None else None
+
+    def set_wind(self, wind_ned_fps, wind_shear_ned_per_s) -> None:
+        self.constants = self.constants._replace(wind_ned_fps=tuple(float(w) for w in wind_ned_fps),
+                                                 wind_shear_ned_per_s=tuple(float(s) for s in wind_shear_ned_per_s))
 
     def evaluate(self, t: float, y: np.ndarray) -> dict:
         """Everything at (t, y): the derivative and the physical state."""
-        r_eci, v_eci = y[0:3], y[3:6]
-        earth_angle = self.planet.rotation_rad_s * t
-        T_eci2ecef = rotations.T_eci2ecef(earth_angle)
-        r_ecef = T_eci2ecef @ r_eci
-        v_rel_ecef = T_eci2ecef @ (v_eci - _cross(self.omega_eci, r_eci))
-        r_ft, lat_gc, lon = (float(v) for v in geodesy.geocentric(r_ecef))
-        h_ft = r_ft - float(geodesy.local_radius(lat_gc, self.planet))
-        wind_ecef = np.zeros(3)
-        if self.wind.any() or self.shear.any():
-            lat_gd, alt_gd, _ = geodesy.tp_geodetic_scalar(r_ft, lat_gc, self.planet.semimajor_ft, self.planet.semiminor_ft)
-            wind_ecef = rotations.T_ecef2ned(lat_gd, lon).T @ (self.wind + self.shear * alt_gd)
-        if self.point_mass is None:
-            q, w = y[6:10] / np.linalg.norm(y[6:10]), y[10:13]
-            T_eci2b = rotations.dcm_from_quat(q)
-            T_ecef2b = T_eci2b @ T_eci2ecef.T
-            w_aero = w - T_eci2b @ self.omega_eci  # the air mass turns with the Earth
-        else:
-            T_ecef2lv = rotations.T_ecef2lv(lat_gc, lon)
-            _, gamma, psi = path_angles(T_ecef2lv @ (v_rel_ecef - wind_ecef))
-            T_ecef2b = T_lv2b_point_mass(gamma, psi, self.point_mass.bank_rad(t), self.point_mass.alpha_rad) @ T_ecef2lv
-            T_eci2b = T_ecef2b @ T_eci2ecef
-            w = np.full(3, np.nan)
-            w_aero = np.zeros(3)  # a point mass does not rotate relative to the air
-        u, v, wz = T_ecef2b @ (v_rel_ecef - wind_ecef)
-        uw2 = u * u + wz * wz
-        vt = math.sqrt(uw2 + v * v)
-        temperature, pressure, rho, sound = us1976(h_ft)
-        air = AirData(
-            t, 0.5 * rho * vt * vt, math.atan2(wz, u) if uw2 > 0.0 else 0.0, math.atan2(v, math.sqrt(uw2)) if vt > 0.0 else 0.0,
-            vt, vt / sound, w_aero[0], w_aero[1], w_aero[2], rho, h_ft, temperature, pressure, sound,
-        )
-        fx, fy, fz, mx, my, mz = self.force_model(air)
-        g_ecef = gravity.gravity_ecef(r_ecef, self.planet, self.gravity_model)
-        a_eci = T_eci2b.T @ (np.array([fx, fy, fz]) / self.mass) + T_eci2ecef.T @ g_ecef
-        if self.point_mass is None:
-            w_dot = np.linalg.solve(self.J, np.array([mx, my, mz]) - _cross(w, self.J @ w))
-            ydot = np.concatenate([v_eci, a_eci, rotations.quat_rates(q, w), w_dot])
-        else:
-            ydot = np.concatenate([v_eci, a_eci])
+        state_frames = eci.frames(t, y, self.constants)
+        air = AirData(*state_frames[0])
+        loads = tuple(float(f) for f in self.force_model(air))
+        ydot, g_ecef = eci.derivative(y, self.constants, state_frames, loads)
+        _, r_ecef, v_rel_ecef, _, T_ecef2b, _, w = state_frames
         return {
             "ydot": ydot,
             "t_s": t,
-            "r_ecef_ft": r_ecef,
-            "v_eci_fps": v_eci.copy(),
-            "v_ecef_rel_fps": v_rel_ecef,
-            "T_ecef2b": T_ecef2b,
-            "w_ib_b_rad_s": w.copy(),
-            "g_ecef_ftps2": g_ecef,
-            "earth_angle_rad": earth_angle,
+            "r_ecef_ft": np.array(r_ecef),
+            "v_eci_fps": np.array(y[3:6], dtype=float),
+            "v_ecef_rel_fps": np.array(v_rel_ecef),
+            "T_ecef2b": np.array(T_ecef2b),
+            "w_ib_b_rad_s": np.array(w),
+            "g_ecef_ftps2": np.array(g_ecef),
+            "earth_angle_rad": self.planet.rotation_rad_s * t,
             "air": air,
-            "force_body_lbf": (fx, fy, fz),
-            "moment_body_ftlbf": (mx, my, mz),
+            "force_body_lbf": loads[:3],
+            "moment_body_ftlbf": loads[3:],
         }
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
-        ydot = self.evaluate(t, y)["ydot"]
-        if not np.all(np.isfinite(ydot)):  # scipy's solve_ivp would shrink its step for ever
+        if self.compiled is not None:
+            ydot = self.compiled(t, y, (self.constants, self.tape))
+        else:
+            ydot = self.evaluate(t, y)["ydot"]
+        if not np.isfinite(ydot).all():  # scipy's solve_ivp would shrink its step for ever
             for name, part in _STATE_PARTS:
                 require_finite(t, "the derivative of the ", **{name: ydot[part]})
         return ydot
-
-
-def _cross(a, b) -> np.ndarray:
-    """a x b of two 3-vectors in numpy.cross's own arithmetic (the same
-    products and differences, the same bits) without its axis handling,
-    which was a sixth of the right-hand side's time."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 # y's parts: ECI position, ECI velocity, q_eci2b, inertial body rates
@@ -185,10 +148,9 @@ def integrate_multistep(model: ReferenceModel, rhs, y0: np.ndarray, case: Case, 
     for n in range(case.n_steps):
         t = n * case.dt_s
         if held:  # one step late: none at t = 0 (run_ic), then the height of the step point before
-            r_ecef = rotations.T_eci2ecef(model.planet.rotation_rad_s * t) @ y[0:3]  # as ReferenceModel.evaluate
+            r_ecef = rotations.T_eci2ecef(model.planet.rotation_rad_s * t) @ y[0:3]  # as harness.engines.eci.frames
             here = float(geodesy.ecef_to_geodetic(r_ecef, model.planet, "tp")[2])
-            model.wind = np.zeros(3) if height_ft is None else np.asarray(case.wind.ned_fps(height_ft), dtype=float)
-            model.shear = np.zeros(3)
+            model.set_wind((0.0, 0.0, 0.0) if height_ft is None else case.wind.ned_fps(height_ft), (0.0, 0.0, 0.0))
             height_ft = here
         y = steps.step(y, rhs(t, y), case.dt_s)
         if len(y) > 6:
@@ -199,16 +161,25 @@ def integrate_multistep(model: ReferenceModel, rhs, y0: np.ndarray, case: Case, 
             on_state((n + 1) // every * case.output_dt_s, y.copy())
 
 
-def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows=None) -> pd.DataFrame:
-    forces = ForceModel(case, vehicle)
+def case_model(case: Case, vehicle: Vehicle, compiled: bool = True) -> tuple[ReferenceModel, np.ndarray, vehicle_tape.CompiledVehicle]:
+    """The case's ReferenceModel (compiled around the vehicle tape, or
+    around the Python force model alone), its y at t = 0 and the tape."""
     pm = case.point_mass
     # [models] gravity_formula = "jsbsim": JSBSim's J2 formula (J2 alone, as JSBSim has it)
     gravity_model = "jsbsim" if case.models.gravity_formula == "jsbsim" and case.gravity != "point" else case.gravity
-    model = ReferenceModel(case.planet, gravity_model, vehicle.mass_slug, vehicle.inertia_slug_ft2, forces, case.wind.steady_fps, case.wind.shear_fps_per_ft, pm)
+    compiled_vehicle = vehicle_tape.compile_vehicle(case, vehicle)
+    model = ReferenceModel(case.planet, gravity_model, vehicle.mass_slug, vehicle.inertia_slug_ft2, ForceModel(case, vehicle), case.wind.steady_fps,
+                           case.wind.shear_fps_per_ft, pm, compiled_vehicle.tape if compiled else None)
     start = initial_physical(case)
     y0 = initial_state(start["r_ecef_ft"], start["v_ecef_rel_fps"], start["T_ecef2b"], start["w_ib_b_rad_s"], case.planet)
     if pm is not None:
         y0 = y0[:6]  # translation only: the case prescribes the attitude
+    return model, y0, compiled_vehicle
+
+
+def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows=None) -> pd.DataFrame:
+    model, y0, compiled_vehicle = case_model(case, vehicle)
+    forces, pm = model.force_model, case.point_mass
     times = case.output_times()
     schedules = list(case.inputs) + ([pm.bank_deg] if pm is not None else [])
     breaks = sorted({t for s in schedules for t in s.time_s})
@@ -223,11 +194,15 @@ def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None, on
         stream.offer(rows)
         output_s += time.perf_counter() - t0
 
+    model.rhs(0.0, y0)  # loads (or compiles) the machine code: not timed
     t0 = time.perf_counter()
-    if case.integrators.reference_method == "jsbsim":
-        integrate_multistep(model, counting.rhs, y0, case, on_state)
-    else:
-        integrate(counting, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft, breaks, on_state)
+    try:
+        if case.integrators.reference_method == "jsbsim":
+            integrate_multistep(model, counting.rhs, y0, case, on_state)
+        else:
+            integrate(counting, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft, breaks, on_state)
+    except vehicle_tape.MalformedConditional as exc:
+        raise compiled_vehicle.error(exc) from None
     timing = timing or Timing()
     timing.seconds += time.perf_counter() - t0 - output_s
     timing.steps += round(case.duration_s / case.dt_s)

@@ -126,15 +126,23 @@ def gravity_ecef(r_ecef_ft, planet: Planet, model: str):
     if model == "jsbsim":
         return gravity_ecef_jsbsim(r_ecef_ft, planet)
     r = np.asarray(r_ecef_ft, dtype=float)
-    x, y, z = r[..., 0], r[..., 1], r[..., 2]
+    g = gravity_ecef_xyz(r[..., 0], r[..., 1], r[..., 2], planet.gm_ft3_s2, planet.semimajor_ft, zonal_for(planet, model))
+    return np.stack(np.broadcast_arrays(*g), axis=-1)
+
+
+@shared
+def gravity_ecef_xyz(x, y, z, gm_ft3_s2, semimajor_ft, zonal):
+    """`gravity_ecef`'s TP eqs. (96)-(98) on the components (floats, or
+    arrays of one shape) with `zonal` = (J2 + dJ2, J3, ...): the reference
+    engine's compiled form and the array form, one source."""
     r_ft = np.sqrt(x * x + y * y + z * z)
     s = z / r_ft  # Z/R, TP eq. (101)
-    mu_r2 = planet.gm_ft3_s2 / (r_ft * r_ft)
-    sum_xy, sum_z = tp_brackets(s, planet.semimajor_ft / r_ft, zonal_for(planet, model))
+    mu_r2 = gm_ft3_s2 / (r_ft * r_ft)
+    sum_xy, sum_z = tp_brackets(s, semimajor_ft / r_ft, zonal)
     # eq. (97) reads dphi/dY = dphi/dX * Y/X, which divides by zero on the
     # X = 0 meridian; the common factor -(mu/R^2) sum_xy / R is used instead.
     g_xy = -mu_r2 * sum_xy / r_ft
-    return np.stack(np.broadcast_arrays(g_xy * x, g_xy * y, -mu_r2 * sum_z), axis=-1)
+    return g_xy * x, g_xy * y, -mu_r2 * sum_z
 
 
 @njit
@@ -187,21 +195,25 @@ def gravity_ecef_jsbsim(r_ecef_ft, planet: Planet):
     (docs/jsbsim.md: s = sin(geocentric latitude), k = 1.5 J2 (a/r)^2,
     g_xy = -GM/r^2 (1 + k (1 - 5 s^2)) xy/r, g_z = -GM/r^2 (1 + k (3 - 5 s^2)) z/r)."""
     r = np.asarray(r_ecef_ft, dtype=float)
-    x, y, z = r[..., 0], r[..., 1], r[..., 2]
+    g = gravity_ecef_jsbsim_xyz(r[..., 0], r[..., 1], r[..., 2], planet.gm_ft3_s2, planet.semimajor_ft, planet.j[0] + planet.dj2)
+    return np.stack(g, axis=-1)
+
+
+@shared
+def gravity_ecef_jsbsim_xyz(x, y, z, gm_ft3_s2, semimajor_ft, j2):
+    """`gravity_ecef_jsbsim` on the components (floats, or arrays of one
+    shape): the reference engine's compiled form and the array form."""
     r_ft = np.sqrt(x * x + y * y + z * z)
     sin_lat = np.sin(np.arctan2(z, np.sqrt(x * x + y * y)))
-    adivr = planet.semimajor_ft / r_ft
-    pre_common = 1.5 * (planet.j[0] + planet.dj2) * adivr * adivr
+    adivr = semimajor_ft / r_ft
+    pre_common = 1.5 * j2 * adivr * adivr
     xy = 1.0 - 5.0 * (sin_lat * sin_lat)
     zz = 3.0 - 5.0 * (sin_lat * sin_lat)
-    gm_over_r2 = planet.gm_ft3_s2 / (r_ft * r_ft)
-    return np.stack(
-        [
-            -gm_over_r2 * ((1.0 + pre_common * xy) * x / r_ft),
-            -gm_over_r2 * ((1.0 + pre_common * xy) * y / r_ft),
-            -gm_over_r2 * ((1.0 + pre_common * zz) * z / r_ft),
-        ],
-        axis=-1,
+    gm_over_r2 = gm_ft3_s2 / (r_ft * r_ft)
+    return (
+        -gm_over_r2 * ((1.0 + pre_common * xy) * x / r_ft),
+        -gm_over_r2 * ((1.0 + pre_common * xy) * y / r_ft),
+        -gm_over_r2 * ((1.0 + pre_common * zz) * z / r_ft),
     )
 
 

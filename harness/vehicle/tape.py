@@ -474,7 +474,7 @@ def _run(v, tape):
 
 
 @njit
-def _schedule(t, data, off, n, is_step):
+def schedule_at(t, data, off, n, is_step):
     """harness.case.InputSchedule.at: held beyond the ends, else stepped or
     linear from the last breakpoint at or before t."""
     times, values = off, off + n
@@ -500,7 +500,7 @@ def forces(air, tape):
         v[tape.air_slot[i]] = air[i]
     for j in range(tape.schedules.shape[0]):
         slot, is_step, off, n = tape.schedules[j, 0], tape.schedules[j, 1], tape.schedules[j, 2], tape.schedules[j, 3]
-        v[slot] = _schedule(air[0], tape.schedule_data, off, n, is_step)
+        v[slot] = schedule_at(air[0], tape.schedule_data, off, n, is_step)
     _run(v, tape)
 
     # Vehicle._run from the axis sums on
