@@ -10,6 +10,7 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from harness.engines import jsbsim as engine_jsbsim
@@ -68,6 +69,43 @@ def test_a_broken_aircraft_file_is_an_error_and_the_interpreter_lives(tmp_path):
     bad_planet = dataclasses.replace(_short(ROOT / "cases" / "nesc_atmos_06.toml"), planet=case.planet.replace(semimajor_ft=-1.0))
     with pytest.raises(engine_jsbsim.JSBSimError, match="Equatorial radius is not positive"):
         engine_jsbsim.run_jsbsim(bad_planet)
+
+
+def test_one_child_flies_every_flight_of_a_process_and_each_as_a_fresh_child_would():
+    # A gate worker's cases share one JSBSim child (0.3 s to start one); a
+    # flight must owe nothing to the flights before it in that process.
+    first, second = _short(ROOT / "cases" / "nesc_atmos_03.toml"), _short(ROOT / "cases" / "nesc_atmos_09.toml")
+    engine_jsbsim.run_jsbsim(first)
+    pid = engine_jsbsim._child.proc.pid
+    after_another = engine_jsbsim.run_jsbsim(second)
+    assert engine_jsbsim._child.proc.pid == pid
+    engine_jsbsim._child.stop()
+    fresh = engine_jsbsim.run_jsbsim(second)
+    assert engine_jsbsim._child.proc.pid != pid
+    pd.testing.assert_frame_equal(after_another, fresh, check_exact=True)
+
+
+def test_a_child_that_dies_mid_flight_fails_that_flight_and_the_next_has_a_new_one(monkeypatch):
+    case = _short(ROOT / "cases" / "nesc_atmos_06.toml")
+    engine_jsbsim.run_jsbsim(case)
+    pid = engine_jsbsim._child.proc.pid
+    write = engine_jsbsim.write_frame
+
+    def die_then_write(stream, request):  # it dies as the request goes out (an abort, the OOM killer)
+        engine_jsbsim._child.proc.kill()
+        engine_jsbsim._child.proc.wait()
+        write(stream, request)
+
+    monkeypatch.setattr(engine_jsbsim, "write_frame", die_then_write)
+    with pytest.raises(engine_jsbsim.JSBSimError, match=r"^nesc_atmos_06: JSBSim crashed \(signal 9\)"):
+        engine_jsbsim.run_jsbsim(case)
+    monkeypatch.setattr(engine_jsbsim, "write_frame", write)
+    monkeypatch.setattr(engine_jsbsim, "_TIMEOUT_S", 0.0)  # no flight is that fast: the child is stopped
+    with pytest.raises(engine_jsbsim.JSBSimError, match="nesc_atmos_06: JSBSim did not finish within 0 s"):
+        engine_jsbsim.run_jsbsim(case)
+    monkeypatch.undo()
+    assert len(engine_jsbsim.run_jsbsim(case)) == len(case.output_times())
+    assert engine_jsbsim._child.proc.pid not in (pid,)
 
 
 def test_harness_run_on_a_broken_aircraft_file_exits_nonzero(tmp_path):

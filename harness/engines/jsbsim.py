@@ -4,9 +4,11 @@ aircraft file, in a child process.
 JSBSim can abort the interpreter on bad input (an uncaught C++ exception,
 exit 134; docs/jsbsim.md), so the flight runs in a child process
 (harness.engines.jsbsim_child), which returns JSBSim's readings at each
-output time and one JSON line (timing, mass properties); the trajectory
-rows are built from them here.  A crash becomes a JSBSimError naming the
-case and JSBSim's last words; the caller goes on.
+output time (and timing, mass properties); the trajectory rows are built
+from them here.  One child serves every flight of this process (a run's,
+or a gate worker's many cases); a crash becomes a JSBSimError naming the
+case and JSBSim's last words, the caller goes on, and the next flight
+starts a new child.
 
 What the case sets, and how (docs/jsbsim.md):
 * the planet: a temporary <planet> file through fdm.load_planet (the user's
@@ -31,12 +33,14 @@ What the case sets, and how (docs/jsbsim.md):
 
 from __future__ import annotations
 
-import json
+import atexit
 import os
 import pickle
+import select
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 from xml.sax.saxutils import escape
 
@@ -48,7 +52,7 @@ from harness.models.air_data import AirData
 from harness.case import Case
 from harness.childio import child_environment, last_words
 from harness.engines.common import initial_physical, require_finite
-from harness.engines.jsbsim_child import JSBSimError
+from harness.engines.jsbsim_child import HEADER, JSBSimError, write_frame
 
 __all__ = ["JSBSimError", "planet_xml", "run_jsbsim", "trajectory_rows"]
 
@@ -137,6 +141,92 @@ def trajectory_rows(readings: list[dict], case: Case) -> list[dict]:
     return rows
 
 
+class _Child:
+    """The JSBSim child of this process (harness.engines.jsbsim_child),
+    serving one flight at a time; its stderr, JSBSim's notices and last
+    words, goes to a temporary file."""
+
+    def __init__(self):
+        env = child_environment()
+        env["PYTHONPATH"] = str(Path(__file__).resolve().parent.parent.parent) + os.pathsep + env.get("PYTHONPATH", "")
+        self.log = tempfile.TemporaryFile()
+        self.owner = os.getpid()
+        self.proc = subprocess.Popen([sys.executable, "-m", "harness.engines.jsbsim_child"], stdin=subprocess.PIPE,
+                                     stdout=subprocess.PIPE, stderr=self.log, env=env)
+
+    def usable(self) -> bool:
+        return self.owner == os.getpid() and self.proc.poll() is None  # (a forked worker has its own)
+
+    def stop(self, kill: bool = True) -> None:
+        """Kill it (`kill`), or close its stdin and let it end; either way
+        its pipes and log are closed."""
+        if self.owner != os.getpid():
+            return
+        if kill:
+            self.proc.kill()
+        try:
+            self.proc.stdin.close()
+        except BrokenPipeError:  # a request it never read: it died
+            pass
+        try:
+            self.proc.wait(timeout=5.0)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()
+        self.proc.stdout.close()
+        self.log.close()
+
+    def fly(self, name: str, request) -> tuple:
+        """The child's reply to `request`; JSBSimError if it dies or takes
+        longer than _TIMEOUT_S (it is then stopped)."""
+        start = os.fstat(self.log.fileno()).st_size  # where this flight's words begin
+        try:
+            write_frame(self.proc.stdin, request)
+            deadline = time.monotonic() + _TIMEOUT_S
+            length = HEADER.unpack(self._read(HEADER.size, deadline))[0]
+            return pickle.loads(self._read(length, deadline))
+        except TimeoutError:
+            self.stop()
+            raise JSBSimError(f"{name}: JSBSim did not finish within {_TIMEOUT_S:.0f} s") from None
+        except (EOFError, BrokenPipeError):
+            code = self.proc.wait()
+            how = f"crashed (signal {-code})" if code < 0 else f"failed (exit {code})"
+            words = os.pread(self.log.fileno(), 1 << 16, start).decode(errors="replace")
+            self.stop(kill=False)
+            raise JSBSimError(f"{name}: JSBSim {how}: {last_words(words)}") from None
+        except BaseException:  # an interrupt mid-flight: the child's state is unknown
+            self.stop()
+            raise
+
+    def _read(self, n: int, deadline: float) -> bytes:
+        fd, data = self.proc.stdout.fileno(), b""
+        while len(data) < n:
+            if not select.select([fd], [], [], max(0.0, deadline - time.monotonic()))[0]:
+                raise TimeoutError
+            chunk = os.read(fd, n - len(data))
+            if not chunk:
+                raise EOFError
+            data += chunk
+        return data
+
+
+_child: _Child | None = None
+
+
+def _served(name: str, request) -> tuple:
+    """`request` flown by this process's child, started (again) as needed."""
+    global _child
+    if _child is None or not _child.usable():
+        _child = _Child()
+    return _child.fly(name, request)
+
+
+@atexit.register
+def _end_child() -> None:
+    if _child is not None and _child.usable():
+        _child.stop(kill=False)
+
+
 def run_jsbsim(case: Case, vehicle=None, timing=None, on_rows=None):
     """Fly the case with JSBSim in a child process; the trajectory as a
     DataFrame (columns of harness.compare.trajectory).  `vehicle` is unused (JSBSim
@@ -144,27 +234,14 @@ def run_jsbsim(case: Case, vehicle=None, timing=None, on_rows=None):
     is unused too: the child's rows come back at its end, all at once."""
     import pandas as pd
 
-    env = child_environment()
-    env["PYTHONPATH"] = str(Path(__file__).resolve().parent.parent.parent) + os.pathsep + env.get("PYTHONPATH", "")
     start = initial_physical(case)
     # ic/p-rad_sec is Earth-relative: the case's inertial rates less the Earth's
     w_eb = start["w_ib_b_rad_s"] - start["T_ecef2b"] @ np.array([0.0, 0.0, case.planet.rotation_rad_s])
-    with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "jsbsim.pickle"
-        try:
-            proc = subprocess.run(
-                [sys.executable, "-m", "harness.engines.jsbsim_child", str(out)],
-                input=pickle.dumps((case, planet_xml(case), w_eb)), capture_output=True, timeout=_TIMEOUT_S, env=env,
-            )
-        except subprocess.TimeoutExpired:
-            raise JSBSimError(f"{case.name}: JSBSim did not finish within {_TIMEOUT_S:.0f} s") from None
-        stdout, stderr = proc.stdout.decode(errors="replace"), proc.stderr.decode(errors="replace")
-        if proc.returncode != 0:
-            how = f"crashed (signal {-proc.returncode})" if proc.returncode < 0 else f"failed (exit {proc.returncode})"
-            raise JSBSimError(f"{case.name}: JSBSim {how}: {last_words(stderr + stdout)}")
-        readings = pickle.loads(out.read_bytes())
+    reply = _served(case.name, (case, planet_xml(case), w_eb))
+    if reply[0] == "error":
+        raise JSBSimError(f"{case.name}: JSBSim failed: {reply[1]}")
+    _, readings, info = reply
     frame = pd.DataFrame(trajectory_rows(readings, case))
-    info = json.loads(stdout.strip().splitlines()[-1])
     if timing is not None:
         timing.seconds += info["seconds"]
         timing.steps += info["steps"]

@@ -1,19 +1,23 @@
 """JSBSim's side of the JSBSim engine (harness.engines.jsbsim): the process
-that flies the case in JSBSim and reads its properties, nothing more.
+that flies cases in JSBSim and reads its properties, nothing more.
 
-Run as `python -m harness.engines.jsbsim_child OUT`: reads the pickled
-(case, planet file text, initial body rates relative to ECEF) on stdin,
-writes the pickled JSBSim readings of every output time to OUT, and one
-JSON line (timing, mass properties) on stdout.  It imports numpy, jsbsim
-and harness.case alone: the trajectory columns, the geodesy and the checks
-are the parent's, so a flight does not pay for numba and pandas twice
-(0.94 s of imports before, 0.24 s now).
+Run as `python -m harness.engines.jsbsim_child`, it serves flights one
+after another until its stdin closes: each request is the pickled (case,
+planet file text, initial body rates relative to ECEF), each reply the
+pickled ("ok", readings at every output time, info dict: timing, mass
+properties) or ("error", message), both framed by `write_frame`.  One
+child serves a whole run, or a gate worker's many cases: starting one
+costs 0.3 s (a Python, numpy, jsbsim).  It imports numpy, jsbsim and
+harness.case alone: the trajectory columns, the geodesy and the checks
+are the parent's, so a flight does not pay for numba and pandas twice.
 """
 
 from __future__ import annotations
 
-import json
+import os
 import pickle
+import signal
+import struct
 import sys
 import tempfile
 import time
@@ -22,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from harness.case import JSBSIM_INTEGRATORS, Case
-from harness.childio import die_with_parent, stdout_to_stderr
+from harness.childio import die_with_parent
 
 INTEGRATOR_PROPERTIES = {
     "rate_rotational": "simulation/integrator/rate/rotational",
@@ -143,19 +147,45 @@ def fly(case: Case, planet_xml: str, w_eb_rad_s) -> tuple[list[dict], dict]:
     return readings, info
 
 
-def main(out_path: str) -> int:
+HEADER = struct.Struct("<Q")  # a frame: its length, then its bytes
+
+
+def write_frame(stream, obj) -> None:
+    data = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
+    stream.write(HEADER.pack(len(data)) + data)
+    stream.flush()
+
+
+def _read_exactly(stream, n: int) -> bytes | None:
+    data = stream.read(n)
+    return data if len(data) == n else None
+
+
+def serve() -> int:
+    """Fly every request on stdin until it closes.  Ctrl-C is the parent's
+    to act on (it stops this process itself); JSBSim's notices, which it
+    prints on file descriptor 1 from C++, go to stderr, and the replies
+    to the stdout the parent reads."""
     die_with_parent()
-    case, planet_xml, w_eb_rad_s = pickle.loads(sys.stdin.buffer.read())
-    with stdout_to_stderr():
-        try:
-            readings, info = fly(case, planet_xml, w_eb_rad_s)
-        except JSBSimError as exc:
-            print(f"{exc}", file=sys.stderr)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    replies = os.fdopen(os.dup(1), "wb")
+    os.dup2(2, 1)
+    requests = sys.stdin.buffer
+    while True:
+        header = _read_exactly(requests, HEADER.size)
+        if header is None:
+            return 0
+        body = _read_exactly(requests, HEADER.unpack(header)[0])
+        if body is None:  # the parent died mid-request
             return 1
-        Path(out_path).write_bytes(pickle.dumps(readings))  # a file of the parent's, read after this process ends
-    print(json.dumps(info))
-    return 0
+        case, planet_xml, w_eb_rad_s = pickle.loads(body)
+        try:
+            reply = ("ok", *fly(case, planet_xml, w_eb_rad_s))
+        except Exception as exc:  # the flight's, not the process's: the next request is flown
+            reply = ("error", str(exc) if isinstance(exc, JSBSimError) else f"{type(exc).__name__}: {exc}")
+        sys.stdout.flush()
+        write_frame(replies, reply)
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1]))
+    sys.exit(serve())
