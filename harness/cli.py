@@ -55,11 +55,11 @@ def _check(args) -> int:
             case = load_case(Path(path))
             tolerances.check_quantities(case)
             vehicle = check_loads(case.root, case.vehicle)
-            from harness.pipeline import vehicle_for
+            from harness.vehicle.loader import vehicle_for
 
             vehicle_for(case)  # and the harness's own reader, as run has it
-            if case.recorded:
-                from harness.pipeline import play_recorded
+            if case.recorded:  # read as run reads them (pandas: the one heavy import of a check)
+                from harness.engines.recorded import play_recorded
 
                 play_recorded(case)
         except CaseError as exc:

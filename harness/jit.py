@@ -17,22 +17,22 @@ of other keys unused for an hour are removed.
 
 `shared` marks a function that is plain Python when called from Python (so
 it also serves numpy arrays) and is compiled into any jitted function that
-calls it: one source for both.
+calls it: one source for both.  numba is imported at the first `njit`, not
+before: a module of `shared` functions alone (the vehicle reader, which
+`harness check` runs) costs no numba import (0.15-0.25 s); the functions
+marked before then are registered with numba at that moment, before any
+jitted function can be compiled.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 import shutil
 import time
 import types
 from pathlib import Path
-
-import numba
-from numba.core import serialize
-from numba.core.caching import FunctionCache
-from numba.extending import register_jitable
 
 PACKAGE = Path(__file__).resolve().parent
 STALE_AFTER_S = 3600.0  # another key's folder unused this long is removed (a process of that source may still be running)
@@ -110,37 +110,68 @@ def _closure_digest(fn) -> str:
             digest.update(_code_digest(value.__code__).encode())
             digest.update(_closure_digest(value).encode())
         else:
+            from numba.core import serialize
+
             digest.update(serialize.dumps(value))
     return digest.hexdigest()
 
 
-class _ClosureCache(FunctionCache):
-    """numba's cache of a closure, keyed so that a new process finds it.
-    numba keys a closure on the pickle of what it captures, and a captured
-    jitted function pickles with a random uuid (numba issue #6264): each
-    process compiled the AFRC loop again (3.4 s) and added a copy to the
-    cache.  Here a captured function counts by its code; the rest of the
-    key is numba's (the signature, the machine, the closure's bytecode)."""
+@functools.cache
+def _numba():
+    """numba, imported once, with every `shared` function so far registered."""
+    import numba
+    from numba.extending import register_jitable
 
-    def _index_key(self, sig, codegen):
-        code = hashlib.sha256(self._py_func.__code__.co_code).hexdigest()
-        return (sig, codegen.magic_tuple(), (code, _closure_digest(self._py_func)))
+    while _PENDING:
+        register_jitable(_PENDING.pop())
+    return numba
+
+
+@functools.cache
+def _closure_cache():
+    from numba.core.caching import FunctionCache
+
+    class ClosureCache(FunctionCache):
+        """numba's cache of a closure, keyed so that a new process finds it.
+        numba keys a closure on the pickle of what it captures, and a captured
+        jitted function pickles with a random uuid (numba issue #6264): each
+        process compiled the AFRC loop again (3.4 s) and added a copy to the
+        cache.  Here a captured function counts by its code; the rest of the
+        key is numba's (the signature, the machine, the closure's bytecode)."""
+
+        def _index_key(self, sig, codegen):
+            code = hashlib.sha256(self._py_func.__code__.co_code).hexdigest()
+            return (sig, codegen.magic_tuple(), (code, _closure_digest(self._py_func)))
+
+    return ClosureCache
 
 
 def njit(fn):
     """numba.njit(cache=True) with the cache in CACHE_DIR (numba reads its
     CACHE_DIR when the function is decorated; it is set for that moment only,
     leaving a caller's own numba functions where they were), a closure's
-    cache keyed by _ClosureCache."""
+    cache keyed by its captures' code (_closure_cache)."""
+    numba = _numba()
     saved = numba.config.CACHE_DIR
     numba.config.CACHE_DIR = str(CACHE_DIR)
     try:
         dispatcher = numba.njit(cache=True)(fn)
         if fn.__closure__:
-            dispatcher._cache = _ClosureCache(fn)
+            dispatcher._cache = _closure_cache()(fn)
         return dispatcher
     finally:
         numba.config.CACHE_DIR = saved
 
 
-shared = register_jitable
+_PENDING: list = []  # `shared` functions marked before numba was imported
+
+
+def shared(fn):
+    """numba.extending.register_jitable, at once if numba is imported, else
+    at its import (_numba); `fn` itself is returned either way."""
+    if _numba.cache_info().currsize:
+        from numba.extending import register_jitable
+
+        return register_jitable(fn)
+    _PENDING.append(fn)
+    return fn

@@ -15,7 +15,6 @@ this plus sinks (harness.sinks): `run` writes a result, `gate` judges it,
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import os
 import signal
@@ -31,14 +30,16 @@ from pathlib import Path
 import pandas as pd
 
 from harness import compare, interrupts
-from harness.case import Case, CaseError, load_case, output_times
+from harness.case import Case, CaseError, load_case
 from harness.childio import die_with_parent
 from harness.compare import band as bands, identity, tolerances
 from harness.compare.trajectory import with_entry_columns
 from harness.engines import ENGINES, IDENTITY_PAIR, POINT_MASS_ENGINES, model_engine, pairs
 from harness.engines import recorded as recorded_engines
+from harness.engines.recorded import play_recorded
 from harness.engines.common import Timing
-from harness.vehicle import Vehicle, VehicleError, load_vehicle
+from harness.vehicle import Vehicle, VehicleError
+from harness.vehicle.loader import vehicle_for
 
 
 class BadInput(ValueError):
@@ -112,19 +113,6 @@ class Result:
         return out
 
 
-def vehicle_for(case: Case) -> Vehicle:
-    """The case's vehicle as the harness reads it, its inputs supplied;
-    CaseError for an input the aircraft file reads nowhere (a schedule on
-    fcs/no-such flew nothing, silently)."""
-    vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
-    used = set(vehicle.input_properties) | set(vehicle.declared_properties)
-    for i, schedule in enumerate(case.inputs):
-        if schedule.property not in used:
-            raise CaseError(case.path, f"inputs[{i}].property", f"{schedule.property!r} is read by nothing in "
-                            f"aircraft/{case.vehicle}/{case.vehicle}.xml (it reads: {', '.join(sorted(used)) or 'no input'})")
-    return vehicle
-
-
 def load(path, engines=None) -> tuple[Case, Vehicle, list[str]]:
     """The case, its vehicle and the engines to fly (`engines`: names, or
     None for the case's own); BadInput on any problem."""
@@ -151,35 +139,6 @@ def load(path, engines=None) -> tuple[Case, Vehicle, list[str]]:
         raise BadInput(f"--engines: {case.path} prescribes the attitude of a point mass ([point_mass]), which only "
                        f"{' and '.join(POINT_MASS_ENGINES)} fly; {', '.join(attitude)} cannot")
     return case, vehicle, names
-
-
-@functools.lru_cache(maxsize=64)
-def _read_recorded(name: str, path: str, label: str, columns: tuple, units: tuple, _stamp: tuple):
-    return recorded_engines.read(name, path, label, dict(columns), dict(units))
-
-
-@functools.lru_cache(maxsize=64)
-def _play_recorded(key: tuple, duration_s: float, output_dt_s: float) -> tuple:
-    recording = _read_recorded(*key)
-    return recording, recorded_engines.play(recording, output_times(duration_s, output_dt_s))
-
-
-def play_recorded(case: Case) -> dict:
-    """The case's recorded engines: name -> (Recording, its trajectory at
-    the output times).  RecordedError for a file that cannot be used.  A
-    file is read and played once per process while it and the output
-    times are unchanged (`load` validates what `fly` then uses); each call
-    gets its own copy of the trajectory."""
-    out = {}
-    for i, r in enumerate(case.recorded):
-        try:
-            stat = r.path.stat()
-            key = (r.name, str(r.path), r.label, tuple(r.columns.items()), tuple(r.units.items()), (stat.st_mtime_ns, stat.st_size))
-            recording, frame = _play_recorded(key, case.duration_s, case.output_dt_s)
-        except (OSError, recorded_engines.RecordedError) as exc:  # the case names the file: say which case and entry
-            raise recorded_engines.RecordedError(f"{case.path}: recorded[{i}] {r.name!r}: {exc}") from None
-        out[r.name] = recording, frame.copy()
-    return out
 
 
 def fly(case: Case, vehicle: Vehicle, names, on_engine=None, on_rows=None, result: Result | None = None) -> Result:

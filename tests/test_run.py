@@ -188,3 +188,20 @@ def test_engines_hand_out_their_rows_while_they_fly(monkeypatch, name):
     for first, rows in handed:
         for k, row in enumerate(rows):
             assert row["altitudeMsl_ft"] == plain["altitudeMsl_ft"].iloc[first + k]
+
+
+@pytest.mark.parametrize("argv", [["--help"], ["check", "cases/hl10_boost.toml"]], ids=["help", "check"])
+def test_help_and_check_import_no_numerics_or_viewer(argv):
+    """`harness --help` and `harness check` of a case with no recorded files
+    (reading one takes pandas) answer without numba, scipy, pandas or
+    rerun (0.15-0.6 s each to import); the vehicle reader's `shared`
+    functions wait for numba's first use (harness.jit)."""
+    forbidden = ("numba", "scipy", "pandas", "rerun")
+    code = (
+        "import sys, contextlib, io\nfrom harness import cli\n"
+        f"with contextlib.redirect_stdout(io.StringIO()): code = cli.main({argv!r})\n"
+        f"print(code, ','.join(m for m in {forbidden!r} if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT,
+                         env=dict(os.environ, PYTHONPATH=str(ROOT))).stdout.split()
+    assert out[0] == "0" and out[1:] == [], f"harness {' '.join(argv)} exits {out[0]} and imports {','.join(out[1:])}"

@@ -9,12 +9,19 @@ of files, Rerun or the engines that flew them.
   nesc         the NESC check-case data and each engine against the SIMs
 """
 
-from harness.compare.differences import (
-    DIFFERENCE_QUANTITIES, GEODESY_METHODS, GRAVITY_MODELS, GRAVITY_PAIRS, common_times, metrics, model_differences,
-    trajectory_differences, wide,
-)
+import importlib
 
 __all__ = [
     "DIFFERENCE_QUANTITIES", "GEODESY_METHODS", "GRAVITY_MODELS", "GRAVITY_PAIRS", "common_times", "metrics",
     "model_differences", "trajectory_differences", "wide",
 ]
+
+
+def __getattr__(name: str):
+    """The names of harness.compare.differences, imported at first use
+    (PEP 562): a module of this package alone (tolerances, for `harness
+    check`) costs no pandas."""
+    if name in __all__:
+        value = globals()[name] = getattr(importlib.import_module("harness.compare.differences"), name)
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -50,19 +50,11 @@ import numpy as np
 import pandas as pd
 
 from harness.models import geodesy, gravity, rotations
+from harness.compare.quantities import DIFFERENCE_QUANTITIES
 from harness.compare.trajectory import ground_ranges
 from harness.models.planet import Planet
 from harness.models.rotations import wrap_deg
 
-# The columns of trajectory_differences (the quantities a tolerance may name).
-DIFFERENCE_QUANTITIES = (
-    "position_ecef_ft_X", "position_ecef_ft_Y", "position_ecef_ft_Z", "position_error_ft", "position_radial_ft",
-    "position_along_ft", "position_cross_ft", "downrange_ft", "crossrange_ft", "latitude_deg", "latitude_ft",
-    "longitude_deg", "longitude_ft", "altitude_ft", "velocity_ned_fps_N", "velocity_ned_fps_E", "velocity_ned_fps_D",
-    "attitude_error_rad", "euler_deg_Roll", "euler_deg_Pitch", "euler_deg_Yaw", "rates_deg_s_Roll", "rates_deg_s_Pitch",
-    "rates_deg_s_Yaw", "gravity_ecef_ftps2_X", "gravity_ecef_ftps2_Y", "gravity_ecef_ftps2_Z", "gravity_magnitude_ftps2",
-    "density_slug_ft3", "mach", "dynamic_pressure_psf",
-)
 GRAVITY_MODELS = ("J8", "J4", "J2", "jsbsim", "point")
 GRAVITY_PAIRS = (("J8", "J4"), ("J4", "J2"), ("J8", "J2"), ("J2", "jsbsim"), ("J2", "point"))
 GEODESY_METHODS = ("tp", "fukushima", "series")

@@ -14,7 +14,7 @@ import math
 from dataclasses import dataclass
 
 from harness.case import CaseError
-from harness.compare.differences import DIFFERENCE_QUANTITIES
+from harness.compare.quantities import DIFFERENCE_QUANTITIES
 
 
 @dataclass

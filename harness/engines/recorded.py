@@ -53,6 +53,7 @@ band's spread with it.
 from __future__ import annotations
 
 import csv
+import functools
 import gzip
 import io
 import math
@@ -63,6 +64,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from harness.case import Case, output_times
 from harness.models import units
 from harness.models.rotations import wrap_deg
 
@@ -374,3 +376,32 @@ def play(recording: Recording, times) -> pd.DataFrame:
             played = np.where((played > 180.0) | (played <= -180.0), wrap_deg(played), played)
         out[column] = played
     return pd.DataFrame(out)
+
+
+@functools.lru_cache(maxsize=64)
+def _read_cached(name: str, path: str, label: str, columns: tuple, units: tuple, _stamp: tuple):
+    return read(name, path, label, dict(columns), dict(units))
+
+
+@functools.lru_cache(maxsize=64)
+def _play_cached(key: tuple, duration_s: float, output_dt_s: float) -> tuple:
+    recording = _read_cached(*key)
+    return recording, play(recording, output_times(duration_s, output_dt_s))
+
+
+def play_recorded(case: Case) -> dict:
+    """The case's recorded engines: name -> (Recording, its trajectory at
+    the output times).  RecordedError for a file that cannot be used.  A
+    file is read and played once per process while it and the output
+    times are unchanged (harness.pipeline.load validates what its fly then uses); each call
+    gets its own copy of the trajectory."""
+    out = {}
+    for i, r in enumerate(case.recorded):
+        try:
+            stat = r.path.stat()
+            key = (r.name, str(r.path), r.label, tuple(r.columns.items()), tuple(r.units.items()), (stat.st_mtime_ns, stat.st_size))
+            recording, frame = _play_cached(key, case.duration_s, case.output_dt_s)
+        except (OSError, RecordedError) as exc:  # the case names the file: say which case and entry
+            raise RecordedError(f"{case.path}: recorded[{i}] {r.name!r}: {exc}") from None
+        out[r.name] = recording, frame.copy()
+    return out

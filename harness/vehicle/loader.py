@@ -31,6 +31,7 @@ from typing import Iterable
 
 import numpy as np
 
+from harness.case import Case, CaseError
 from harness.models.units import DEG_PER_RAD
 from harness.vehicle.frames import structural_to_body_ft
 from harness.vehicle.functions import Compiler, DERIVED, ENGINE_PROPERTIES, FORBIDDEN_PREFIXES, as_closure, input_node
@@ -481,3 +482,16 @@ def load_vehicle(root: Path, name: str, extra_properties: Iterable[str] = ()) ->
         _readers=MappingProxyType(readers),
         _live=MappingProxyType({nm: comp.live_compiled[nm][0] for nm in comp.live}),
     )
+
+
+def vehicle_for(case: Case) -> Vehicle:
+    """The case's vehicle as the harness reads it, its inputs supplied;
+    CaseError for an input the aircraft file reads nowhere (a schedule on
+    fcs/no-such flew nothing, silently)."""
+    vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
+    used = set(vehicle.input_properties) | set(vehicle.declared_properties)
+    for i, schedule in enumerate(case.inputs):
+        if schedule.property not in used:
+            raise CaseError(case.path, f"inputs[{i}].property", f"{schedule.property!r} is read by nothing in "
+                            f"aircraft/{case.vehicle}/{case.vehicle}.xml (it reads: {', '.join(sorted(used)) or 'no input'})")
+    return vehicle
