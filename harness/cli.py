@@ -137,14 +137,15 @@ def _missing(command: str, paths) -> bool:
     return bool(missing)
 
 
-def _load_or_complain(command: str, args):
-    """(case, vehicle, engines), or None after one line on stderr."""
+def _load_or_complain(command: str, args, path=None):
+    """(case, vehicle, engines) of args.case (or `path`), or None after one
+    line on stderr."""
     from harness.case import with_recorded
     from harness.pipeline import BadInput, load
 
     engines = [e.strip() for e in args.engines.split(",") if e.strip()] if args.engines is not None else None
     try:
-        case = load_case(Path(args.case))
+        case = load_case(Path(args.case if path is None else path))
         for spec in getattr(args, "recorded", None) or ():
             name, sep, path = spec.partition("=")
             if not sep or not name or not path:
@@ -304,6 +305,27 @@ def _started_s() -> float | None:
 
 
 def _bench(args) -> int:
+    """Each case (files, or folders of them) benchmarked in turn: one JSON
+    line, or one block of text, a case.  The first case's phases include
+    the process's imports, which the others do not pay again."""
+    import time
+
+    t_import = time.perf_counter()
+    from harness.pipeline import expand
+
+    started = _started_s()
+    imported = time.perf_counter() - (started if started is not None else t_import)
+    paths = expand([args.case])
+    if not paths:
+        _error("bench", f"{args.case}: no case files (*.toml) there")
+        return EXIT_BAD_INPUT
+    status = EXIT_OK
+    for k, path in enumerate(paths):
+        status = max(status, _bench_case(args, path, imported if k == 0 else None))
+    return status
+
+
+def _bench_case(args, path: str, import_s: float | None) -> int:
     import tempfile
     import time
 
@@ -311,10 +333,9 @@ def _bench(args) -> int:
     from harness.pipeline import compare_flown, fly, provenance
     from harness.sinks.files import write_outputs
 
-    started = _started_s()
-    phases = {"import": time.perf_counter() - (started if started is not None else t_import)}
+    phases = {} if import_s is None else {"import": import_s + time.perf_counter() - t_import}
     t0 = time.perf_counter()
-    loaded = _load_or_complain("bench", args)
+    loaded = _load_or_complain("bench", args, path)
     if loaded is None:
         return EXIT_BAD_INPUT
     phases["load"] = time.perf_counter() - t0
@@ -367,7 +388,7 @@ def _bench(args) -> int:
     if "afrc" in best and "jsbsim" in best:
         report["afrc_over_jsbsim"] = best["afrc"].us_per_step / best["jsbsim"].us_per_step
     if args.json:
-        print(json.dumps(report))
+        print(json.dumps(report), flush=True)
     else:
         print(f"{case.name}: {case.n_steps} steps of {case.dt_s:g} s, best of {args.repeat}")
         for name, r in report["engines"].items():
@@ -376,7 +397,7 @@ def _bench(args) -> int:
             print(f"  afrc / jsbsim per step: {report['afrc_over_jsbsim']:.2f}")
         print(f"  harness overhead (compare, parquet, Rerun): {overhead_s:.3f} s = {100 * report['overhead_fraction']:.1f} % of the simulation time")
         print("  the first run, by phase: " + ", ".join(f"{name} {seconds:.2f} s" for name, seconds in phases.items())
-              + f"; {sum(phases.values()):.2f} s in all")
+              + f"; {sum(phases.values()):.2f} s in all", flush=True)
     return EXIT_OK
 
 
@@ -655,11 +676,11 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--recorded", action="append", metavar="NAME=PATH",
                      help="also compare a recorded trajectory (CSV or parquet, S-119 column names, time in 'time'); repeatable")
     run.set_defaults(run=_run)
-    bench = sub.add_parser("bench", help="microseconds per integration step of each engine on a case")
-    bench.add_argument("case", metavar="CASE")
+    bench = sub.add_parser("bench", help="microseconds per integration step of each engine, and a run's time by phase, on each case")
+    bench.add_argument("case", metavar="CASE", help="a case file, or a folder: each *.toml in it")
     bench.add_argument("--engines", help="comma-separated engines (default: the case's)")
     bench.add_argument("--repeat", type=REPEAT, default=3, help="runs per engine, 1-1000; the best counts (default 3)")
-    bench.add_argument("--json", action="store_true", help="print one JSON object")
+    bench.add_argument("--json", action="store_true", help="print one JSON object a case, a line each")
     bench.add_argument("--no-recording", action="store_true", help="leave the Rerun recording out of the overhead")
     bench.set_defaults(run=_bench)
     gate_p = sub.add_parser("gate", help="check cases against their tolerances and a baseline (exit 0 pass, 1 fail, 2 bad input)")

@@ -125,6 +125,29 @@ def test_bench_json():
     assert phases["engine afrc"] >= result["engines"]["afrc"]["seconds"]
 
 
+def test_bench_of_a_folder_is_a_json_line_a_case(tmp_path):
+    (tmp_path / "aircraft").symlink_to(ROOT / "aircraft")
+    (tmp_path / "cases").mkdir()
+    for name in ("nesc_atmos_06", "nesc_atmos_01"):
+        text = (ROOT / "cases" / f"{name}.toml").read_text().replace("duration_s = 30.0", "duration_s = 0.5")
+        assert "duration_s = 0.5" in text
+        (tmp_path / "cases" / f"{name}.toml").write_text(text)
+    proc = run_cli("bench", str(tmp_path / "cases"), "--engines", "afrc,reference", "--repeat", "1", "--json", "--no-recording")
+    assert proc.returncode == 0, proc.stderr
+    reports = [json.loads(line) for line in proc.stdout.splitlines()]
+    assert [r["case"] for r in reports] == ["nesc_atmos_01", "nesc_atmos_06"]  # the folder's files in order
+    assert [r["steps"] for r in reports] == [500, 500]
+    # the process's imports are the first case's; each case has its own load, engines and sinks
+    assert "import" in reports[0]["phases_s"] and "import" not in reports[1]["phases_s"]
+    for r in reports:
+        assert set(r["engines"]) == {"afrc", "reference"}
+        assert {"load", "engine afrc", "engine reference", "compare", "files", "recording"} <= set(r["phases_s"])
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    proc = run_cli("bench", str(empty))
+    assert proc.returncode == 2 and proc.stderr.strip() == f"harness bench: {empty}: no case files (*.toml) there"
+
+
 def test_atomic_write_leaves_nothing_on_failure(tmp_path):
     frame = pd.DataFrame({"time": [0.0], "bad": [object()]})  # pyarrow cannot write an object
     with pytest.raises(ValueError):  # pyarrow's ArrowInvalid
