@@ -151,6 +151,11 @@ def fly(case: Case, vehicle: Vehicle, names, on_engine=None, on_rows=None, resul
         played = play_recorded(case)
         result.recordings = {n: rec for n, (rec, _) in played.items()}
         result.recorded = {n: frame for n, (_, frame) in played.items()}
+    for name in names:  # an engine in a child process flies while the others do (JSBSim: 0.3 s to start, then its flight)
+        try:
+            ENGINES[name].start(case)
+        except Exception:  # its fly() below says what went wrong
+            interrupts.check()
     for name in names:
         timing = Timing()
         if on_engine:

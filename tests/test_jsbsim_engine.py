@@ -85,6 +85,21 @@ def test_one_child_flies_every_flight_of_a_process_and_each_as_a_fresh_child_wou
     pd.testing.assert_frame_equal(after_another, fresh, check_exact=True)
 
 
+def test_a_flight_started_early_is_the_same_and_one_never_collected_is_not_mistaken_for_the_next():
+    # The pipeline sends JSBSim its case before the other engines fly
+    # (start_jsbsim) and collects it in its turn.  A run that stops before
+    # its turn leaves a reply in the pipe: the next flight must not read it.
+    first, second = _short(ROOT / "cases" / "nesc_atmos_03.toml"), _short(ROOT / "cases" / "nesc_atmos_09.toml", 0.2)
+    plain = engine_jsbsim.run_jsbsim(second)
+    engine_jsbsim.start_jsbsim(second)
+    pd.testing.assert_frame_equal(engine_jsbsim.run_jsbsim(second), plain, check_exact=True)
+    engine_jsbsim.start_jsbsim(first)  # never collected
+    pid = engine_jsbsim._child.proc.pid
+    after = engine_jsbsim.run_jsbsim(second)
+    pd.testing.assert_frame_equal(after, plain, check_exact=True)
+    assert engine_jsbsim._child.proc.pid != pid  # that child was stopped, its flight dropped
+
+
 def test_a_child_that_dies_mid_flight_fails_that_flight_and_the_next_has_a_new_one(monkeypatch):
     case = _short(ROOT / "cases" / "nesc_atmos_06.toml")
     engine_jsbsim.run_jsbsim(case)

@@ -151,6 +151,8 @@ class _Child:
         env["PYTHONPATH"] = str(Path(__file__).resolve().parent.parent.parent) + os.pathsep + env.get("PYTHONPATH", "")
         self.log = tempfile.TemporaryFile()
         self.owner = os.getpid()
+        self.pending: str | None = None  # the flight sent and not yet answered
+        self.start = 0  # the log's length when it was sent
         self.proc = subprocess.Popen([sys.executable, "-m", "harness.engines.jsbsim_child"], stdin=subprocess.PIPE,
                                      stdout=subprocess.PIPE, stderr=self.log, env=env)
 
@@ -176,22 +178,37 @@ class _Child:
         self.proc.stdout.close()
         self.log.close()
 
-    def fly(self, name: str, request) -> tuple:
-        """The child's reply to `request`; JSBSimError if it dies or takes
+    def submit(self, name: str, request) -> None:
+        """Send `request` (flight `name`); `reply` then waits for it."""
+        assert self.pending is None, "one flight at a time"
+        self.pending, self.start = name, os.fstat(self.log.fileno()).st_size  # where this flight's words begin
+        self._guarded(lambda: write_frame(self.proc.stdin, request))
+
+    def reply(self) -> tuple:
+        """The pending flight's reply; JSBSimError if the child dies or takes
         longer than _TIMEOUT_S (it is then stopped)."""
-        start = os.fstat(self.log.fileno()).st_size  # where this flight's words begin
-        try:
-            write_frame(self.proc.stdin, request)
-            deadline = time.monotonic() + _TIMEOUT_S
+        deadline = time.monotonic() + _TIMEOUT_S
+
+        def read():
             length = HEADER.unpack(self._read(HEADER.size, deadline))[0]
             return pickle.loads(self._read(length, deadline))
+
+        try:
+            return self._guarded(read)
+        finally:
+            self.pending = None
+
+    def _guarded(self, step):
+        name = self.pending
+        try:
+            return step()
         except TimeoutError:
             self.stop()
             raise JSBSimError(f"{name}: JSBSim did not finish within {_TIMEOUT_S:.0f} s") from None
         except (EOFError, BrokenPipeError):
             code = self.proc.wait()
             how = f"crashed (signal {-code})" if code < 0 else f"failed (exit {code})"
-            words = os.pread(self.log.fileno(), 1 << 16, start).decode(errors="replace")
+            words = os.pread(self.log.fileno(), 1 << 16, self.start).decode(errors="replace")
             self.stop(kill=False)
             raise JSBSimError(f"{name}: JSBSim {how}: {last_words(words)}") from None
         except BaseException:  # an interrupt mid-flight: the child's state is unknown
@@ -211,14 +228,36 @@ class _Child:
 
 
 _child: _Child | None = None
+_started: list = []  # [case, error or None] of the flight start_jsbsim sent
 
 
-def _served(name: str, request) -> tuple:
-    """`request` flown by this process's child, started (again) as needed."""
+def _usable_child() -> _Child:
+    """This process's child, started (again) as needed: where the last has
+    died, or holds a flight sent and never collected (a run that stopped
+    before its JSBSim turn), a new one."""
     global _child
+    if _child is not None and _child.usable() and _child.pending is not None:
+        _child.stop()
     if _child is None or not _child.usable():
         _child = _Child()
-    return _child.fly(name, request)
+    return _child
+
+
+def _request(case: Case):
+    start = initial_physical(case)
+    # ic/p-rad_sec is Earth-relative: the case's inertial rates less the Earth's
+    w_eb = start["w_ib_b_rad_s"] - start["T_ecef2b"] @ np.array([0.0, 0.0, case.planet.rotation_rad_s])
+    return case, planet_xml(case), w_eb
+
+
+def start_jsbsim(case: Case) -> None:
+    """Send the case to the child now, so that JSBSim flies it while this
+    process flies the other engines; run_jsbsim(case) collects it."""
+    _started[:] = [case, None]
+    try:
+        _usable_child().submit(case.name, _request(case))
+    except JSBSimError as exc:  # said when run_jsbsim collects
+        _started[1] = exc
 
 
 @atexit.register
@@ -234,10 +273,16 @@ def run_jsbsim(case: Case, vehicle=None, timing=None, on_rows=None):
     is unused too: the child's rows come back at its end, all at once."""
     import pandas as pd
 
-    start = initial_physical(case)
-    # ic/p-rad_sec is Earth-relative: the case's inertial rates less the Earth's
-    w_eb = start["w_ib_b_rad_s"] - start["T_ecef2b"] @ np.array([0.0, 0.0, case.planet.rotation_rad_s])
-    reply = _served(case.name, (case, planet_xml(case), w_eb))
+    if _started and _started[0] is case:  # start_jsbsim sent it
+        _, error = _started
+        _started.clear()
+        if error is not None:
+            raise error
+        reply = _child.reply()
+    else:
+        child = _usable_child()
+        child.submit(case.name, _request(case))
+        reply = child.reply()
     if reply[0] == "error":
         raise JSBSimError(f"{case.name}: JSBSim failed: {reply[1]}")
     _, readings, info = reply

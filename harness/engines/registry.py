@@ -27,10 +27,18 @@ class Engine:
     judge: int | None = None  # as the second of a pair (a - judge): its rank in the pair order; None: never
     compared_with: tuple[str, ...] = ()  # the judges this engine is compared with, when both fly
     settings: Callable[[object], str] = lambda case: ""  # its integrator settings in a case, for the report
+    starter: str = ""  # "module:function", function(case): an engine in another process starts flying before the others fly
 
     def fly(self, case, vehicle, timing=None, on_rows=None):
         module, function = self.runner.split(":")
         return getattr(importlib.import_module(module), function)(case, vehicle, timing, on_rows=on_rows)
+
+    def start(self, case) -> None:
+        """Begin the flight `fly` will then collect, where the engine can
+        (`starter`); nothing otherwise."""
+        if self.starter:
+            module, function = self.starter.split(":")
+            getattr(importlib.import_module(module), function)(case)
 
     __call__ = fly
 
@@ -47,7 +55,7 @@ ENGINES: dict[str, Engine] = {
                settings=lambda case: f"scipy DOP853, rtol {case.integrators.reference_rtol:g}, atol {case.integrators.reference_atol_ft:g} ft"),
         Engine("jsbsim", "harness.engines.jsbsim:run_jsbsim", "JSBSim 1.3 in a child process",
                attitude=True, point_mass=False, streams_rows=False, step="fixed", color_rgb=(255, 127, 14), judge=0,
-               compared_with=("reference", "flightpath"),
+               compared_with=("reference", "flightpath"), starter="harness.engines.jsbsim:start_jsbsim",
                settings=lambda case: ", ".join(f"{k} {v}" for k, v in case.integrators.jsbsim.items())),
         Engine("flightpath", "harness.engines.flightpath:run_flightpath", "point-mass flight-path equations, RK4",
                attitude=False, point_mass=True, streams_rows=True, step="fixed", color_rgb=(148, 103, 189), judge=2,
