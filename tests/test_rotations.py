@@ -36,6 +36,23 @@ def test_euler_dcm_is_orthonormal_and_equals_eq58_product(e):
     np.testing.assert_allclose(D, R.rot_x(phi) @ R.rot_y(theta) @ R.rot_z(psi), rtol=0, atol=8 * EPS)  # eq. (58)
 
 
+@settings(max_examples=200, deadline=None)
+@given(angles, st.tuples(*[st.floats(-1e4, 1e4)] * 3))
+def test_the_scalar_forms_are_the_array_forms(e, v):
+    # The kernels' tuple forms (TP eq. (60), T v, T^T v) against the array
+    # ones, whose eq. (58) and kinematics the other tests hold: the same
+    # matrix from a quaternion of the Euler angles, the same products
+    # (numpy's to 4 ulp of the largest term: its summation order is its own)
+    q = R.quat_from_euler(*e)
+    T = R.dcm_from_quat_scalar(*(float(c) for c in q))
+    np.testing.assert_array_equal(np.array(T), R.dcm_from_quat(q))
+    np.testing.assert_allclose(np.array(T), R.dcm_from_euler(*e), rtol=0, atol=8 * EPS)
+    scale = 4 * EPS * max(1.0, max(abs(c) for c in v))
+    np.testing.assert_allclose(R.mat_vec(T, v), np.array(T) @ np.array(v), rtol=0, atol=scale)
+    np.testing.assert_allclose(R.mat_t_vec(T, v), np.array(T).T @ np.array(v), rtol=0, atol=scale)
+    np.testing.assert_allclose(R.mat_t_vec(T, R.mat_vec(T, v)), v, rtol=0, atol=2 * scale)  # a rotation: T^T T = I
+
+
 @settings(max_examples=300, deadline=None)
 @given(angles)
 def test_quaternion_of_euler_gives_the_same_dcm(e):

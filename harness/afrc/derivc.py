@@ -26,7 +26,8 @@ from harness.afrc.state import DR
 from harness.models.atmosphere import us1976
 from harness.models.geodesy import tp_geodetic_scalar
 from harness.models.gravity import gravity_lv_jsbsim, gravity_lv_kernel
-from harness.jit import njit, shared
+from harness.models.rotations import dcm_from_quat_scalar, mat_t_vec, mat_vec
+from harness.jit import njit
 from harness.models.air_data import AirData, ForceFunction
 
 
@@ -71,27 +72,6 @@ class Params(NamedTuple):
 Constants = NamedTuple("Constants", [(f, Params.__annotations__[f]) for f in Params._fields if f != "force_model"])
 
 
-@shared
-def dcm_lv2b(e0, e1, e2, e3):
-    """[D], lv -> body, from the quaternion.  TP eq. (60)."""
-    return (
-        (e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3, 2 * (e1 * e2 + e0 * e3), 2 * (e1 * e3 - e0 * e2)),
-        (2 * (e1 * e2 - e0 * e3), e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3, 2 * (e2 * e3 + e0 * e1)),
-        (2 * (e1 * e3 + e0 * e2), 2 * (e2 * e3 - e0 * e1), e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3),
-    )
-
-
-@shared
-def _mul(D, v):
-    return (D[0][0] * v[0] + D[0][1] * v[1] + D[0][2] * v[2], D[1][0] * v[0] + D[1][1] * v[1] + D[1][2] * v[2], D[2][0] * v[0] + D[2][1] * v[1] + D[2][2] * v[2])
-
-
-@shared
-def _mul_t(D, v):
-    """[D]^-1 v = [D]^T v for the orthonormal [D] (eq. (29))."""
-    return (D[0][0] * v[0] + D[1][0] * v[1] + D[2][0] * v[2], D[0][1] * v[0] + D[1][1] * v[1] + D[2][1] * v[2], D[0][2] * v[0] + D[1][2] * v[1] + D[2][2] * v[2])
-
-
 @njit
 def wind_lv(lat_gc: float, r_ft: float, c: Constants) -> tuple[float, float, float]:
     """The case's wind (geodetic NED, with its shear in geodetic height) in
@@ -134,8 +114,8 @@ def airmass(x, c: Constants):
     xw, yw, zw = wind_lv(lam, r_ft, c)
     # eqs. (13)-(15): the atmosphere rotates with the Earth
     v_lv_ra = (u_lv - xw, v_lv - yw - r_ft * cos_lam * c.omega_rad_s, w_lv - zw)
-    D = dcm_lv2b(e0, e1, e2, e3)
-    ub, vb, wb = _mul(D, v_lv_ra)  # eqs. (16)-(17), no gusts
+    D = dcm_from_quat_scalar(e0, e1, e2, e3)  # [D], lv -> body, eq. (60)
+    ub, vb, wb = mat_vec(D, v_lv_ra)  # eqs. (16)-(17), no gusts
     uw2 = ub * ub + wb * wb
     vt = math.sqrt(uw2 + vb * vb)  # eq. (18)
     alpha = math.atan2(wb, ub) if uw2 > 0.0 else 0.0  # eq. (19)
@@ -146,7 +126,7 @@ def airmass(x, c: Constants):
     qbar = 0.5 * rho * vt * vt  # eq. (23)
     # Body rate relative to the air mass (which turns with the Earth): the
     # inertial rate less the Earth rate, whose lv components are eq. (175).
-    we_b = _mul(D, (c.omega_rad_s * cos_lam, 0.0, -c.omega_rad_s * sin_lam))
+    we_b = mat_vec(D, (c.omega_rad_s * cos_lam, 0.0, -c.omega_rad_s * sin_lam))
     # held inputs: the force model's clock stops at the last multiple of
     # hold_dt_s (1e-6 of a step absorbs the round-off of the summed time)
     t_forces = c.hold_dt_s * math.floor(t / c.hold_dt_s + 1e-6) if c.hold_dt_s > 0.0 else t
@@ -171,7 +151,7 @@ def rates(x, c: Constants, geometry, loads):
         g_north, g_down = gravity_lv_jsbsim(r_ft, lam, c.gm_ft3_s2, c.semimajor_ft, c.zonal[0] if len(c.zonal) else 0.0)
     else:
         g_north, g_down = gravity_lv_kernel(r_ft, lam, c.gm_ft3_s2, c.semimajor_ft, c.zonal)
-    a_lv_f = _mul_t(D, a_b)
+    a_lv_f = mat_t_vec(D, a_b)
     a_lv = (a_lv_f[0] + g_north, a_lv_f[1], a_lv_f[2] + g_down)  # eq. (29)
     a_xh = cos_psih * a_lv[0] + sin_psih * a_lv[1]  # eq. (30)
     a_yh = -sin_psih * a_lv[0] + cos_psih * a_lv[1]
@@ -202,7 +182,7 @@ def rates(x, c: Constants, geometry, loads):
     d_r = (t3 + ixz * d_p + iyz * d_q) / izz  # eq. (169)
 
     # -- lv-frame orientation, section 10.2 ------------------------------
-    w_lv_b = _mul(D, (v_lv / r_ft, -u_lv / r_ft, -v_lv * math.tan(lam) / r_ft))  # eqs. (176)-(177)
+    w_lv_b = mat_vec(D, (v_lv / r_ft, -u_lv / r_ft, -v_lv * math.tan(lam) / r_ft))  # eqs. (176)-(177)
     p_lv, q_lv, r_lv = pb - w_lv_b[0], qb - w_lv_b[1], rb - w_lv_b[2]  # eq. (178)
     d_e0 = 0.5 * (-e1 * p_lv - e2 * q_lv - e3 * r_lv)  # eq. (64)
     d_e1 = 0.5 * (e0 * p_lv - e3 * q_lv + e2 * r_lv)

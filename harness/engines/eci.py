@@ -37,6 +37,7 @@ from harness.models.atmosphere import us1976
 from harness.models.geodesy import tp_geodetic_scalar
 from harness.models.gravity import gravity_ecef_jsbsim_xyz, gravity_ecef_xyz, zonal_for
 from harness.models.planet import Planet
+from harness.models.rotations import dcm_from_quat_scalar, mat_t_vec, mat_vec
 from harness.models.units import RAD_PER_DEG
 from harness.vehicle.tape import schedule_at
 
@@ -84,29 +85,15 @@ def constants(planet: Planet, gravity_model: str, mass_slug: float, inertia_slug
 # -- 3x3 matrices as tuples of rows --------------------------------------
 
 @shared
-def _mv(T, v):
-    """T v."""
-    return (T[0][0] * v[0] + T[0][1] * v[1] + T[0][2] * v[2], T[1][0] * v[0] + T[1][1] * v[1] + T[1][2] * v[2],
-            T[2][0] * v[0] + T[2][1] * v[1] + T[2][2] * v[2])
-
-
-@shared
-def _mtv(T, v):
-    """T^T v: for a rotation, the inverse transform."""
-    return (T[0][0] * v[0] + T[1][0] * v[1] + T[2][0] * v[2], T[0][1] * v[0] + T[1][1] * v[1] + T[2][1] * v[2],
-            T[0][2] * v[0] + T[1][2] * v[1] + T[2][2] * v[2])
-
-
-@shared
 def _mm(A, B):
     """A B."""
-    return (_mtv(B, A[0]), _mtv(B, A[1]), _mtv(B, A[2]))
+    return (mat_t_vec(B, A[0]), mat_t_vec(B, A[1]), mat_t_vec(B, A[2]))
 
 
 @shared
 def _mmt(A, B):
     """A B^T."""
-    return (_mv(B, A[0]), _mv(B, A[1]), _mv(B, A[2]))
+    return (mat_vec(B, A[0]), mat_vec(B, A[1]), mat_vec(B, A[2]))
 
 
 @shared
@@ -145,16 +132,6 @@ def _local_level(lat_rad, lon_rad):
     return ((-sl * co, -sl * so, cl), (-so, co, 0.0), (-cl * co, -cl * so, -sl))
 
 
-@shared
-def _dcm_from_quat(e0, e1, e2, e3):
-    """[D] from the scalar-first quaternion, TP eq. (60)."""
-    return (
-        (e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3, 2 * (e1 * e2 + e0 * e3), 2 * (e1 * e3 - e0 * e2)),
-        (2 * (e1 * e2 - e0 * e3), e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3, 2 * (e2 * e3 + e0 * e1)),
-        (2 * (e1 * e3 + e0 * e2), 2 * (e2 * e3 - e0 * e1), e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3),
-    )
-
-
 # -- the equations ---------------------------------------------------------
 
 @njit
@@ -165,8 +142,8 @@ def frames(t, y, c: Constants):
     T_eci2ecef = _rot_z(c.omega_rad_s * t)
     r_eci = (y[0], y[1], y[2])
     omega_x_r = _cross((0.0, 0.0, c.omega_rad_s), r_eci)
-    r_ecef = _mv(T_eci2ecef, r_eci)
-    v_rel_ecef = _mv(T_eci2ecef, (y[3] - omega_x_r[0], y[4] - omega_x_r[1], y[5] - omega_x_r[2]))  # v_eci - omega x r
+    r_ecef = mat_vec(T_eci2ecef, r_eci)
+    v_rel_ecef = mat_vec(T_eci2ecef, (y[3] - omega_x_r[0], y[4] - omega_x_r[1], y[5] - omega_x_r[2]))  # v_eci - omega x r
     x, yy, z = r_ecef
     w_ft = math.hypot(x, yy)
     r_ft, lat_gc, lon = math.sqrt(w_ft * w_ft + z * z), math.atan2(z, w_ft), math.atan2(yy, x)
@@ -177,14 +154,14 @@ def frames(t, y, c: Constants):
     sn, se, sd = c.wind_shear_ned_per_s
     if not wn == we == wd == sn == se == sd == 0.0:
         lat_gd, alt_gd, _ = tp_geodetic_scalar(r_ft, lat_gc, c.semimajor_ft, c.semiminor_ft)
-        wind_ecef = _mtv(_local_level(lat_gd, lon), (wn + sn * alt_gd, we + se * alt_gd, wd + sd * alt_gd))
+        wind_ecef = mat_t_vec(_local_level(lat_gd, lon), (wn + sn * alt_gd, we + se * alt_gd, wd + sd * alt_gd))
     v_air_ecef = (v_rel_ecef[0] - wind_ecef[0], v_rel_ecef[1] - wind_ecef[1], v_rel_ecef[2] - wind_ecef[2])
     if c.point_mass:
         # The prescribed attitude (harness.engines.common.T_lv2b_point_mass):
         # the air-relative velocity's azimuth psi and flight-path angle gamma
         # (seed 001), then the bank about it and the angle of attack.
         T_ecef2lv = _local_level(lat_gc, lon)
-        vn, ve, vd = _mv(T_ecef2lv, v_air_ecef)
+        vn, ve, vd = mat_vec(T_ecef2lv, v_air_ecef)
         horizontal = math.hypot(vn, ve)
         gamma, psi = math.atan2(-vd, horizontal), math.atan2(ve, vn)
         n = len(c.bank_deg) // 2
@@ -196,12 +173,12 @@ def frames(t, y, c: Constants):
         w_aero = (0.0, 0.0, 0.0)  # a point mass does not rotate relative to the air
     else:
         norm = math.sqrt(y[6] * y[6] + y[7] * y[7] + y[8] * y[8] + y[9] * y[9])
-        T_eci2b = _dcm_from_quat(y[6] / norm, y[7] / norm, y[8] / norm, y[9] / norm)
+        T_eci2b = dcm_from_quat_scalar(y[6] / norm, y[7] / norm, y[8] / norm, y[9] / norm)
         T_ecef2b = _mmt(T_eci2b, T_eci2ecef)
         w_ib_b = (y[10], y[11], y[12])
-        earth_b = _mv(T_eci2b, (0.0, 0.0, c.omega_rad_s))
+        earth_b = mat_vec(T_eci2b, (0.0, 0.0, c.omega_rad_s))
         w_aero = (w_ib_b[0] - earth_b[0], w_ib_b[1] - earth_b[1], w_ib_b[2] - earth_b[2])  # the air mass turns with the Earth
-    u, v, wz = _mv(T_ecef2b, v_air_ecef)
+    u, v, wz = mat_vec(T_ecef2b, v_air_ecef)
     uw2 = u * u + wz * wz
     vt = math.sqrt(uw2 + v * v)
     temperature, pressure, rho, sound = us1976(h_ft)
@@ -222,17 +199,17 @@ def derivative(y, c: Constants, state_frames, loads):
         g_ecef = gravity_ecef_jsbsim_xyz(r_ecef[0], r_ecef[1], r_ecef[2], c.gm_ft3_s2, c.semimajor_ft, c.j2_jsbsim)
     else:
         g_ecef = gravity_ecef_xyz(r_ecef[0], r_ecef[1], r_ecef[2], c.gm_ft3_s2, c.semimajor_ft, c.zonal)
-    f_eci = _mtv(T_eci2b, (fx / m, fy / m, fz / m))
-    g_eci = _mtv(T_eci2ecef, g_ecef)
+    f_eci = mat_t_vec(T_eci2b, (fx / m, fy / m, fz / m))
+    g_eci = mat_t_vec(T_eci2ecef, g_ecef)
     ydot = np.empty(6 if c.point_mass else 13)
     for k in range(3):
         ydot[k] = y[3 + k]  # r' = v
         ydot[3 + k] = f_eci[k] + g_eci[k]  # Newton in an inertial frame
     if not c.point_mass:
         J, J_inv = c.inertia_slug_ft2, c.inertia_inverse
-        Jw = _mv(((J[0, 0], J[0, 1], J[0, 2]), (J[1, 0], J[1, 1], J[1, 2]), (J[2, 0], J[2, 1], J[2, 2])), w)
+        Jw = mat_vec(((J[0, 0], J[0, 1], J[0, 2]), (J[1, 0], J[1, 1], J[1, 2]), (J[2, 0], J[2, 1], J[2, 2])), w)
         gyro = _cross(w, Jw)
-        w_dot = _mv(((J_inv[0, 0], J_inv[0, 1], J_inv[0, 2]), (J_inv[1, 0], J_inv[1, 1], J_inv[1, 2]), (J_inv[2, 0], J_inv[2, 1], J_inv[2, 2])),
+        w_dot = mat_vec(((J_inv[0, 0], J_inv[0, 1], J_inv[0, 2]), (J_inv[1, 0], J_inv[1, 1], J_inv[1, 2]), (J_inv[2, 0], J_inv[2, 1], J_inv[2, 2])),
                     (mx - gyro[0], my - gyro[1], mz - gyro[2]))  # Euler: I w' = M - w x I w
         norm = math.sqrt(y[6] * y[6] + y[7] * y[7] + y[8] * y[8] + y[9] * y[9])
         e0, e1, e2, e3 = y[6] / norm, y[7] / norm, y[8] / norm, y[9] / norm

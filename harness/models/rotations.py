@@ -7,12 +7,15 @@ Conventions (NASA/TP-2016-218956 section 6, Stevens & Lewis, JSBSim):
   (TP eq. (60)).
 * Euler angles are the 3-2-1 (psi, theta, phi) sequence from the reference
   frame to the body frame (TP eq. (58)).
-Every function takes scalars or arrays and broadcasts over leading axes.
+Every function takes scalars or arrays and broadcasts over leading axes,
+but the `shared` scalar forms, which take and give tuples of floats.
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+from harness.jit import shared
 
 # TP eq. (67)-(72): below this value of (D11^2 + D12^2) = cos^2(theta) the
 # pitch is taken as exactly +-90 deg.
@@ -85,6 +88,31 @@ def dcm_from_quat(q):
             [2 * (e1 * e3 + e0 * e2), 2 * (e2 * e3 - e0 * e1), e0**2 - e1**2 - e2**2 + e3**2],
         ]
     )
+
+
+@shared
+def dcm_from_quat_scalar(e0, e1, e2, e3):
+    """`dcm_from_quat` of one quaternion's four floats, TP eq. (60), as a
+    tuple of rows: the form the compiled kernels inline."""
+    return (
+        (e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3, 2 * (e1 * e2 + e0 * e3), 2 * (e1 * e3 - e0 * e2)),
+        (2 * (e1 * e2 - e0 * e3), e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3, 2 * (e2 * e3 + e0 * e1)),
+        (2 * (e1 * e3 + e0 * e2), 2 * (e2 * e3 - e0 * e1), e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3),
+    )
+
+
+@shared
+def mat_vec(T, v):
+    """T v, T a tuple of rows (each row summed left to right)."""
+    return (T[0][0] * v[0] + T[0][1] * v[1] + T[0][2] * v[2], T[1][0] * v[0] + T[1][1] * v[1] + T[1][2] * v[2],
+            T[2][0] * v[0] + T[2][1] * v[1] + T[2][2] * v[2])
+
+
+@shared
+def mat_t_vec(T, v):
+    """T^T v, T a tuple of rows: for a rotation, the inverse transform."""
+    return (T[0][0] * v[0] + T[1][0] * v[1] + T[2][0] * v[2], T[0][1] * v[0] + T[1][1] * v[1] + T[2][1] * v[2],
+            T[0][2] * v[0] + T[1][2] * v[1] + T[2][2] * v[2])
 
 
 def quat_from_euler(phi_rad, theta_rad, psi_rad):
