@@ -322,7 +322,8 @@ def test_derived_rates_against_finite_differences_of_the_trajectory(root):
         assert np.max(np.abs(five_point - frame[rate].to_numpy()[2:-2])) < bound, column
 
 
-@pytest.mark.parametrize("wind, shear", [((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)), ((-1e-3,) * 3, (-1e-3,) * 3), ((0.0, 20.0, 0.0), (0.0, 3e-3, 0.0))])
+@pytest.mark.parametrize("wind, shear", [((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)), ((-1e-3,) * 3, (-1e-3,) * 3), ((0.0, 20.0, 0.0), (0.0, 3e-3, 0.0)),
+                                         ((10.0, 10.0, 0.0), (0.0, 0.0, 0.0)), ((0.0, 0.0, 5.0), (0.0, 0.0, 0.0))])
 def test_the_wind_is_zero_only_when_the_case_has_none(wind, shear):
     # wind_lv skips its geodesy when every component and shear is zero; any
     # other wind (six equal negative numbers included) is the geodetic NED

@@ -89,6 +89,20 @@ def test_jsbsim_integrators_on_the_truth_reproduce_jsbsim():
     assert left < 1e-9 * gap / 1e-3  # a millionth of the gap
 
 
+def test_jsbsim_integrators_and_its_held_wind_on_the_truth_reproduce_jsbsim_in_a_shear():
+    """NESC case 8, the sphere in a wind shear, 5 s: JSBSim's driver sets
+    the wind of the height one step late ([models] wind_sampling = "held");
+    the truth with JSBSim's integrators and that wind reproduces JSBSim to
+    round-off (measured 5.5e-10 ft), where the truth, and the emulation
+    with the continuous wind, are 1.04e-4 ft from it."""
+    case = dataclasses.replace(load_case(ROOT / "cases" / "nesc_atmos_08.toml"), duration_s=5.0, recorded=(), band=None, tolerances=())
+    jsbsim = _flown(case, "jsbsim")
+    gaps = {name: worst_difference(jsbsim, _flown(variant(case, reference_method=method, **models), "reference"), case.planet)["position_error_ft"]
+            for name, method, models in (("truth", "dop853", {}), ("continuous", "jsbsim", {}), ("held", "jsbsim", {"wind_sampling": "held"}))}
+    assert gaps["truth"] > 5e-5 and gaps["continuous"] > 5e-5, gaps
+    assert gaps["held"] < 1e-5 * gaps["truth"], gaps
+
+
 def test_the_switches_are_the_documents_choices():
     # gravity_formula = "jsbsim": FGInertial's J2 arrangement, the same field
     # as TP eqs. (104)-(110) with J2 alone: round-off apart (1e-15 relative)

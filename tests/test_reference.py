@@ -133,6 +133,20 @@ def test_the_reference_stops_at_an_input_breakpoint():
     assert abs(y_over[0] - r0 - exact) > 1e-6  # stepped over, the step is smeared
 
 
+def test_a_spin_about_a_principal_axis_keeps_its_rates_exactly_whatever_the_tolerance():
+    # Torque-free about a principal axis, w x I w = 0: Euler's equation
+    # gives w' = 0 exactly, so the rates stay the initial ones bit for bit,
+    # however loose the tolerance and however far |q| drifts between the
+    # outputs, where the quaternion alone is normalised.
+    J = np.diag([2.0, 3.0, 4.0])
+    model = reference.ReferenceModel(ROUND.replace(gm_ft3_s2=0.0), "point", 1.0, J, lambda air: (0.0,) * 6, CALM, CALM)
+    w0 = [0.7, 0.0, 0.0]
+    y0 = reference.initial_state([1e9, 0.0, 0.0], [0.0, 0.0, 0.0], np.eye(3), w0, ROUND)
+    for y in reference.integrate(model, y0, np.arange(11.0), 1e-3, 1.0):
+        assert list(y[10:13]) == w0
+        assert abs(np.linalg.norm(y[6:10]) - 1.0) < 1e-15
+
+
 @pytest.mark.parametrize("loads, part", [((math.nan, 0.0, 0.0, 0.0, 0.0, 0.0), "velocity eci fps"),
                                          ((0.0, 0.0, 0.0, 0.0, math.nan, 0.0), "body rates rad s")])
 def test_a_derivative_that_is_not_finite_is_named(loads, part):
