@@ -440,8 +440,7 @@ def _nary(op, v, args, start, n):
 
 
 @njit
-def _run(v, tape):
-    code, args = tape.code, tape.args
+def _run(v, code, args, data, keys):
     pc = 0
     while pc < code.shape[0]:
         op, out, a, b, c = code[pc, 0], code[pc, 1], code[pc, 2], code[pc, 3], code[pc, 4]
@@ -466,8 +465,8 @@ def _run(v, tape):
             continue
         elif op == TABLE:
             for i in range(b):
-                tape.keys[i] = v[args[a + i]]
-            v[out] = _lookup(tape.data, c, tape.keys)
+                keys[i] = v[args[a + i]]
+            v[out] = _lookup(data, c, keys)
         else:
             v[out] = _unary(op, v[a])
         pc += 1
@@ -496,12 +495,13 @@ def forces(air, tape):
     """(Fx, Fy, Fz lbf, L, M, N ft lbf), body axes, about the CG, from the
     air data (the fields of AirData, in order): harness.engines.common.ForceModel."""
     v = tape.init.copy()
+    air_slot, schedules, schedule_data = tape.air_slot, tape.schedules, tape.schedule_data
     for i in range(len(air)):
-        v[tape.air_slot[i]] = air[i]
-    for j in range(tape.schedules.shape[0]):
-        slot, is_step, off, n = tape.schedules[j, 0], tape.schedules[j, 1], tape.schedules[j, 2], tape.schedules[j, 3]
-        v[slot] = schedule_at(air[0], tape.schedule_data, off, n, is_step)
-    _run(v, tape)
+        v[air_slot[i]] = air[i]
+    for j in range(schedules.shape[0]):
+        slot, is_step, off, n = schedules[j, 0], schedules[j, 1], schedules[j, 2], schedules[j, 3]
+        v[slot] = schedule_at(air[0], schedule_data, off, n, is_step)
+    _run(v, tape.code, tape.args, tape.data, tape.keys)
 
     # Vehicle._run from the axis sums on
     p = tape.plan
@@ -528,18 +528,19 @@ def forces(air, tape):
         Mb = matvec(stability_to_body(math.cos(alpha), math.sin(alpha)), mn[0], mn[1], mn[2])
     else:
         Mb = matvec(wind_to_body(math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)), mn[0], mn[1], mn[2])
-    rp = (tape.rp_body_ft[0], tape.rp_body_ft[1], tape.rp_body_ft[2])
+    rp_body_ft = tape.rp_body_ft
+    rp = (rp_body_ft[0], rp_body_ft[1], rp_body_ft[2])
     rx = cross(rp, F)
     Ma = (Mb[0] + rx[0], Mb[1] + rx[1], Mb[2] + rx[2])
     Fa = (F[0] + Fcg[0], F[1] + Fcg[1], F[2] + Fcg[2])
 
     # harness.vehicle._external
     fe0 = fe1 = fe2 = me0 = me1 = me2 = 0.0
-    for j in range(tape.ext_int.shape[0]):
-        is_force, is_wind, slot = tape.ext_int[j, 0], tape.ext_int[j, 1], tape.ext_int[j, 2]
+    ext_int, ext_vec = tape.ext_int, tape.ext_vec
+    for j in range(ext_int.shape[0]):
+        is_force, is_wind, slot = ext_int[j, 0], ext_int[j, 1], ext_int[j, 2]
         T = wind_to_body(math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)) if is_wind else IDENTITY
-        e = tape.ext_vec[j]
-        fb, m = item_loads(is_force != 0, T, v[slot], (e[0], e[1], e[2]), (e[3], e[4], e[5]))
+        fb, m = item_loads(is_force != 0, T, v[slot], (ext_vec[j, 0], ext_vec[j, 1], ext_vec[j, 2]), (ext_vec[j, 3], ext_vec[j, 4], ext_vec[j, 5]))
         fe0, fe1, fe2 = fe0 + fb[0], fe1 + fb[1], fe2 + fb[2]
         me0, me1, me2 = me0 + m[0], me1 + m[1], me2 + m[2]
     # FGAircraft::Run: aero + external
