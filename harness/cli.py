@@ -340,21 +340,22 @@ def _bench_case(args, path: str, import_s: float | None) -> int:
         return EXIT_BAD_INPUT
     phases["load"] = time.perf_counter() - t0
     case, vehicle, names = loaded
-    best, result = {}, None
-    marks = {}
+    best, result, marks = {}, None, {}
 
     def mark(name, frame, timing, error):  # the first run's wall time of each engine, its own imports and child included
         marks[name] = time.perf_counter() - marks[name] if name in marks else time.perf_counter()
 
-    for k in range(args.repeat):
-        marks.clear()
-        result = fly(case, vehicle, names, on_engine=mark if k == 0 else None)
+    # The phases from a run as `harness run` flies it (JSBSim beside the
+    # others); the timings from runs of one engine at a time, so that no
+    # engine's us per step counts another's use of the second core.
+    for k in range(1 + args.repeat):
+        result = fly(case, vehicle, names, on_engine=mark if k == 0 else None, overlap=k == 0)
         if k == 0:
             phases.update({f"engine {name}": seconds for name, seconds in marks.items()})
         if result.failures:
             _error("bench", f"{case.name}: {result.failure}")
             return EXIT_RUN_FAILED
-        for name, timing in result.timings.items():
+        for name, timing in result.timings.items() if k > 0 else ():
             if name not in best or timing.seconds < best[name].seconds:
                 best[name] = timing
     overhead_s = float("inf")

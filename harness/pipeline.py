@@ -141,17 +141,19 @@ def load(path, engines=None) -> tuple[Case, Vehicle, list[str]]:
     return case, vehicle, names
 
 
-def fly(case: Case, vehicle: Vehicle, names, on_engine=None, on_rows=None, result: Result | None = None) -> Result:
+def fly(case: Case, vehicle: Vehicle, names, on_engine=None, on_rows=None, result: Result | None = None, overlap: bool = True) -> Result:
     """Fly `names` into `result` (a new one by default); one engine failing
     does not stop the others.  `on_engine(name, frame_or_None, timing,
     error_or_None)` reports progress; `on_rows(name, first_index, rows)`
-    receives an engine's output rows while it flies, where it can."""
+    receives an engine's output rows while it flies, where it can.  With
+    `overlap` an engine in a child process (JSBSim) flies while the others
+    do; without, each flies alone (harness bench's timings)."""
     result = result or Result(str(case.path), case, tuple(names))
     if case.recorded and not result.recordings:  # the recorded engines "fly" first: their files are read
         played = play_recorded(case)
         result.recordings = {n: rec for n, (rec, _) in played.items()}
         result.recorded = {n: frame for n, (_, frame) in played.items()}
-    for name in names:  # an engine in a child process flies while the others do (JSBSim: 0.3 s to start, then its flight)
+    for name in names if overlap else ():  # an engine in a child process flies while the others do (JSBSim: 0.3 s to start, then its flight)
         try:
             ENGINES[name].start(case)
         except Exception:  # its fly() below says what went wrong
