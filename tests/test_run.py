@@ -228,3 +228,16 @@ def test_help_and_check_import_no_numerics_or_viewer(argv):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT,
                          env=dict(os.environ, PYTHONPATH=str(ROOT))).stdout.split()
     assert out[0] == "0" and out[1:] == [], f"harness {' '.join(argv)} exits {out[0]} and imports {','.join(out[1:])}"
+
+
+@pytest.mark.parametrize("given, expected", [(None, "1"), ("3", "3")])
+def test_the_command_line_asks_openblas_for_one_thread_unless_told(given, expected):
+    # before numpy loads: its idle workers would spin on the core the
+    # JSBSim child and the other gate worker fly on (harness/__main__.py)
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    if given is not None:
+        env["OPENBLAS_NUM_THREADS"] = given
+    code = "import sys, os, harness.__main__; print(os.environ['OPENBLAS_NUM_THREADS'], 'numpy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT,
+                         env=dict(env, PYTHONPATH=str(ROOT))).stdout.split()
+    assert out == [expected, "False"]
