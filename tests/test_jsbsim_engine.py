@@ -76,43 +76,60 @@ def test_one_child_flies_every_flight_of_a_process_and_each_as_a_fresh_child_wou
     # flight must owe nothing to the flights before it in that process.
     first, second = _short(ROOT / "cases" / "nesc_atmos_03.toml"), _short(ROOT / "cases" / "nesc_atmos_09.toml")
     engine_jsbsim.run_jsbsim(first)
-    pid = engine_jsbsim._child.proc.pid
+    pid = engine_jsbsim._current().proc.pid
     after_another = engine_jsbsim.run_jsbsim(second)
-    assert engine_jsbsim._child.proc.pid == pid
-    engine_jsbsim._child.stop()
+    assert engine_jsbsim._current().proc.pid == pid
+    engine_jsbsim._current().stop()
     fresh = engine_jsbsim.run_jsbsim(second)
-    assert engine_jsbsim._child.proc.pid != pid
+    assert engine_jsbsim._current().proc.pid != pid
     pd.testing.assert_frame_equal(after_another, fresh, check_exact=True)
 
 
-def test_a_flight_started_early_is_the_same_and_one_never_collected_is_not_mistaken_for_the_next():
+def test_a_flight_started_early_is_the_same_and_one_never_collected_is_not_mistaken_for_the_next(monkeypatch):
     # The pipeline sends JSBSim its case before the other engines fly
     # (start_jsbsim) and collects it in its turn.  A run that stops before
     # its turn leaves a reply in the pipe: the next flight must not read it.
     first, second = _short(ROOT / "cases" / "nesc_atmos_03.toml"), _short(ROOT / "cases" / "nesc_atmos_09.toml", 0.2)
-    plain = engine_jsbsim.run_jsbsim(second)
+    plain, first_plain = engine_jsbsim.run_jsbsim(second), engine_jsbsim.run_jsbsim(first)
     engine_jsbsim.start_jsbsim(second)
     pd.testing.assert_frame_equal(engine_jsbsim.run_jsbsim(second), plain, check_exact=True)
     engine_jsbsim.start_jsbsim(first)  # never collected
-    pid = engine_jsbsim._child.proc.pid
+    pid = engine_jsbsim._current().proc.pid
     after = engine_jsbsim.run_jsbsim(second)
     pd.testing.assert_frame_equal(after, plain, check_exact=True)
-    assert engine_jsbsim._child.proc.pid != pid  # that child was stopped, its flight dropped
+    assert engine_jsbsim._current().proc.pid != pid  # that child was stopped, its flight dropped
+    # and the dropped flight's case, flown later, is flown afresh, not waited for
+    monkeypatch.setattr(engine_jsbsim, "_TIMEOUT_S", 60.0)
+    pd.testing.assert_frame_equal(engine_jsbsim.run_jsbsim(first), first_plain, check_exact=True)
+
+
+def test_threads_fly_jsbsim_at_once_each_with_its_own_child():
+    # The Python API from a thread pool: each thread's flights go to its own
+    # child, and every trajectory is the one a lone flight gives.
+    import concurrent.futures
+
+    cases = [_short(ROOT / "cases" / f"nesc_atmos_{n:02d}.toml") for n in (3, 6, 9, 1)]
+    alone = [engine_jsbsim.run_jsbsim(c) for c in cases]
+    with concurrent.futures.ThreadPoolExecutor(2) as pool:
+        together = list(pool.map(lambda c: (engine_jsbsim.run_jsbsim(c), engine_jsbsim._current().proc.pid), cases * 2))
+    for k, (frame, _) in enumerate(together):
+        pd.testing.assert_frame_equal(frame, alone[k % 4], check_exact=True)
+    assert len({pid for _, pid in together}) == 2
 
 
 def test_a_child_that_dies_mid_flight_fails_that_flight_and_the_next_has_a_new_one(monkeypatch):
     case = _short(ROOT / "cases" / "nesc_atmos_06.toml")
     engine_jsbsim.run_jsbsim(case)
-    pid = engine_jsbsim._child.proc.pid
+    pid = engine_jsbsim._current().proc.pid
     write = engine_jsbsim.write_frame
 
     def die_then_write(stream, request):  # it dies as the request goes out (an abort, the OOM killer)
-        engine_jsbsim._child.proc.kill()
-        engine_jsbsim._child.proc.wait()
+        engine_jsbsim._current().proc.kill()
+        engine_jsbsim._current().proc.wait()
         write(stream, request)
 
     monkeypatch.setattr(engine_jsbsim, "write_frame", die_then_write)
-    with pytest.raises(engine_jsbsim.JSBSimError, match=r"^nesc_atmos_06: JSBSim crashed \(signal 9\)"):
+    with pytest.raises(engine_jsbsim.JSBSimError, match=r"^nesc_atmos_06: JSBSim crashed \(signal 9\): killed, no last words$"):
         engine_jsbsim.run_jsbsim(case)
     monkeypatch.setattr(engine_jsbsim, "write_frame", write)
     monkeypatch.setattr(engine_jsbsim, "_TIMEOUT_S", 0.0)  # no flight is that fast: the child is stopped
@@ -120,7 +137,7 @@ def test_a_child_that_dies_mid_flight_fails_that_flight_and_the_next_has_a_new_o
         engine_jsbsim.run_jsbsim(case)
     monkeypatch.undo()
     assert len(engine_jsbsim.run_jsbsim(case)) == len(case.output_times())
-    assert engine_jsbsim._child.proc.pid not in (pid,)
+    assert engine_jsbsim._current().proc.pid not in (pid,)
 
 
 def test_harness_run_on_a_broken_aircraft_file_exits_nonzero(tmp_path):

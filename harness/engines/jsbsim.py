@@ -37,9 +37,11 @@ import atexit
 import os
 import pickle
 import select
+import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 from xml.sax.saxutils import escape
@@ -152,6 +154,7 @@ class _Child:
         self.log = tempfile.TemporaryFile()
         self.owner = os.getpid()
         self.pending: str | None = None  # the flight sent and not yet answered
+        self.pending_case = None  # its case
         self.start = 0  # the log's length when it was sent
         self.proc = subprocess.Popen([sys.executable, "-m", "harness.engines.jsbsim_child"], stdin=subprocess.PIPE,
                                      stdout=subprocess.PIPE, stderr=self.log, env=env)
@@ -178,9 +181,10 @@ class _Child:
         self.proc.stdout.close()
         self.log.close()
 
-    def submit(self, name: str, request) -> None:
-        """Send `request` (flight `name`); `reply` then waits for it."""
+    def submit(self, name: str, request, case=None) -> None:
+        """Send `request` (flight `name`, of `case`); `reply` then waits for it."""
         assert self.pending is None, "one flight at a time"
+        self.pending_case = case
         self.pending, self.start = name, os.fstat(self.log.fileno()).st_size  # where this flight's words begin
         self._guarded(lambda: write_frame(self.proc.stdin, request))
 
@@ -196,7 +200,7 @@ class _Child:
         try:
             return self._guarded(read)
         finally:
-            self.pending = None
+            self.pending = self.pending_case = None
 
     def _guarded(self, step):
         name = self.pending
@@ -208,9 +212,11 @@ class _Child:
         except (EOFError, BrokenPipeError):
             code = self.proc.wait()
             how = f"crashed (signal {-code})" if code < 0 else f"failed (exit {code})"
-            words = os.pread(self.log.fileno(), 1 << 16, self.start).decode(errors="replace")
+            # a process killed from outside (kill -9, the OOM killer) says nothing: its last
+            # line is a notice of its loading, not the cause
+            words = last_words(os.pread(self.log.fileno(), 1 << 16, self.start).decode(errors="replace"))
             self.stop(kill=False)
-            raise JSBSimError(f"{name}: JSBSim {how}: {last_words(words)}") from None
+            raise JSBSimError(f"{name}: JSBSim {how}: {'killed, no last words' if code == -signal.SIGKILL else words}") from None
         except BaseException:  # an interrupt mid-flight: the child's state is unknown
             self.stop()
             raise
@@ -227,20 +233,27 @@ class _Child:
         return data
 
 
-_child: _Child | None = None
-_started: list = []  # [case, error or None] of the flight start_jsbsim sent
+# Each thread's child: the Python API may fly from several threads at once.
+# (A child dies with the thread that started it: PR_SET_PDEATHSIG.)
+_children = threading.local()
+_started: list[_Child] = []  # every child started, for the exit
+
+
+def _current() -> _Child | None:
+    return getattr(_children, "child", None)
 
 
 def _usable_child() -> _Child:
-    """This process's child, started (again) as needed: where the last has
+    """This thread's child, started (again) as needed: where the last has
     died, or holds a flight sent and never collected (a run that stopped
     before its JSBSim turn), a new one."""
-    global _child
-    if _child is not None and _child.usable() and _child.pending is not None:
-        _child.stop()
-    if _child is None or not _child.usable():
-        _child = _Child()
-    return _child
+    child = _current()
+    if child is not None and child.usable() and child.pending is not None:
+        child.stop()
+    if child is None or not child.usable():
+        child = _children.child = _Child()
+        _started[:] = [c for c in _started if c.usable()] + [child]
+    return child
 
 
 def _request(case: Case):
@@ -251,19 +264,20 @@ def _request(case: Case):
 
 
 def start_jsbsim(case: Case) -> None:
-    """Send the case to the child now, so that JSBSim flies it while this
-    process flies the other engines; run_jsbsim(case) collects it."""
-    _started[:] = [case, None]
+    """Send the case to this thread's child now, so that JSBSim flies it
+    while the thread flies the other engines; run_jsbsim(case) collects it
+    (or, if the child is gone by then, flies it afresh)."""
     try:
-        _usable_child().submit(case.name, _request(case))
-    except JSBSimError as exc:  # said when run_jsbsim collects
-        _started[1] = exc
+        _usable_child().submit(case.name, _request(case), case)
+    except JSBSimError:
+        pass  # run_jsbsim flies it afresh, and says what is wrong
 
 
 @atexit.register
-def _end_child() -> None:
-    if _child is not None and _child.usable():
-        _child.stop(kill=False)
+def _end_children() -> None:
+    for child in _started:
+        if child.usable():
+            child.stop(kill=False)
 
 
 def run_jsbsim(case: Case, vehicle=None, timing=None, on_rows=None):
@@ -273,15 +287,12 @@ def run_jsbsim(case: Case, vehicle=None, timing=None, on_rows=None):
     is unused too: the child's rows come back at its end, all at once."""
     import pandas as pd
 
-    if _started and _started[0] is case:  # start_jsbsim sent it
-        _, error = _started
-        _started.clear()
-        if error is not None:
-            raise error
-        reply = _child.reply()
+    child = _current()
+    if child is not None and child.usable() and child.pending_case is case:  # start_jsbsim sent it
+        reply = child.reply()
     else:
         child = _usable_child()
-        child.submit(case.name, _request(case))
+        child.submit(case.name, _request(case), case)
         reply = child.reply()
     if reply[0] == "error":
         raise JSBSimError(f"{case.name}: JSBSim failed: {reply[1]}")
