@@ -194,3 +194,24 @@ def test_cases_the_flight_path_equations_cannot_fly(name, message):
     vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
     with pytest.raises(flightpath.FlightPathError, match=message):
         ENGINES["flightpath"](case, vehicle)
+
+
+@pytest.mark.parametrize("name", ["afe_entry", "nesc_atmos_09"])
+def test_the_compiled_steps_are_the_python_ones(name):
+    # The engine flies the RK4 steps compiled around the vehicle tape; the
+    # Python model (its outputs, the tests above) must be the same bits:
+    # afe_entry's bank schedule and J4, case 9's sphere without a bank.
+    case = load_case(ROOT / "cases" / f"{name}.toml")
+    vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
+    from harness.vehicle import tape as vehicle_tape
+
+    model = flightpath.FlightPathModel(case, vehicle)
+    advance = flightpath.kernel(vehicle_tape.forces)
+    compiled = (flightpath.constants(model), vehicle_tape.compile_vehicle(case, vehicle).tape)
+    y = y_python = flightpath.initial_state(case)
+    for step in range(0, 40, 8):
+        y, failed = advance(y, step, 8, case.dt_s, compiled)
+        for k in range(step, step + 8):
+            y_python = flightpath.rk4_step(model, k * case.dt_s, y_python, case.dt_s)
+        assert failed == -1
+        np.testing.assert_array_equal(y, y_python)

@@ -44,14 +44,20 @@ import time
 import numpy as np
 import pandas as pd
 
+from functools import lru_cache
+from typing import NamedTuple
+
+from harness.jit import njit, shared
 from harness.models import geodesy, gravity, rotations
 from harness.models.air_data import AirData
 from harness.models.atmosphere import us1976
+from harness.models.units import RAD_PER_DEG
 from harness.case import Case
 from harness.engines.common import RowStream, T_lv2b_point_mass, Timing, initial_physical, path_angles, trajectory_row
 from harness.vehicle import Vehicle
+from harness.vehicle import tape as vehicle_tape
 from harness.vehicle.forces import ForceModel
-from harness.vehicle.frames import tw2b
+from harness.vehicle.frames import tw2b, wind_to_body
 
 STATE = ("r_ft", "lon_rad", "dec_rad", "v_fps", "gamma_rad", "psi_rad")
 # Below these the seed's 1/V and 1/cos(gamma) are not usable.
@@ -66,6 +72,7 @@ class FlightPathError(ValueError):
     """A case the flight-path equations cannot fly."""
 
 
+@shared
 def seed001_rates(r, dec, v, gamma, psi, x_w, y_w, z_w, bank, mass, g_r, g_phi, omega):
     """(r', lon', dec', V', gamma', psi') of seed 001, the aerodynamic and
     thrust terms from the wind-axis force (module docstring; the side-force
@@ -210,6 +217,76 @@ def initial_state(case: Case) -> np.ndarray:
     return np.array([r, lon, dec, v, gamma, psi])
 
 
+class Constants(NamedTuple):
+    """What the compiled rates read (FlightPathModel's, as numba takes them)."""
+
+    semimajor_ft: float
+    semiminor_ft: float
+    gm_ft3_s2: float
+    omega_rad_s: float
+    zonal: np.ndarray  # (J2 + dJ2, J3, ...); empty for a point mass
+    mass_slug: float
+    alpha_rad: float
+    bank_deg: np.ndarray  # the bank schedule's times, then its values (empty: no bank)
+    bank_step: int  # 1: held between breakpoints
+
+
+def constants(model: FlightPathModel) -> Constants:
+    pl, pm = model.planet, model.case.point_mass
+    bank = pm.bank_deg if pm is not None else None
+    return Constants(
+        float(pl.semimajor_ft), float(pl.semiminor_ft), float(pl.gm_ft3_s2), float(pl.rotation_rad_s),
+        np.array(model.zonal, dtype=float), float(model.mass), float(model.alpha),
+        np.array((*bank.time_s, *bank.value) if bank is not None else (), dtype=float), int(bank is not None and bank.interpolation == "step"),
+    )
+
+
+@lru_cache(maxsize=None)
+def kernel(forces):
+    """advance(y, step, n, dt, (constants, vehicle)) -> (y, failed): n RK4
+    steps of the seed-001 rates from step number `step`, compiled around a
+    jitted `forces(air, vehicle)` (harness.vehicle.tape's), each operation
+    that of FlightPathModel.rates and rk4_step in their order, so the two
+    give the same bits (tests/test_flightpath.py).  `failed` is the number
+    of the step whose rates the seed cannot take (V or cos(gamma) too
+    small; FlightPathModel.rates says why), or -1."""
+
+    def rates(t, y, model):
+        c, vehicle = model
+        r, dec, v, gamma, psi = y[0], y[2], y[3], y[4], y[5]
+        if v < MIN_SPEED_FPS or abs(math.cos(gamma)) < MIN_COS_GAMMA:
+            return np.full(6, np.nan), False
+        ratio2 = (c.semiminor_ft / c.semimajor_ft) ** 2
+        h_ft = r - c.semiminor_ft / np.sqrt(1.0 - (1.0 - ratio2) * np.cos(dec) ** 2)  # geodesy.local_radius, TP eqs. (6), (8)
+        temperature, pressure, rho, sound = us1976(h_ft)
+        air = (t, 0.5 * rho * v * v, c.alpha_rad, 0.0, v, v / sound, 0.0, 0.0, 0.0, rho, h_ft, temperature, pressure, sound)
+        fx, fy, fz = forces(air, vehicle)[:3]
+        m = wind_to_body(math.cos(c.alpha_rad), math.sin(c.alpha_rad), math.cos(0.0), math.sin(0.0))  # body_to_wind: its transpose
+        x_w, y_w, z_w = fx * m[0] + fy * m[3] + fz * m[6], fx * m[1] + fy * m[4] + fz * m[7], fx * m[2] + fy * m[5] + fz * m[8]
+        g_phi, g_r = gravity.gravity_lv_kernel(r, dec, c.gm_ft3_s2, c.semimajor_ft, c.zonal)
+        n = len(c.bank_deg) // 2
+        bank = vehicle_tape.schedule_at(t, c.bank_deg, 0, n, c.bank_step) * RAD_PER_DEG if n else 0.0
+        out = np.empty(6)
+        out[0], out[1], out[2], out[3], out[4], out[5] = seed001_rates(r, dec, v, gamma, psi, x_w, y_w, z_w, bank, c.mass_slug, g_r, g_phi, c.omega_rad_s)
+        return out, True
+
+    rates = njit(rates)
+
+    def advance(y, step, n, dt, model):
+        for k in range(n):
+            t = (step + k) * dt
+            k1, ok1 = rates(t, y, model)
+            k2, ok2 = rates(t + 0.5 * dt, y + 0.5 * dt * k1, model)
+            k3, ok3 = rates(t + 0.5 * dt, y + 0.5 * dt * k2, model)
+            k4, ok4 = rates(t + dt, y + dt * k3, model)
+            if not (ok1 and ok2 and ok3 and ok4):
+                return y, step + k
+            y = y + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        return y, -1
+
+    return njit(advance)
+
+
 def rk4_step(model: FlightPathModel, t: float, y: np.ndarray, dt: float) -> np.ndarray:
     k1 = model.rates(t, y)
     k2 = model.rates(t + 0.5 * dt, y + 0.5 * dt * k1)
@@ -228,16 +305,25 @@ def run_flightpath(case: Case, vehicle: Vehicle, timing=None, on_rows=None) -> p
     timing = timing or Timing()
     rows = [trajectory_row(case, forces, model.physical(0.0, y), rotation=False)]
     stream = RowStream(on_rows)
+    compiled_vehicle = vehicle_tape.compile_vehicle(case, vehicle)
+    advance = kernel(vehicle_tape.forces)
+    compiled_model = (constants(model), compiled_vehicle.tape)
     step = 0
-    for _ in range(len(times) - 1):
-        t0 = time.perf_counter()
-        for _ in range(every):
-            y = rk4_step(model, step * case.dt_s, y, case.dt_s)
-            step += 1
-        timing.seconds += time.perf_counter() - t0
-        timing.steps += every
-        rows.append(trajectory_row(case, forces, model.physical(step * case.dt_s, y), rotation=False))
-        stream.offer(rows)
+    try:
+        advance(y, 0, 0, case.dt_s, compiled_model)  # loads (or compiles) the machine code: not timed
+        for _ in range(len(times) - 1):
+            t0 = time.perf_counter()
+            y, failed = advance(y, step, every, case.dt_s, compiled_model)
+            timing.seconds += time.perf_counter() - t0
+            if failed >= 0:  # the Python rates say why, at the same step
+                rk4_step(model, failed * case.dt_s, y, case.dt_s)
+                raise AssertionError("the compiled and Python flight-path rates disagree on a state they can take")
+            step += every
+            timing.steps += every
+            rows.append(trajectory_row(case, forces, model.physical(step * case.dt_s, y), rotation=False))
+            stream.offer(rows)
+    except vehicle_tape.MalformedConditional as exc:
+        raise compiled_vehicle.error(exc) from None
     timing.evaluations = 4 * step
     frame = pd.DataFrame(rows)
     frame["time"] = times
