@@ -153,8 +153,7 @@ class _Child:
         env["PYTHONPATH"] = str(Path(__file__).resolve().parent.parent.parent) + os.pathsep + env.get("PYTHONPATH", "")
         self.log = tempfile.TemporaryFile()
         self.owner = os.getpid()
-        self.pending: str | None = None  # the flight sent and not yet answered
-        self.pending_case = None  # its case
+        self.pending: Case | None = None  # the flight sent and not yet answered
         self.start = 0  # the log's length when it was sent
         self.proc = subprocess.Popen([sys.executable, "-m", "harness.engines.jsbsim_child"], stdin=subprocess.PIPE,
                                      stdout=subprocess.PIPE, stderr=self.log, env=env)
@@ -181,11 +180,11 @@ class _Child:
         self.proc.stdout.close()
         self.log.close()
 
-    def submit(self, name: str, request, case=None) -> None:
-        """Send `request` (flight `name`, of `case`); `reply` then waits for it."""
+    def submit(self, case: Case) -> None:
+        """Send the case's flight; `reply` then waits for it."""
         assert self.pending is None, "one flight at a time"
-        self.pending_case = case
-        self.pending, self.start = name, os.fstat(self.log.fileno()).st_size  # where this flight's words begin
+        request = _request(case)
+        self.pending, self.start = case, os.fstat(self.log.fileno()).st_size  # where this flight's words begin
         self._guarded(lambda: write_frame(self.proc.stdin, request))
 
     def reply(self) -> tuple:
@@ -200,10 +199,10 @@ class _Child:
         try:
             return self._guarded(read)
         finally:
-            self.pending = self.pending_case = None
+            self.pending = None
 
     def _guarded(self, step):
-        name = self.pending
+        name = self.pending.name
         try:
             return step()
         except TimeoutError:
@@ -268,7 +267,7 @@ def start_jsbsim(case: Case) -> None:
     while the thread flies the other engines; run_jsbsim(case) collects it
     (or, if the child is gone by then, flies it afresh)."""
     try:
-        _usable_child().submit(case.name, _request(case), case)
+        _usable_child().submit(case)
     except JSBSimError:
         pass  # run_jsbsim flies it afresh, and says what is wrong
 
@@ -288,12 +287,10 @@ def run_jsbsim(case: Case, vehicle=None, timing=None, on_rows=None):
     import pandas as pd
 
     child = _current()
-    if child is not None and child.usable() and child.pending_case is case:  # start_jsbsim sent it
-        reply = child.reply()
-    else:
+    if child is None or not child.usable() or child.pending is not case:  # not sent by start_jsbsim, or its child is gone
         child = _usable_child()
-        child.submit(case.name, _request(case), case)
-        reply = child.reply()
+        child.submit(case)
+    reply = child.reply()
     if reply[0] == "error":
         raise JSBSimError(f"{case.name}: JSBSim failed: {reply[1]}")
     _, readings, info = reply
