@@ -34,12 +34,13 @@ import numpy as np
 from harness.case import PointMass
 from harness.jit import njit, shared
 from harness.models.atmosphere import us1976
-from harness.models.geodesy import tp_geodetic_scalar
+from harness.models.geodesy import local_radius_ft, tp_geodetic_scalar
 from harness.models.gravity import gravity_ecef_jsbsim_xyz, gravity_ecef_xyz, zonal_for
 from harness.models.planet import Planet
 from harness.models.rotations import dcm_from_quat_scalar, mat_t_vec, mat_vec
 from harness.models.units import RAD_PER_DEG
-from harness.vehicle.tape import schedule_at
+from harness.vehicle.frames import cross
+from harness.vehicle.tape import one_schedule_at, schedule_array
 
 
 class Constants(NamedTuple):
@@ -59,7 +60,7 @@ class Constants(NamedTuple):
     wind_shear_ned_per_s: tuple  # d(wind)/d(alt_gd), (ft/s)/ft
     point_mass: int  # 1: y is y[0:6], the attitude prescribed
     alpha_rad: float  # a point mass's angle of attack
-    bank_deg: np.ndarray  # a point mass's bank schedule: its times, then its values
+    bank_deg: np.ndarray  # a point mass's bank schedule (harness.vehicle.tape.schedule_array)
     bank_step: int  # 1: the bank is held between breakpoints, 0: linear
 
 
@@ -69,7 +70,7 @@ def constants(planet: Planet, gravity_model: str, mass_slug: float, inertia_slug
     harness.models.gravity.MODELS ("jsbsim": JSBSim's J2 formula)."""
     J = np.array(inertia_slug_ft2, dtype=float)
     jsbsim = gravity_model == "jsbsim"
-    bank = point_mass.bank_deg if point_mass is not None else None
+    bank_deg, bank_step = schedule_array(point_mass.bank_deg if point_mass is not None else None)
     return Constants(
         float(planet.rotation_rad_s), float(planet.semimajor_ft), float(planet.semiminor_ft), float(planet.gm_ft3_s2),
         int(jsbsim), np.array(() if jsbsim else zonal_for(planet, gravity_model), dtype=float),
@@ -77,8 +78,7 @@ def constants(planet: Planet, gravity_model: str, mass_slug: float, inertia_slug
         float(mass_slug), J, np.linalg.inv(J),
         tuple(float(w) for w in wind_ned_fps), tuple(float(s) for s in wind_shear_ned_per_s),
         int(point_mass is not None), float(point_mass.alpha_rad) if point_mass is not None else 0.0,
-        np.array((*bank.time_s, *bank.value) if bank is not None else (0.0, 0.0), dtype=float),
-        int(bank is not None and bank.interpolation == "step"),
+        bank_deg, bank_step,
     )
 
 
@@ -94,11 +94,6 @@ def _mm(A, B):
 def _mmt(A, B):
     """A B^T."""
     return (mat_vec(B, A[0]), mat_vec(B, A[1]), mat_vec(B, A[2]))
-
-
-@shared
-def _cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
 @shared
@@ -141,14 +136,13 @@ def frames(t, y, c: Constants):
     mass's body rates are NaN (it has none)."""
     T_eci2ecef = _rot_z(c.omega_rad_s * t)
     r_eci = (y[0], y[1], y[2])
-    omega_x_r = _cross((0.0, 0.0, c.omega_rad_s), r_eci)
+    omega_x_r = cross((0.0, 0.0, c.omega_rad_s), r_eci)
     r_ecef = mat_vec(T_eci2ecef, r_eci)
     v_rel_ecef = mat_vec(T_eci2ecef, (y[3] - omega_x_r[0], y[4] - omega_x_r[1], y[5] - omega_x_r[2]))  # v_eci - omega x r
     x, yy, z = r_ecef
     w_ft = math.hypot(x, yy)
     r_ft, lat_gc, lon = math.sqrt(w_ft * w_ft + z * z), math.atan2(z, w_ft), math.atan2(yy, x)
-    ratio2 = (c.semiminor_ft / c.semimajor_ft) ** 2
-    h_ft = r_ft - c.semiminor_ft / math.sqrt(1.0 - (1.0 - ratio2) * math.cos(lat_gc) ** 2)  # TP eqs. (6), (8)
+    h_ft = r_ft - local_radius_ft(lat_gc, c.semimajor_ft, c.semiminor_ft)  # TP eqs. (6), (8)
     wind_ecef = (0.0, 0.0, 0.0)
     wn, we, wd = c.wind_ned_fps
     sn, se, sd = c.wind_shear_ned_per_s
@@ -164,8 +158,7 @@ def frames(t, y, c: Constants):
         vn, ve, vd = mat_vec(T_ecef2lv, v_air_ecef)
         horizontal = math.hypot(vn, ve)
         gamma, psi = math.atan2(-vd, horizontal), math.atan2(ve, vn)
-        n = len(c.bank_deg) // 2
-        bank = schedule_at(t, c.bank_deg, 0, n, c.bank_step) * RAD_PER_DEG
+        bank = one_schedule_at(t, c.bank_deg, c.bank_step) * RAD_PER_DEG
         T_lv2b = _mm(_rot_y(c.alpha_rad), _mm(_rot_x(bank), _mm(_rot_y(gamma), _rot_z(psi))))
         T_ecef2b = _mm(T_lv2b, T_ecef2lv)
         T_eci2b = _mm(T_ecef2b, T_eci2ecef)
@@ -208,7 +201,7 @@ def derivative(y, c: Constants, state_frames, loads):
     if not c.point_mass:
         J, J_inv = c.inertia_slug_ft2, c.inertia_inverse
         Jw = mat_vec(((J[0, 0], J[0, 1], J[0, 2]), (J[1, 0], J[1, 1], J[1, 2]), (J[2, 0], J[2, 1], J[2, 2])), w)
-        gyro = _cross(w, Jw)
+        gyro = cross(w, Jw)
         w_dot = mat_vec(((J_inv[0, 0], J_inv[0, 1], J_inv[0, 2]), (J_inv[1, 0], J_inv[1, 1], J_inv[1, 2]), (J_inv[2, 0], J_inv[2, 1], J_inv[2, 2])),
                     (mx - gyro[0], my - gyro[1], mz - gyro[2]))  # Euler: I w' = M - w x I w
         norm = math.sqrt(y[6] * y[6] + y[7] * y[7] + y[8] * y[8] + y[9] * y[9])

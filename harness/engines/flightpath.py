@@ -57,7 +57,7 @@ from harness.engines.common import RowStream, T_lv2b_point_mass, Timing, initial
 from harness.vehicle import Vehicle
 from harness.vehicle import tape as vehicle_tape
 from harness.vehicle.forces import ForceModel
-from harness.vehicle.frames import tw2b, wind_to_body
+from harness.vehicle.frames import matvec_t, tw2b, wind_to_body
 
 STATE = ("r_ft", "lon_rad", "dec_rad", "v_fps", "gamma_rad", "psi_rad")
 # Below these the seed's 1/V and 1/cos(gamma) are not usable.
@@ -206,8 +206,7 @@ def body_to_wind(f_body, alpha_rad: float, beta_rad: float) -> tuple[float, floa
     (harness.vehicle._tw2b, the matrix the vehicle resolves wind-axis
     forces with)."""
     fx, fy, fz = f_body
-    m = tw2b(alpha_rad, beta_rad)
-    return fx * m[0] + fy * m[3] + fz * m[6], fx * m[1] + fy * m[4] + fz * m[7], fx * m[2] + fy * m[5] + fz * m[8]
+    return matvec_t(tw2b(alpha_rad, beta_rad), fx, fy, fz)
 
 
 def initial_state(case: Case) -> np.ndarray:
@@ -227,17 +226,16 @@ class Constants(NamedTuple):
     zonal: np.ndarray  # (J2 + dJ2, J3, ...); empty for a point mass
     mass_slug: float
     alpha_rad: float
-    bank_deg: np.ndarray  # the bank schedule's times, then its values (empty: no bank)
+    bank_deg: np.ndarray  # the bank schedule (harness.vehicle.tape.schedule_array; 0 without a [point_mass])
     bank_step: int  # 1: held between breakpoints
 
 
 def constants(model: FlightPathModel) -> Constants:
     pl, pm = model.planet, model.case.point_mass
-    bank = pm.bank_deg if pm is not None else None
+    bank_deg, bank_step = vehicle_tape.schedule_array(pm.bank_deg if pm is not None else None)
     return Constants(
         float(pl.semimajor_ft), float(pl.semiminor_ft), float(pl.gm_ft3_s2), float(pl.rotation_rad_s),
-        np.array(model.zonal, dtype=float), float(model.mass), float(model.alpha),
-        np.array((*bank.time_s, *bank.value) if bank is not None else (), dtype=float), int(bank is not None and bank.interpolation == "step"),
+        np.array(model.zonal, dtype=float), float(model.mass), float(model.alpha), bank_deg, bank_step,
     )
 
 
@@ -256,16 +254,14 @@ def kernel(forces):
         r, dec, v, gamma, psi = y[0], y[2], y[3], y[4], y[5]
         if v < MIN_SPEED_FPS or abs(math.cos(gamma)) < MIN_COS_GAMMA:
             return np.full(6, np.nan), False
-        ratio2 = (c.semiminor_ft / c.semimajor_ft) ** 2
-        h_ft = r - c.semiminor_ft / np.sqrt(1.0 - (1.0 - ratio2) * np.cos(dec) ** 2)  # geodesy.local_radius, TP eqs. (6), (8)
+        h_ft = r - geodesy.local_radius_ft(dec, c.semimajor_ft, c.semiminor_ft)  # TP eqs. (6), (8), as FlightPathModel.air_data
         temperature, pressure, rho, sound = us1976(h_ft)
         air = (t, 0.5 * rho * v * v, c.alpha_rad, 0.0, v, v / sound, 0.0, 0.0, 0.0, rho, h_ft, temperature, pressure, sound)
         fx, fy, fz = forces(air, vehicle)[:3]
-        m = wind_to_body(math.cos(c.alpha_rad), math.sin(c.alpha_rad), math.cos(0.0), math.sin(0.0))  # body_to_wind: its transpose
-        x_w, y_w, z_w = fx * m[0] + fy * m[3] + fz * m[6], fx * m[1] + fy * m[4] + fz * m[7], fx * m[2] + fy * m[5] + fz * m[8]
+        # body_to_wind, zero sideslip
+        x_w, y_w, z_w = matvec_t(wind_to_body(math.cos(c.alpha_rad), math.sin(c.alpha_rad), math.cos(0.0), math.sin(0.0)), fx, fy, fz)
         g_phi, g_r = gravity.gravity_lv_kernel(r, dec, c.gm_ft3_s2, c.semimajor_ft, c.zonal)
-        n = len(c.bank_deg) // 2
-        bank = vehicle_tape.schedule_at(t, c.bank_deg, 0, n, c.bank_step) * RAD_PER_DEG if n else 0.0
+        bank = vehicle_tape.one_schedule_at(t, c.bank_deg, c.bank_step) * RAD_PER_DEG
         out = np.empty(6)
         out[0], out[1], out[2], out[3], out[4], out[5] = seed001_rates(r, dec, v, gamma, psi, x_w, y_w, z_w, bank, c.mass_slug, g_r, g_phi, c.omega_rad_s)
         return out, True

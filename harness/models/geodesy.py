@@ -29,7 +29,7 @@ import math
 
 import numpy as np
 
-from harness.jit import njit
+from harness.jit import njit, shared
 from harness.models.planet import Planet
 
 METHODS = ("tp", "fukushima", "series", "bisection")
@@ -57,8 +57,15 @@ def geodetic_to_ecef(lat_gd_rad, lon_rad, alt_gd_ft, planet: Planet):
 
 def local_radius(lat_gc_rad, planet: Planet):
     """Radius of the ellipsoid at geocentric latitude lambda, ft.  TP eq. (6)."""
-    ratio2 = (planet.semiminor_ft / planet.semimajor_ft) ** 2
-    return planet.semiminor_ft / np.sqrt(1.0 - (1.0 - ratio2) * np.cos(lat_gc_rad) ** 2)
+    return local_radius_ft(lat_gc_rad, planet.semimajor_ft, planet.semiminor_ft)
+
+
+@shared
+def local_radius_ft(lat_gc_rad, semimajor_ft, semiminor_ft):
+    """`local_radius` of the ellipsoid's axes (floats, or arrays of
+    latitudes): the compiled engines' form and the array form, one source."""
+    ratio2 = (semiminor_ft / semimajor_ft) ** 2
+    return semiminor_ft / np.sqrt(1.0 - (1.0 - ratio2) * np.cos(lat_gc_rad) ** 2)
 
 
 def geocentric_altitude(r_ft, lat_gc_rad, planet: Planet):

@@ -26,6 +26,15 @@ def matvec(m, x, y, z):
 
 
 @shared
+def matvec_t(m, x, y, z):
+    """The transpose of FGMatrix33 times FGColumnVector3: each column summed
+    top to bottom (for a rotation, the inverse transform)."""
+    return (x * m[0] + y * m[3] + z * m[6],
+            x * m[1] + y * m[4] + z * m[7],
+            x * m[2] + y * m[5] + z * m[8])
+
+
+@shared
 def cross(a, b):
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 

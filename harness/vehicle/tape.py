@@ -25,7 +25,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from harness.case import Case
+from harness.case import Case, InputSchedule
 from harness.models.air_data import AIR_PROPERTIES, AirData
 from harness.jit import njit
 from harness.vehicle.cmath import HUGE_VAL, INVLOG2
@@ -231,8 +231,9 @@ def compile_vehicle(case: Case, vehicle: Vehicle) -> CompiledVehicle:
         air_slot[get(probe)] = b.named(name)
     schedules, schedule_data = [], []
     for s in case.inputs:
-        schedules.append([b.named(s.property), s.interpolation == "step", len(schedule_data), len(s.time_s)])
-        schedule_data.extend([*s.time_s, *s.value])
+        data, is_step = schedule_array(s)
+        schedules.append([b.named(s.property), is_step, len(schedule_data), len(s.time_s)])
+        schedule_data.extend(data)
 
     # In the order of Vehicle._run.
     p = vehicle.plan
@@ -470,6 +471,21 @@ def _run(v, code, args, data, keys):
         else:
             v[out] = _unary(op, v[a])
         pc += 1
+
+
+def schedule_array(schedule: InputSchedule | None) -> tuple[np.ndarray, int]:
+    """A schedule as schedule_at reads it: its times then its values, and
+    1 if it is held between breakpoints (step), 0 if linear.  None: a
+    schedule of 0 at all times."""
+    if schedule is None:
+        return np.zeros(2), 0
+    return np.array((*schedule.time_s, *schedule.value), dtype=float), int(schedule.interpolation == "step")
+
+
+@njit
+def one_schedule_at(t, data, is_step):
+    """schedule_at of an array that holds one schedule (schedule_array's)."""
+    return schedule_at(t, data, 0, len(data) // 2, is_step)
 
 
 @njit
