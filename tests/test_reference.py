@@ -73,6 +73,20 @@ def test_the_reference_flies_beside_an_independent_engine(name, seconds, other, 
     assert np.max(np.abs(g_other - g_ref)) < 1e-9  # ft/s^2
 
 
+def test_a_wind_off_the_prime_meridian_flies_beside_the_afrc_engine():
+    # Case 8's east wind lies along ECEF Y alone at longitude 0; at 40 deg
+    # east it has an ECEF X part too (-sin(lon) times the east wind), which
+    # the reference subtracts from the Earth-relative velocity like the
+    # others.  Bound as case 8's above: the AFRC's TP RK2 at dt = 0.001 s
+    # (the TP's lv-frame wind, eqs. (13)-(15)); measured 2.9e-7 ft.
+    case = load_case(ROOT / "cases" / "nesc_atmos_08.toml")
+    case = dataclasses.replace(case, duration_s=10.0, recorded=(), band=None, tolerances=(),
+                               initial=dataclasses.replace(case.initial, lon_deg=40.0))
+    result = pipeline.fly_loaded(case, pipeline.vehicle_for(case), ["afrc", "reference"])
+    assert result.failure is None, result.failure
+    assert np.max(result.differences["afrc-reference"]["position_error_ft"]) < 1e-6
+
+
 def test_at_rest_in_the_air_the_angles_are_zero_as_jsbsim_has_them():
     # NESC case 1 at t = 0: no air velocity, so atan2 has no angle to give;
     # JSBSim (FGAuxiliary) reports alpha = beta = 0 there, and so must the
