@@ -232,7 +232,11 @@ def test_initial_state_round_trip(lat, lon, alt, euler_deg, frame, vel, rates_fr
     euler = tuple(math.radians(a) for a in euler_deg)
     x0 = conversions.initial_state(math.radians(lat), math.radians(lon), alt, euler, frame, vel, rates_frame, tuple(math.radians(w) for w in rates_deg), WGS84, p)
     ps = conversions.physical_state(x0, p)
-    out = trajectory.row(ps["t_s"], ps["r_ecef_ft"], ps["v_eci_fps"], ps["v_ecef_rel_fps"], ps["T_ecef2b"], ps["w_ib_b_rad_s"], ps["g_ecef_ftps2"], ps["earth_angle_rad"], ps["air"], (0, 0, 0), (0, 0, 0), WGS84)
+    air = {k: [getattr(ps["air"], k)] for k in ("rho_slug_ft3", "sound_fps", "pressure_psf", "temperature_R", "vt_fps", "mach", "qbar_psf", "alpha_rad", "beta_rad")}
+    one = lambda key: [ps[key]]  # noqa: E731
+    columns = trajectory.rows(one("t_s"), one("r_ecef_ft"), one("v_eci_fps"), one("v_ecef_rel_fps"), one("T_ecef2b"), one("w_ib_b_rad_s"),
+                              one("g_ecef_ftps2"), one("earth_angle_rad"), air, [(0, 0, 0)], [(0, 0, 0)], WGS84, [(0, 0, 0)], [(0, 0, 0)])
+    out = {k: float(v[0]) for k, v in columns.items()}
     assert abs(math.radians(out["latitude_deg"] - lat)) < 1e-12
     assert abs(math.radians(out["longitude_deg"] - lon)) < 1e-12
     # 1e-9 ft is below what a double holds at the Earth radius: the TP forms

@@ -15,7 +15,12 @@ anew on 2026-12-15 when the range limits stopped rounding the longitude
 to ulp(pi) every step (harness.afrc.integrator._wrap_pi; the NESC band
 found it): the change moved the east position by up to 2.3e-7 ft in 3 s
 (case 6), and nothing that does not depend on the longitude; cases 4 and 5
-now also start spinning (10, 20, 30 deg/s, from the NESC data).  Every run
+now also start spinning (10, 20, 30 deg/s, from the NESC data).  It was
+made anew once more when the output columns came to be computed for all
+output times at once (harness.compare.trajectory.rows): one value of the
+whole file moved, hl10_boost rk2's Euler pitch at one time, by 1 ulp
+(1.8e-15 deg; numpy's arctan2 and power over an array against their scalar
+path); the states and every other value came back bit for bit.  Every run
 must now come back bit for bit.
 """
 

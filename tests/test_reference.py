@@ -110,13 +110,13 @@ def test_the_reference_counts_its_steps_and_times_only_its_integration(monkeypat
     # Writing a row is not timed: made to take 50 ms a row, the 6 rows'
     # 0.3 s must be outside timing.seconds.
     case = dataclasses.replace(load_case(ROOT / "cases" / "nesc_atmos_06.toml"), duration_s=0.5)
-    row = reference.trajectory_row
+    add = reference.Outputs.add
 
-    def slow_row(*args, **kwargs):
+    def slow_add(*args, **kwargs):
         time.sleep(0.05)
-        return row(*args, **kwargs)
+        return add(*args, **kwargs)
 
-    monkeypatch.setattr(reference, "trajectory_row", slow_row)
+    monkeypatch.setattr(reference.Outputs, "add", slow_add)
     timing = Timing()
     t0 = time.perf_counter()
     frame = reference.run_reference(case, pipeline.vehicle_for(case), timing)

@@ -60,7 +60,7 @@ def initial_state(
 
 
 def physical_state(x: np.ndarray, p: Params) -> dict:
-    """The state in the common frames of harness.compare.trajectory.row: ECEF
+    """The state in the common frames of harness.compare.trajectory.rows: ECEF
     position, inertial velocity (ECI axes), Earth-relative velocity (ECEF
     axes), ECEF->body matrix, inertial body rates, gravitation (ECEF), Earth
     angle, air data and the force model's total force and moment."""

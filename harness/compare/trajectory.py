@@ -1,7 +1,7 @@
 """The trajectory contract: one row per output time, the same columns from
 every engine, named as in the NESC / AIAA S-119 data wherever a name exists.
 
-Each engine supplies the physical state in common frames (`row`); the
+Each engine supplies the physical state in common frames (`rows`); the
 derived columns (geodetic position, Euler angles, quaternions) are computed
 here, once, for all engines.
 
@@ -64,87 +64,106 @@ from harness.models.planet import Planet
 from harness.models.units import DEG_PER_RAD, JSBSIM_LBS_PER_SLUG
 
 
-def row(
-    t_s: float,
+def rows(
+    t_s,
     r_ecef_ft,
     v_eci_fps,
     v_ecef_rel_fps,
     T_ecef2b,
     w_ib_b_rad_s,
     g_ecef_ftps2,
-    earth_angle_rad: float,
-    air,
+    earth_angle_rad,
+    air: dict,
     aero_force_body_lbf,
     aero_moment_body_ftlbf,
     planet: Planet,
-    external_force_body_lbf=(0.0, 0.0, 0.0),
-    external_moment_body_ftlbf=(0.0, 0.0, 0.0),
+    external_force_body_lbf,
+    external_moment_body_ftlbf,
 ) -> dict:
-    """The columns of one output time from an engine's physical state:
-    ECEF position, inertial velocity (ECI axes), Earth-relative velocity
-    (ECEF axes), ECEF->body matrix, inertial body rates, gravitation (ECEF),
-    the Earth rotation angle, the air data (harness.afrc.derivc.AirData), the
-    aerodynamic force and moment and the external (<external_reactions>)
-    force and moment."""
-    r_ecef = np.asarray(r_ecef_ft, dtype=float)
-    r_ft, lat_gc, lon = (float(v) for v in geodesy.geocentric(r_ecef))
-    lat_gd, alt_gd, _ = geodesy.tp_geodetic_scalar(r_ft, lat_gc, planet.semimajor_ft, planet.semiminor_ft)
+    """The columns of n output times from an engine's physical states,
+    stacked along a first axis of n: ECEF position, inertial velocity (ECI
+    axes), Earth-relative velocity (ECEF axes), ECEF->body matrices (None
+    for a point mass with no attitude), inertial body rates, gravitation
+    (ECEF), the Earth rotation angle, the air data (`air`: the fields of
+    harness.models.air_data.AirData as arrays of n), the aerodynamic force
+    and moment and the external (<external_reactions>) force and moment.
+    All at once: a row at a time cost 0.45 ms, three times the flight of a
+    sweep's run."""
+    t = np.asarray(t_s, dtype=float)
+    n = len(t)
+    r_ecef = np.asarray(r_ecef_ft, dtype=float).reshape(n, 3)
+    r_ft, lat_gc, lon = geodesy.geocentric(r_ecef)
+    lat_gd, alt_gd, _ = geodesy.tp_geodetic(r_ft, lat_gc, planet)
+    lat_gd, alt_gd = np.atleast_1d(lat_gd), np.atleast_1d(alt_gd)
     T_ecef2ned = rotations.T_ecef2ned(lat_gd, lon)
     T_ecef2lv = rotations.T_ecef2lv(lat_gc, lon)
     if T_ecef2b is None:  # a point mass with no prescribed attitude
-        q_ecef2b = np.full(4, np.nan)
-        phi = theta = psi = phi_lv = theta_lv = psi_lv = np.nan
+        q_ecef2b = np.full((n, 4), np.nan)
+        phi = theta = psi = phi_lv = theta_lv = psi_lv = np.full(n, np.nan)
     else:
-        T_ecef2b = np.asarray(T_ecef2b, dtype=float)
+        T_ecef2b = np.asarray(T_ecef2b, dtype=float).reshape(n, 3, 3)
         q_ecef2b = rotations.quat_from_dcm(T_ecef2b)
-        q_ecef2b = q_ecef2b / np.linalg.norm(q_ecef2b)  # JSBSim's Tec2b is |q|^2 times a rotation
-        phi, theta, psi = rotations.euler_from_quat(rotations.quat_from_dcm(T_ecef2b @ T_ecef2ned.T))
-        phi_lv, theta_lv, psi_lv = rotations.euler_from_quat(rotations.quat_from_dcm(T_ecef2b @ T_ecef2lv.T))
-    r_eci = rotations.T_eci2ecef(earth_angle_rad).T @ r_ecef
-    v_ned = T_ecef2ned @ np.asarray(v_ecef_rel_fps, dtype=float)
-    g = np.asarray(g_ecef_ftps2, dtype=float)
-    w = np.asarray(w_ib_b_rad_s, dtype=float) * DEG_PER_RAD
-    out = {"time": t_s}
-    out.update(zip(("gePosition_ft_X", "gePosition_ft_Y", "gePosition_ft_Z"), r_ecef))
-    out.update(zip(("eiPosition_ft_X", "eiPosition_ft_Y", "eiPosition_ft_Z"), r_eci))
-    out.update(zip(("eiVelocity_ft_s_X", "eiVelocity_ft_s_Y", "eiVelocity_ft_s_Z"), np.asarray(v_eci_fps, dtype=float)))
-    out.update(zip(("feVelocity_ft_s_X", "feVelocity_ft_s_Y", "feVelocity_ft_s_Z"), v_ned))
+        q_ecef2b = q_ecef2b / _norm(q_ecef2b)[:, None]  # JSBSim's Tec2b is |q|^2 times a rotation
+        phi, theta, psi = rotations.euler_from_quat(rotations.quat_from_dcm(T_ecef2b @ np.swapaxes(T_ecef2ned, -1, -2)))
+        phi_lv, theta_lv, psi_lv = rotations.euler_from_quat(rotations.quat_from_dcm(T_ecef2b @ np.swapaxes(T_ecef2lv, -1, -2)))
+    r_eci = _matvec(np.swapaxes(rotations.T_eci2ecef(np.asarray(earth_angle_rad, dtype=float).reshape(n)), -1, -2), r_ecef)
+    v_ned = _matvec(T_ecef2ned, np.asarray(v_ecef_rel_fps, dtype=float).reshape(n, 3))
+    g = np.asarray(g_ecef_ftps2, dtype=float).reshape(n, 3)
+    w = np.asarray(w_ib_b_rad_s, dtype=float).reshape(n, 3) * DEG_PER_RAD
+    out = {"time": t}
+    out.update(zip(("gePosition_ft_X", "gePosition_ft_Y", "gePosition_ft_Z"), r_ecef.T))
+    out.update(zip(("eiPosition_ft_X", "eiPosition_ft_Y", "eiPosition_ft_Z"), r_eci.T))
+    out.update(zip(("eiVelocity_ft_s_X", "eiVelocity_ft_s_Y", "eiVelocity_ft_s_Z"), np.asarray(v_eci_fps, dtype=float).reshape(n, 3).T))
+    out.update(zip(("feVelocity_ft_s_X", "feVelocity_ft_s_Y", "feVelocity_ft_s_Z"), v_ned.T))
     out.update(
         altitudeMsl_ft=alt_gd,
         latitude_deg=lat_gd * DEG_PER_RAD,
         longitude_deg=lon * DEG_PER_RAD,
         latitudeGeocentric_deg=lat_gc * DEG_PER_RAD,
         radius_ft=r_ft,
-        altitudeRadial_ft=float(geodesy.geocentric_altitude(r_ft, lat_gc, planet)),
-        localGravity_ft_s2=float(np.linalg.norm(g)),
+        altitudeRadial_ft=geodesy.geocentric_altitude(r_ft, lat_gc, planet),
+        localGravity_ft_s2=_norm(g),
     )
-    out.update(zip(("gravityEcef_ft_s2_X", "gravityEcef_ft_s2_Y", "gravityEcef_ft_s2_Z"), g))
+    out.update(zip(("gravityEcef_ft_s2_X", "gravityEcef_ft_s2_Y", "gravityEcef_ft_s2_Z"), g.T))
     out.update(
-        eulerAngle_deg_Yaw=float(rotations.wrap_deg(psi * DEG_PER_RAD)),
+        eulerAngle_deg_Yaw=rotations.wrap_deg(psi * DEG_PER_RAD),
         eulerAngle_deg_Pitch=theta * DEG_PER_RAD,
         eulerAngle_deg_Roll=phi * DEG_PER_RAD,
-        eulerAngleLv_deg_Yaw=float(rotations.wrap_deg(psi_lv * DEG_PER_RAD)),
+        eulerAngleLv_deg_Yaw=rotations.wrap_deg(psi_lv * DEG_PER_RAD),
         eulerAngleLv_deg_Pitch=theta_lv * DEG_PER_RAD,
         eulerAngleLv_deg_Roll=phi_lv * DEG_PER_RAD,
     )
-    out.update(zip(("quatEcefToBody_0", "quatEcefToBody_1", "quatEcefToBody_2", "quatEcefToBody_3"), q_ecef2b))
-    out.update(zip(("bodyAngularRateWrtEi_deg_s_Roll", "bodyAngularRateWrtEi_deg_s_Pitch", "bodyAngularRateWrtEi_deg_s_Yaw"), w))
+    out.update(zip(("quatEcefToBody_0", "quatEcefToBody_1", "quatEcefToBody_2", "quatEcefToBody_3"), q_ecef2b.T))
+    out.update(zip(("bodyAngularRateWrtEi_deg_s_Roll", "bodyAngularRateWrtEi_deg_s_Pitch", "bodyAngularRateWrtEi_deg_s_Yaw"), w.T))
+    a = {k: np.asarray(v, dtype=float).reshape(n) for k, v in air.items()}
     out.update(
-        airDensity_slug_ft3=air.rho_slug_ft3,
-        speedOfSound_ft_s=air.sound_fps,
-        ambientPressure_lbf_ft2=air.pressure_psf,
-        ambientTemperature_dgR=air.temperature_R,
-        trueAirspeed_ft_s=air.vt_fps,
-        mach=air.mach,
-        dynamicPressure_lbf_ft2=air.qbar_psf,
-        alpha_deg=air.alpha_rad * DEG_PER_RAD,
-        beta_deg=air.beta_rad * DEG_PER_RAD,
+        airDensity_slug_ft3=a["rho_slug_ft3"],
+        speedOfSound_ft_s=a["sound_fps"],
+        ambientPressure_lbf_ft2=a["pressure_psf"],
+        ambientTemperature_dgR=a["temperature_R"],
+        trueAirspeed_ft_s=a["vt_fps"],
+        mach=a["mach"],
+        dynamicPressure_lbf_ft2=a["qbar_psf"],
+        alpha_deg=a["alpha_rad"] * DEG_PER_RAD,
+        beta_deg=a["beta_rad"] * DEG_PER_RAD,
     )
-    out.update(zip(("aero_bodyForce_lbf_X", "aero_bodyForce_lbf_Y", "aero_bodyForce_lbf_Z"), aero_force_body_lbf))
-    out.update(zip(("aero_bodyMoment_ftlbf_L", "aero_bodyMoment_ftlbf_M", "aero_bodyMoment_ftlbf_N"), aero_moment_body_ftlbf))
-    out.update(zip(("external_bodyForce_lbf_X", "external_bodyForce_lbf_Y", "external_bodyForce_lbf_Z"), external_force_body_lbf))
-    out.update(zip(("external_bodyMoment_ftlbf_L", "external_bodyMoment_ftlbf_M", "external_bodyMoment_ftlbf_N"), external_moment_body_ftlbf))
-    return {k: float(v) for k, v in out.items()}
+    for names, value in ((("aero_bodyForce_lbf_X", "aero_bodyForce_lbf_Y", "aero_bodyForce_lbf_Z"), aero_force_body_lbf),
+                         (("aero_bodyMoment_ftlbf_L", "aero_bodyMoment_ftlbf_M", "aero_bodyMoment_ftlbf_N"), aero_moment_body_ftlbf),
+                         (("external_bodyForce_lbf_X", "external_bodyForce_lbf_Y", "external_bodyForce_lbf_Z"), external_force_body_lbf),
+                         (("external_bodyMoment_ftlbf_L", "external_bodyMoment_ftlbf_M", "external_bodyMoment_ftlbf_N"), external_moment_body_ftlbf)):
+        out.update(zip(names, np.asarray(value, dtype=float).reshape(n, 3).T))
+    return {k: np.ascontiguousarray(v, dtype=float) for k, v in out.items()}
+
+
+def _matvec(T, v):
+    """T @ v for stacks of 3x3 matrices and 3-vectors."""
+    return np.matmul(T, v[..., None])[..., 0]
+
+
+def _norm(v):
+    """|v| of each row of a stack, summed as np.linalg.norm sums one vector
+    (BLAS; a plain sum differs in the last bit in one case of 10)."""
+    return np.sqrt(np.matmul(v[..., None, :], v[..., :, None])[..., 0, 0])
 
 
 def ground_ranges(frame, start, radius_ft: float):

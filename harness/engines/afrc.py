@@ -16,7 +16,7 @@ from harness.vehicle import tape as vehicle_tape
 from harness.afrc import compiled, conversions, derivc, integrator, multistep
 from harness.afrc.state import DR, LAT, T
 from harness.case import Case
-from harness.engines.common import RowStream, Timing, reported_geodesy, trajectory_row
+from harness.engines.common import Outputs, Timing, reported_geodesy
 from harness.vehicle import Vehicle
 from harness.vehicle.forces import ForceModel
 
@@ -59,15 +59,14 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows
         ini.rates_frame, ini.rates_rad_s, case.planet, p,
     )
     every = case.steps_per_output
-    rows, states = [], []
+    outputs, states = Outputs(case, forces, on_rows=on_rows), []
 
     def record(x):
         ps = conversions.physical_state(x, p)
-        rows.append(trajectory_row(case, forces, ps))
+        outputs.add(ps)
         states.append([*x, ps["h_dot_fps"], *ps["euler_rates_lv_rad_s"]])
 
     record(x)
-    stream = RowStream(on_rows)
     timing = timing or Timing()
     stepped = case.integrators.afrc_method == "jsbsim" or case.models.wind_sampling == "held"
     advance = _stepped(case, kernel, model) if stepped else _compiled(case, kernel, model, x)
@@ -81,10 +80,9 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows
             if not math.isnan(beyond):
                 raise integrator.LatitudeLimitError(integrator.latitude_message(beyond))
             record(x)
-            stream.offer(rows)
     except vehicle_tape.MalformedConditional as exc:
         raise compiled_vehicle.error(exc) from None
-    frame = pd.DataFrame(rows)
+    frame = outputs.frame()
     frame["time"] = case.output_times()
     reported_geodesy(frame, case)
     tp = pd.DataFrame(np.array(states), columns=list(TP_COLUMNS))

@@ -1,6 +1,6 @@
 """What every engine shares for one case: the initial state in common
-frames, the prescribed attitude of a point mass, the trajectory row of a
-physical state, the hand-over of rows to a live viewer, and the timing."""
+frames, the prescribed attitude of a point mass, the trajectory columns of
+its physical states (Outputs), the hand-over of rows to a live viewer, and the timing."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import math
 import time
 
 import numpy as np
+import pandas as pd
 
 from harness.models import geodesy, rotations
 from harness.compare import trajectory
@@ -70,13 +71,15 @@ class RowStream:
         self.sent = 0
         self.last = time.perf_counter()
 
-    def offer(self, rows: list) -> None:
+    def offer(self, count: int, rows_from) -> None:
+        """`count` rows so far; `rows_from(first)` gives rows first, ...
+        as dicts, called only when they are due."""
         if self.callback is None:
             return
         now = time.perf_counter()
-        if now - self.last >= self.interval_s and len(rows) > self.sent:
-            self.callback(self.sent, rows[self.sent :])
-            self.sent = len(rows)
+        if now - self.last >= self.interval_s and count > self.sent:
+            self.callback(self.sent, rows_from(self.sent))
+            self.sent = count
             self.last = time.perf_counter()
 
 
@@ -94,19 +97,46 @@ def require_finite(t_s: float, what: str = "", **quantities) -> None:
             raise NonFiniteState(f"{what}{name.replace('_', ' ')} is not finite at t = {t_s:.9g} s: {np.asarray(value).tolist()}")
 
 
-def trajectory_row(case: Case, forces: ForceModel, ps: dict, rotation: bool = True) -> dict:
-    """The trajectory columns (harness.compare.trajectory.row) of an engine's
-    physical state `ps`, with the vehicle's loads at its air data.
-    NonFiniteState for a state that is not finite (the body rates only where
-    the engine flies them, `rotation`: a point mass has none, NaN)."""
-    require_finite(ps["t_s"], position_ecef_ft=ps["r_ecef_ft"], velocity_eci_fps=ps["v_eci_fps"], attitude_T_ecef2b=ps["T_ecef2b"],
-                   body_rates_rad_s=ps["w_ib_b_rad_s"] if rotation else None)
-    loads = forces.loads(ps["air"])
-    return trajectory.row(
-        ps["t_s"], ps["r_ecef_ft"], ps["v_eci_fps"], ps["v_ecef_rel_fps"], ps["T_ecef2b"], ps["w_ib_b_rad_s"],
-        ps["g_ecef_ftps2"], ps["earth_angle_rad"], ps["air"], loads.F_aero_body_lbf, loads.M_aero_body_ftlbf, case.planet,
-        loads.F_external_body_lbf, loads.M_external_body_ftlbf,
-    )
+_AIR_FIELDS = ("rho_slug_ft3", "sound_fps", "pressure_psf", "temperature_R", "vt_fps", "mach", "qbar_psf", "alpha_rad", "beta_rad")
+
+
+class Outputs:
+    """An engine's physical states at its output times (harness.afrc's
+    `physical_state` dicts), with the vehicle's loads at their air data,
+    turned into the trajectory columns at once (harness.compare.trajectory.rows:
+    a state at a time cost 0.45 ms, three times the flight itself in a
+    sweep's run).  `add` raises NonFiniteState for a state that is not
+    finite (the body rates only where the engine flies them, `rotation`: a
+    point mass has none, NaN), before its loads are evaluated; `on_rows`
+    receives the rows while the engine flies (RowStream)."""
+
+    def __init__(self, case: Case, forces: ForceModel, rotation: bool = True, on_rows=None):
+        self.case, self.forces, self.rotation = case, forces, rotation
+        self.states: list[tuple[dict, object]] = []
+        self.stream = RowStream(on_rows)
+
+    def add(self, ps: dict) -> None:
+        require_finite(ps["t_s"], position_ecef_ft=ps["r_ecef_ft"], velocity_eci_fps=ps["v_eci_fps"], attitude_T_ecef2b=ps["T_ecef2b"],
+                       body_rates_rad_s=ps["w_ib_b_rad_s"] if self.rotation else None)
+        self.states.append((ps, self.forces.loads(ps["air"])))
+        self.stream.offer(len(self.states), lambda first: pd.DataFrame(self.columns(first)).to_dict("records"))
+
+    def columns(self, first: int = 0) -> dict:
+        """The columns of the states from `first` on."""
+        states = self.states[first:]
+        ps = [s for s, _ in states]
+        stack = lambda key: np.array([p[key] for p in ps], dtype=float)  # noqa: E731
+        T = None if ps[0]["T_ecef2b"] is None else stack("T_ecef2b")
+        air = {k: np.array([getattr(p["air"], k) for p in ps], dtype=float) for k in _AIR_FIELDS}
+        loads = lambda key: np.array([getattr(x, key) for _, x in states], dtype=float)  # noqa: E731
+        return trajectory.rows(
+            stack("t_s"), stack("r_ecef_ft"), stack("v_eci_fps"), stack("v_ecef_rel_fps"), T, stack("w_ib_b_rad_s"),
+            stack("g_ecef_ftps2"), stack("earth_angle_rad"), air, loads("F_aero_body_lbf"), loads("M_aero_body_ftlbf"),
+            self.case.planet, loads("F_external_body_lbf"), loads("M_external_body_ftlbf"),
+        )
+
+    def frame(self) -> pd.DataFrame:
+        return pd.DataFrame(self.columns())
 
 
 class Timing:

@@ -53,7 +53,7 @@ from harness.models.air_data import AirData
 from harness.models.atmosphere import us1976
 from harness.models.units import RAD_PER_DEG
 from harness.case import Case
-from harness.engines.common import RowStream, T_lv2b_point_mass, Timing, initial_physical, path_angles, trajectory_row
+from harness.engines.common import Outputs, T_lv2b_point_mass, Timing, initial_physical, path_angles
 from harness.vehicle import Vehicle
 from harness.vehicle import tape as vehicle_tape
 from harness.vehicle.forces import ForceModel
@@ -159,7 +159,7 @@ class FlightPathModel:
         return np.array(seed001_rates(r, dec, v, gamma, psi, x_w, y_w, z_w, self.bank(t), self.mass, g_r, g_phi, self.planet.rotation_rad_s))
 
     def physical(self, t: float, y) -> dict:
-        """The state in the common frames of harness.compare.trajectory.row."""
+        """The state in the common frames of harness.compare.trajectory.rows."""
         r, lon, dec, v, gamma, psi = (float(c) for c in y)
         cd = math.cos(dec)
         r_ecef = np.array([r * cd * math.cos(lon), r * cd * math.sin(lon), r * math.sin(dec)])
@@ -299,8 +299,8 @@ def run_flightpath(case: Case, vehicle: Vehicle, timing=None, on_rows=None) -> p
     every = case.steps_per_output
     times = case.output_times()
     timing = timing or Timing()
-    rows = [trajectory_row(case, forces, model.physical(0.0, y), rotation=False)]
-    stream = RowStream(on_rows)
+    outputs = Outputs(case, forces, rotation=False, on_rows=on_rows)
+    outputs.add(model.physical(0.0, y))
     compiled_vehicle = vehicle_tape.compile_vehicle(case, vehicle)
     advance = kernel(vehicle_tape.forces)
     compiled_model = (constants(model), compiled_vehicle.tape)
@@ -316,11 +316,10 @@ def run_flightpath(case: Case, vehicle: Vehicle, timing=None, on_rows=None) -> p
                 raise AssertionError("the compiled and Python flight-path rates disagree on a state they can take")
             step += every
             timing.steps += every
-            rows.append(trajectory_row(case, forces, model.physical(step * case.dt_s, y), rotation=False))
-            stream.offer(rows)
+            outputs.add(model.physical(step * case.dt_s, y))
     except vehicle_tape.MalformedConditional as exc:
         raise compiled_vehicle.error(exc) from None
     timing.evaluations = 4 * step
-    frame = pd.DataFrame(rows)
+    frame = outputs.frame()
     frame["time"] = times
     return frame

@@ -50,7 +50,6 @@ import numpy as np
 
 from harness.models import gravity, rotations
 from harness.compare import trajectory
-from harness.models.air_data import AirData
 from harness.case import Case
 from harness.childio import child_environment, last_words
 from harness.engines.common import initial_physical, require_finite
@@ -77,70 +76,66 @@ def planet_xml(case: Case) -> str:
     )
 
 
-def _vector(reading: dict, pattern: str):
-    return np.array([reading[pattern.format(k)] for k in "xyz"])
+def _stack(readings: list[dict], names) -> np.ndarray:
+    """(n, len(names)) of the readings' properties."""
+    return np.array([[r[name] for name in names] for r in readings], dtype=float)
 
 
-def _air(r: dict) -> AirData:
-    return AirData(
-        r["simulation/sim-time-sec"], r["aero/qbar-psf"], r["aero/alpha-rad"], r["aero/beta-rad"],
-        r["velocities/vt-fps"], r["velocities/mach"], r["velocities/p-aero-rad_sec"], r["velocities/q-aero-rad_sec"],
-        r["velocities/r-aero-rad_sec"], r["atmosphere/rho-slugs_ft3"], r["position/h-sl-ft"], r["atmosphere/T-R"],
-        r["atmosphere/P-psf"], r["atmosphere/a-fps"],
-    )
+def _xyz(pattern: str) -> tuple[str, ...]:
+    return tuple(pattern.format(k) for k in "xyz")
 
 
-def _row(r: dict, case: Case) -> dict:
-    """A trajectory row from one of the child's readings (jsbsim_child.PROPERTIES)."""
-    T_ecef2b = r["Tec2b"]
-    require_finite(r["simulation/sim-time-sec"], "JSBSim's ", position_ecef_ft=_vector(r, "position/ecef-{}-ft"),
-                   velocity_eci_fps=_vector(r, "velocities/eci-{}-fps"), attitude_Tec2b=T_ecef2b)
-    weight = _vector(r, "forces/fb{}-weight-lbs")
-    row = trajectory.row(
-        r["simulation/sim-time-sec"],
-        _vector(r, "position/ecef-{}-ft"),
-        _vector(r, "velocities/eci-{}-fps"),
-        _vector(r, "velocities/ecef-{}-fps"),
+# AirData's fields (harness.afrc.derivc) as JSBSim names them
+_AIR = {"rho_slug_ft3": "atmosphere/rho-slugs_ft3", "sound_fps": "atmosphere/a-fps", "pressure_psf": "atmosphere/P-psf",
+        "temperature_R": "atmosphere/T-R", "vt_fps": "velocities/vt-fps", "mach": "velocities/mach", "qbar_psf": "aero/qbar-psf",
+        "alpha_rad": "aero/alpha-rad", "beta_rad": "aero/beta-rad"}
+
+
+def trajectory_rows(readings: list[dict], case: Case) -> dict:
+    """The trajectory columns (harness.compare.trajectory.rows) of the
+    child's readings (jsbsim_child.PROPERTIES), at the case's nominal
+    output times.  NonFiniteState at the first reading that is not finite
+    (the child stops there)."""
+    t = _stack(readings, ("simulation/sim-time-sec",))[:, 0]
+    r_ecef, v_eci = _stack(readings, _xyz("position/ecef-{}-ft")), _stack(readings, _xyz("velocities/eci-{}-fps"))
+    T_ecef2b = np.array([r["Tec2b"] for r in readings], dtype=float).reshape(len(readings), 3, 3)
+    own = _stack(readings, ("position/lat-geod-deg", "position/geod-alt-ft", "attitude/phi-deg", "attitude/theta-deg", "attitude/psi-deg"))
+    bad = ~(np.isfinite(r_ecef).all(1) & np.isfinite(v_eci).all(1) & np.isfinite(T_ecef2b).all((1, 2)) & np.isfinite(own).all(1))
+    if bad.any():  # the first such reading's first such quantity, named
+        k = int(np.argmax(bad))
+        require_finite(t[k], "JSBSim's ", position_ecef_ft=r_ecef[k], velocity_eci_fps=v_eci[k], attitude_Tec2b=T_ecef2b[k])
+        # (deep inside the Earth JSBSim's geodesy gives NaN from a finite state: it was written out as a flight)
+        require_finite(t[k], "JSBSim's ", geodetic_latitude_deg=own[k, 0], geodetic_altitude_ft=own[k, 1], euler_angles_deg=own[k, 2:])
+    weight = _stack(readings, _xyz("forces/fb{}-weight-lbs"))
+    mass = _stack(readings, ("inertia/mass-slugs",))
+    columns = trajectory.rows(
+        t,
+        r_ecef,
+        v_eci,
+        _stack(readings, _xyz("velocities/ecef-{}-fps")),
         T_ecef2b,
-        np.array([r["velocities/pi-rad_sec"], r["velocities/qi-rad_sec"], r["velocities/ri-rad_sec"]]),
+        _stack(readings, ("velocities/pi-rad_sec", "velocities/qi-rad_sec", "velocities/ri-rad_sec")),
         # weight = m T_ecef2b g_ecef.  Inverted, not transposed: JSBSim
         # renormalises its quaternion only once |q| drifts by 1e-10, so
         # Tec2b is |q|^2 times a rotation and T^T would scale g by |q|^4
         # (measured 1.3e-11 relative after 5 s of NESC case 9).
-        np.linalg.solve(T_ecef2b, weight) / r["inertia/mass-slugs"],
-        r["position/epa-rad"],
-        _air(r),
-        _vector(r, "forces/fb{}-aero-lbs"),
-        np.array([r["moments/l-aero-lbsft"], r["moments/m-aero-lbsft"], r["moments/n-aero-lbsft"]]),
+        np.linalg.solve(T_ecef2b, weight[..., None])[..., 0] / mass,
+        _stack(readings, ("position/epa-rad",))[:, 0],
+        {k: _stack(readings, (name,))[:, 0] for k, name in _AIR.items()},
+        _stack(readings, _xyz("forces/fb{}-aero-lbs")),
+        _stack(readings, ("moments/l-aero-lbsft", "moments/m-aero-lbsft", "moments/n-aero-lbsft")),
         case.planet,
-        _vector(r, "forces/fb{}-external-lbs"),
-        np.array([r["moments/l-external-lbsft"], r["moments/m-external-lbsft"], r["moments/n-external-lbsft"]]),
+        _stack(readings, _xyz("forces/fb{}-external-lbs")),
+        _stack(readings, ("moments/l-external-lbsft", "moments/m-external-lbsft", "moments/n-external-lbsft")),
     )
     # JSBSim's own geodesy and Euler angles, not recomputed
-    row.update(
-        latitude_deg=r["position/lat-geod-deg"],
-        altitudeMsl_ft=r["position/geod-alt-ft"],
-        eulerAngle_deg_Roll=r["attitude/phi-deg"],
-        eulerAngle_deg_Pitch=r["attitude/theta-deg"],
-        eulerAngle_deg_Yaw=float(rotations.wrap_deg(r["attitude/psi-deg"])),  # JSBSim's is in [0, 360)
-    )
-    # (deep inside the Earth JSBSim's geodesy gives NaN from a finite state: it was written out as a flight)
-    require_finite(r["simulation/sim-time-sec"], "JSBSim's ", geodetic_latitude_deg=row["latitude_deg"], geodetic_altitude_ft=row["altitudeMsl_ft"],
-                   euler_angles_deg=[row["eulerAngle_deg_Roll"], row["eulerAngle_deg_Pitch"], row["eulerAngle_deg_Yaw"]])
-    return row
-
-
-def trajectory_rows(readings: list[dict], case: Case) -> list[dict]:
-    """The rows of the child's readings, at the case's nominal output times.
-    NonFiniteState at the first reading that is not finite (the child stops
-    there)."""
-    rows = [_row(r, case) for r in readings]
-    for row, t in zip(rows, case.output_times()):
-        # JSBSim's clock sums dt (30.00000000001368 s after 30,000 steps):
-        # report the nominal output time, keep JSBSim's own beside it
-        row["jsbsim_sim_time_s"] = row["time"]
-        row["time"] = float(t)
-    return rows
+    columns.update(latitude_deg=own[:, 0], altitudeMsl_ft=own[:, 1], eulerAngle_deg_Roll=own[:, 2], eulerAngle_deg_Pitch=own[:, 3],
+                   eulerAngle_deg_Yaw=rotations.wrap_deg(own[:, 4]))  # JSBSim's is in [0, 360)
+    # JSBSim's clock sums dt (30.00000000001368 s after 30,000 steps):
+    # report the nominal output time, keep JSBSim's own beside it
+    columns["jsbsim_sim_time_s"] = columns["time"]
+    columns["time"] = case.output_times()[: len(t)]
+    return columns
 
 
 class _Child:

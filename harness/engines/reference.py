@@ -28,7 +28,7 @@ from harness.models import geodesy, rotations
 from harness.models.air_data import AirData, ForceFunction
 from harness.case import Case, PointMass
 from harness.engines import eci
-from harness.engines.common import RowStream, Timing, initial_physical, reported_geodesy, require_finite, trajectory_row
+from harness.engines.common import Outputs, Timing, initial_physical, reported_geodesy, require_finite
 from harness.models.planet import Planet
 from harness.vehicle import Vehicle
 from harness.vehicle import tape as vehicle_tape
@@ -184,14 +184,13 @@ def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None, on
     schedules = list(case.inputs) + ([pm.bank_deg] if pm is not None else [])
     breaks = sorted({t for s in schedules for t in s.time_s})
     counting = _Counting(model)
-    rows, stream = [], RowStream(on_rows)
+    outputs = Outputs(case, forces, rotation=case.point_mass is None, on_rows=on_rows)
     output_s = 0.0
 
     def on_state(t, y):  # each output row as soon as it is reached; not timed
         nonlocal output_s
         t0 = time.perf_counter()
-        rows.append(trajectory_row(case, forces, model.evaluate(t, y), rotation=case.point_mass is None))
-        stream.offer(rows)
+        outputs.add(model.evaluate(t, y))
         output_s += time.perf_counter() - t0
 
     model.rhs(0.0, y0)  # loads (or compiles) the machine code: not timed
@@ -207,7 +206,7 @@ def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None, on
     timing.seconds += time.perf_counter() - t0 - output_s
     timing.steps += round(case.duration_s / case.dt_s)
     timing.evaluations = counting.calls
-    return reported_geodesy(pd.DataFrame(rows), case)
+    return reported_geodesy(outputs.frame(), case)
 
 
 class _Counting:
