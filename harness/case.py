@@ -21,7 +21,7 @@ from pathlib import Path
 from harness.engines.registry import ENGINES as _REGISTRY, POINT_MASS_ENGINES
 from harness.models import planet as planet_mod
 from harness.models.planet import Planet
-from harness.models.units import RAD_PER_DEG
+from harness.models.units import JSBSIM_LBS_PER_SLUG, RAD_PER_DEG
 
 ENGINES = tuple(_REGISTRY)
 GRAVITY_MODELS = ("point", "J2", "J4", "J8")
@@ -365,6 +365,7 @@ class Tolerance:
     limit: float
     reason: str
     regression: float = 0.1  # allowed relative growth over the stored baseline
+    percentile: float | None = None  # on a sweep: this percentile of the runs' metric (None: every run)
 
 
 @dataclass(frozen=True)
@@ -388,6 +389,54 @@ class Band:
     name: str
     members: tuple[str, ...]
     label: str
+
+
+@dataclass(frozen=True)
+class VehicleOverrides:
+    """[vehicle]: what a case changes in its aircraft file, for every engine
+    alike (JSBSim reads a copy of the file with the change made,
+    harness.engines.jsbsim_child; the harness's reader makes the same
+    change, harness.vehicle.loader)."""
+
+    empty_mass_slug: float | None = None  # replaces <emptywt>; point masses still add to it
+
+
+def empty_weight_lbs(empty_mass_slug: float) -> float:
+    """The <emptywt> in LBS of an empty mass, as JSBSim reads it back: it
+    multiplies a weight in LBS by lbtoslug = 1/32.174049 (FGJSBBase)."""
+    return empty_mass_slug * JSBSIM_LBS_PER_SLUG
+
+
+DISTRIBUTIONS = ("normal", "uniform", "choice")
+
+
+@dataclass(frozen=True)
+class Dispersion:
+    """[[dispersions]]: one field of the case drawn at random in each run of
+    a sweep (harness.dispersion), then clipped to [clip_low, clip_high]."""
+
+    field: str  # a numeric field of the case, as "initial.alt_gd_ft" or "inputs[0].value[1]"
+    distribution: str  # DISTRIBUTIONS
+    nominal: float  # the case's own value of the field
+    mean: float | None = None  # normal (the nominal by default)
+    sigma: float | None = None
+    low: float | None = None  # uniform
+    high: float | None = None
+    values: tuple[float, ...] = ()  # choice, each equally likely
+    clip_low: float | None = None
+    clip_high: float | None = None
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """[sweep]: how many dispersed runs, from which seed, and which of them
+    are flown again in full (the `worst` per pair by worst_quantity's worst_metric)."""
+
+    runs: int = 100
+    seed: int = 0
+    worst: int = 3
+    worst_quantity: str = "position_error_ft"
+    worst_metric: str = "max"
 
 
 @dataclass(frozen=True)
@@ -416,6 +465,9 @@ class Case:
     recorded: tuple[Recorded, ...] = ()
     band: Band | None = None
     wall_time_limit_s: float = 600.0  # gate and report fail a case that takes longer (a hang, a typo'd dt)
+    vehicle_overrides: VehicleOverrides = VehicleOverrides()
+    dispersions: tuple[Dispersion, ...] = ()
+    sweep: Sweep | None = None  # set when the case has [[dispersions]]
 
     @property
     def vehicle_xml(self) -> Path:
@@ -527,6 +579,7 @@ _TOLERANCE_SPEC = {
     "limit": _Num(lo=0.0),
     "reason": _Text(),
     "regression": _Num(default=0.1, lo=0.0, hi=1e6),
+    "percentile": _Num(default=None, lo=0.0, hi=100.0),
 }
 
 _RECORDED_SPEC = {
@@ -541,7 +594,36 @@ _BAND_SPEC = {
     "label": _Text(default=""),
 }
 
-_TOP_SECTIONS = ("case", "planet", "initial", "wind", "inputs", "point_mass", "entry", "integrator", "models", "recorded", "band", "tolerances", "identity")
+_VEHICLE_SPEC = {"empty_mass_slug": _Num(default=None, lo=0.0, lo_open=True, hi=1e9)}
+
+_DISPERSION_SPEC = {
+    "field": _Text(),
+    "distribution": _Text(choices=DISTRIBUTIONS),
+    "mean": _Num(default=None),
+    "sigma": _Num(default=None, lo=0.0, lo_open=True),
+    "low": _Num(default=None),
+    "high": _Num(default=None),
+    "values": _List(_Num(), default=None, min_len=1),
+    "clip_low": _Num(default=None),
+    "clip_high": _Num(default=None),
+}
+_DISTRIBUTION_FIELDS = {"normal": ("sigma",), "uniform": ("low", "high"), "choice": ("values",)}  # required; the others' are refused
+_OPTIONAL_FIELDS = {"normal": ("mean",), "uniform": (), "choice": ()}
+_SWEEP_SPEC = {
+    "runs": _Num(default=100.0, lo=1.0, hi=1e7),
+    "seed": _Num(default=0.0, lo=0.0, hi=2.0**63),
+    "worst": _Num(default=3.0, lo=0.0, hi=1000.0),
+    "worst_quantity": _Text(default="position_error_ft", pattern=_QUANTITY_RE),
+    "worst_metric": _Text(default="max", choices=METRICS),
+}
+# The sections whose numbers a dispersion may draw, and their fields' specs
+# (a field the case leaves at its default is dispersed about that default).
+DISPERSIBLE_SECTIONS = ("case", "planet", "initial", "wind", "inputs", "point_mass", "entry", "vehicle")
+_FIELD_PATH_RE = re.compile(r"([a-z_]+)((?:\.[A-Za-z0-9_]+|\[[0-9]+\])+)")
+_FIELD_STEP_RE = re.compile(r"\.([A-Za-z0-9_]+)|\[([0-9]+)\]")
+
+_TOP_SECTIONS = ("case", "planet", "initial", "wind", "inputs", "point_mass", "entry", "integrator", "models", "vehicle",
+                 "recorded", "band", "tolerances", "identity", "dispersions", "sweep")
 # harness.compare.identity.QUANTITIES: what the t = 0 identity check compares
 IDENTITY_QUANTITIES = ("position", "velocity", "attitude", "rates", "mass", "cg", "inertia", "aero_force", "aero_moment", "external_force", "external_moment")
 
@@ -701,8 +783,98 @@ def _resolve_tolerances(raw, where: _Where, engines: tuple[str, ...], recorded=(
                                  f"as 'afrc-jsbsim' (engines: {', '.join(engines)}; recorded and band: {', '.join(judges[len(engines):]) or 'none'})")
         if fields["metric"] in BAND_METRICS and not (band is not None and pair[1] == band.name):
             w.child("metric").fail(f"{fields['metric']!r} is a metric against a [band], and {pair[1]!r} is none")
-        out.append(Tolerance(name, pair, fields["quantity"], fields["metric"], fields["limit"], fields["reason"], fields["regression"]))
+        out.append(Tolerance(name, pair, fields["quantity"], fields["metric"], fields["limit"], fields["reason"], fields["regression"],
+                             fields["percentile"]))
     return tuple(out)
+
+
+def field_path(text: str) -> tuple[str | int, ...]:
+    """A dispersed field's path into the case file's tables: "initial.alt_gd_ft"
+    -> ("initial", "alt_gd_ft"), "inputs[0].value[1]" -> ("inputs", 0,
+    "value", 1); ValueError for anything else."""
+    match = _FIELD_PATH_RE.fullmatch(text) if isinstance(text, str) else None
+    if match is None:
+        raise ValueError(f"{text!r} is not a field path (as initial.alt_gd_ft or inputs[0].value[1])")
+    steps = [match.group(1)]
+    for key, index in _FIELD_STEP_RE.findall(match.group(2)):
+        steps.append(key if key else int(index))
+    return tuple(steps)
+
+
+_SECTION_SPECS = {"case": _CASE_SPEC, "planet": _PLANET_SPEC, "initial": _INITIAL_SPEC, "wind": _WIND_SPEC,
+                  "point_mass": _POINT_MASS_SPEC, "entry": _ENTRY_SPEC, "vehicle": _VEHICLE_SPEC}
+
+
+def _field_value(raw: dict, steps, where: _Where) -> float:
+    """The number a dispersed field has in the case file (or its default)."""
+    if steps[0] not in DISPERSIBLE_SECTIONS:
+        where.fail(f"{steps[0]!r}: only the numbers of {', '.join(DISPERSIBLE_SECTIONS)} can be dispersed")
+    node, walked = raw, steps[0]
+    for k, step in enumerate(steps):
+        last = k == len(steps) - 1
+        if isinstance(step, int):
+            if not isinstance(node, list) or step >= len(node):
+                where.fail(f"{walked} has no entry [{step}]")
+            node, walked = node[step], f"{walked}[{step}]"
+            continue
+        if k:
+            walked += f".{step}"
+        if isinstance(node, dict) and step in node:
+            node = node[step]
+            continue
+        if k == 0:  # a section the case leaves out: every field at its default
+            node = {}
+            continue
+        spec = _SECTION_SPECS.get(steps[0], {}).get(step) if k == 1 and last else None
+        if isinstance(spec, _Num) and spec.default is not _REQUIRED and spec.default is not None:
+            return float(spec.default)  # the case leaves it at its default
+        where.fail(f"the case sets no number {walked}" + (" (and it has no default)" if isinstance(spec, _Num) else ""))
+    if isinstance(node, bool) or not isinstance(node, (int, float)):
+        where.fail(f"{walked} is {_show(node)}, not a number")
+    return float(node)
+
+
+def _whole(value: float, where: _Where) -> int:
+    if value != round(value):
+        where.fail(f"{_num(value)} is not a whole number")
+    return int(value)
+
+
+def _resolve_dispersions(raw, where: _Where, case_raw: dict) -> tuple[Dispersion, ...]:
+    if not isinstance(raw, list) or not raw:
+        where.fail(f"expected [[dispersions]] entries, got {_show(raw)}")
+    out = []
+    for i, table in enumerate(raw):
+        w = where.index(i)
+        fields = _fields(table, w, _DISPERSION_SPEC)
+        try:
+            steps = field_path(fields["field"])
+        except ValueError as exc:
+            w.child("field").fail(str(exc))
+        nominal = _field_value(case_raw, steps, w.child("field"))
+        if any(d.field == fields["field"] for d in out):
+            w.child("field").fail(f"{fields['field']} is dispersed twice")
+        kind = fields["distribution"]
+        for key in ("mean", "sigma", "low", "high", "values"):
+            if key in _DISTRIBUTION_FIELDS[kind] and fields[key] is None:
+                w.child(key).fail(f"missing (a {kind} distribution needs {' and '.join(_DISTRIBUTION_FIELDS[kind])})")
+            if key not in _DISTRIBUTION_FIELDS[kind] + _OPTIONAL_FIELDS[kind] and fields[key] is not None:
+                w.child(key).fail(f"not a parameter of a {kind} distribution (it takes {', '.join(_DISTRIBUTION_FIELDS[kind] + _OPTIONAL_FIELDS[kind])})")
+        if kind == "uniform" and not fields["low"] < fields["high"]:
+            w.child("high").fail(f"{_num(fields['high'])} must be above low = {_num(fields['low'])}")
+        lo, hi = fields["clip_low"], fields["clip_high"]
+        if lo is not None and hi is not None and not lo < hi:
+            w.child("clip_high").fail(f"{_num(hi)} must be above clip_low = {_num(lo)}")
+        mean = (nominal if fields["mean"] is None else fields["mean"]) if kind == "normal" else None
+        out.append(Dispersion(fields["field"], kind, nominal, mean, fields["sigma"], fields["low"], fields["high"],
+                              fields["values"] or (), lo, hi))
+    return tuple(out)
+
+
+def _resolve_sweep(raw, where: _Where) -> Sweep:
+    fields = _fields(raw, where, _SWEEP_SPEC)
+    runs, seed, worst = (_whole(fields[k], where.child(k)) for k in ("runs", "seed", "worst"))
+    return Sweep(runs, seed, worst, fields["worst_quantity"], fields["worst_metric"])
 
 
 def find_root(case_path: Path) -> Path:
@@ -727,14 +899,25 @@ def _resolve_vehicle(name: str, case_path: Path, root: Path | None, where: _Wher
     return name, root
 
 
-def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
-    """Validate and resolve the TOML `text` of the case file at `path`."""
+def read_toml(text: str, path: Path) -> dict:
+    """The tables of a case file's TOML `text`; CaseError if it is not TOML."""
     try:
-        raw = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(path, None, f"not valid TOML: {exc}") from None
     except RecursionError:  # tomllib reads nested arrays and tables recursively
         raise CaseError(path, None, "arrays or tables nested too deep to read (a case needs two levels)") from None
+
+
+def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
+    """Validate and resolve the TOML `text` of the case file at `path`."""
+    return parse_tables(read_toml(text, path), path, root)
+
+
+def parse_tables(raw: dict, path: Path, root: Path | None = None) -> Case:
+    """Validate and resolve a case file's tables (`raw`, as tomllib reads
+    them; a dispersed run's are the nominal's with its draws put in:
+    harness.dispersion)."""
     top = _Where(str(path), "")
     for key in raw:
         if key not in _TOP_SECTIONS:
@@ -781,6 +964,11 @@ def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
         point_mass = _resolve_point_mass(raw["point_mass"], top.child("point_mass"), duration, meta["engines"])
     entry = Entry(**_fields(raw["entry"], top.child("entry"), _ENTRY_SPEC)) if "entry" in raw else None
     models = Models(**_fields(raw.get("models", {}), top.child("models"), _MODELS_SPEC))
+    overrides = VehicleOverrides(**_fields(raw.get("vehicle", {}), top.child("vehicle"), _VEHICLE_SPEC))
+    dispersions = _resolve_dispersions(raw["dispersions"], top.child("dispersions"), raw) if "dispersions" in raw else ()
+    if "sweep" in raw and not dispersions:
+        top.child("sweep").fail("a sweep needs [[dispersions]]: the fields it draws")
+    sweep = _resolve_sweep(raw.get("sweep", {}), top.child("sweep")) if dispersions else None
     vehicle, root = _resolve_vehicle(meta["vehicle"], Path(path), root, where_case.child("vehicle"))
     return Case(
         path=Path(path),
@@ -807,6 +995,9 @@ def parse_case(text: str, path: Path, root: Path | None = None) -> Case:
         recorded=recorded,
         band=band,
         wall_time_limit_s=meta["wall_time_limit_s"],
+        vehicle_overrides=overrides,
+        dispersions=dispersions,
+        sweep=sweep,
     )
 
 
@@ -853,6 +1044,8 @@ def _toml_value(value) -> str:
         return json.dumps(value)  # a JSON string literal is a TOML basic string
     if isinstance(value, bool):
         return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
     if isinstance(value, float):
         return repr(value)  # shortest repr round-trips exactly
     if isinstance(value, (tuple, list)):
@@ -946,6 +1139,8 @@ def render_case(case: Case) -> str:
     ])
     lines += _toml_table("models", [(k, getattr(case.models, k), "" if getattr(case.models, k) == getattr(Models(), k) else "not the TP's")
                                      for k in MODEL_CHOICES])
+    if case.vehicle_overrides.empty_mass_slug is not None:
+        lines += _toml_table("vehicle", [("empty_mass_slug", case.vehicle_overrides.empty_mass_slug, "replaces the aircraft file's <emptywt>")])
     for r in case.recorded:
         lines += _toml_table("[[recorded]]", [
             ("name", r.name, ""),
@@ -971,5 +1166,24 @@ def render_case(case: Case) -> str:
             ("limit", t.limit, ""),
             ("reason", t.reason, ""),
             ("regression", t.regression, "allowed growth over the baseline, relative"),
+            *((("percentile", t.percentile, "of a sweep's runs"),) if t.percentile is not None else ()),
+        ])
+    for d in case.dispersions:
+        params = {"normal": (("mean", d.mean), ("sigma", d.sigma)), "uniform": (("low", d.low), ("high", d.high)),
+                  "choice": (("values", d.values),)}[d.distribution]
+        clips = tuple((k, v) for k, v in (("clip_low", d.clip_low), ("clip_high", d.clip_high)) if v is not None)
+        lines += _toml_table("[[dispersions]]", [
+            ("field", d.field, f"nominal {d.nominal!r}"),
+            ("distribution", d.distribution, ""),
+            *((k, v, "") for k, v in params + clips),
+        ])
+    if case.sweep is not None:
+        sw = case.sweep
+        lines += _toml_table("sweep", [
+            ("runs", sw.runs, ""),
+            ("seed", sw.seed, "run k draws from (seed, k) alone"),
+            ("worst", sw.worst, "runs flown again in full, per pair"),
+            ("worst_quantity", sw.worst_quantity, ""),
+            ("worst_metric", sw.worst_metric, ""),
         ])
     return "\n".join(lines).rstrip() + "\n"

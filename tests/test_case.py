@@ -24,7 +24,7 @@ pytestmark = pytest.mark.jsbsim  # these run JSBSim
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = sorted((ROOT / "cases").glob("nesc_atmos_*.toml"))
-ALL_CASES = sorted((ROOT / "cases").glob("*.toml"))
+ALL_CASES = sorted((ROOT / "cases").rglob("*.toml"))  # the sweeps in cases/sweeps/ too
 DATA = Path(__file__).resolve().parent / "data"
 
 

@@ -21,12 +21,13 @@ LAYERS = (
     ("harness.jit", "harness.childio", "harness.interrupts", "harness.engines.registry"),  # leaves: import nothing of the harness
     ("harness.models",),
     ("harness.afrc",),
-    ("harness.case",),
+    ("harness.case", "harness.dispersion"),
     ("harness.vehicle",),
     ("harness.compare",),
     ("harness.engines",),
     ("harness.pipeline",),
     ("harness.explain",),
+    ("harness.sweep",),
     ("harness.sinks",),
     ("harness.cli", "harness.__main__"),
 )

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.case import JSBSIM_INTEGRATORS, Case
+from harness.case import JSBSIM_INTEGRATORS, Case, empty_weight_lbs
 from harness.childio import die_with_parent
 
 INTEGRATOR_PROPERTIES = {
@@ -34,7 +34,7 @@ INTEGRATOR_PROPERTIES = {
     "position_rotational": "simulation/integrator/position/rotational",
     "position_translational": "simulation/integrator/position/translational",
 }
-# What the parent builds a trajectory row from (harness.engines.jsbsim._row),
+# What the parent builds a trajectory row from (harness.engines.jsbsim.trajectory_rows),
 # read at every output time
 _XYZ = [f"{p}-{k}-{u}" for p, u in (("position/ecef", "ft"), ("velocities/eci", "fps"), ("velocities/ecef", "fps")) for k in "xyz"]
 PROPERTIES = tuple(_XYZ + [
@@ -80,21 +80,45 @@ def _set_inputs(fdm, case: Case, t_s: float) -> None:
         fdm[s.property] = s.at(t_s)
 
 
+def aircraft_root(case: Case, tmp: Path) -> Path:
+    """The folder JSBSim loads aircraft/<vehicle>/ from: the case's own, or,
+    when its [vehicle] changes the file, `tmp` with a copy of the aircraft
+    folder whose <emptywt> is the case's (the one number the harness's
+    reader replaces the same way: harness.vehicle.loader.load_vehicle)."""
+    mass = case.vehicle_overrides.empty_mass_slug
+    if mass is None:
+        return case.root
+    import shutil
+    import xml.etree.ElementTree as ET
+
+    folder = tmp / "aircraft" / case.vehicle
+    shutil.copytree(case.root / "aircraft" / case.vehicle, folder)
+    tree = ET.parse(folder / f"{case.vehicle}.xml")
+    weights = tree.getroot().findall("mass_balance/emptywt")
+    if len(weights) != 1:  # the harness's reader refuses such a file before JSBSim flies it
+        raise JSBSimError(f"aircraft/{case.vehicle}/{case.vehicle}.xml has {len(weights)} <mass_balance><emptywt>, not one")
+    weights[0].attrib.clear()
+    weights[0].set("unit", "LBS")
+    weights[0].text = f" {empty_weight_lbs(mass)!r} "
+    tree.write(folder / f"{case.vehicle}.xml", xml_declaration=True, encoding="utf-8")
+    return tmp
+
+
 def fly(case: Case, planet_xml: str, w_eb_rad_s) -> tuple[list[dict], dict]:
     """Fly the case in this process: (the readings at each output time up to
     the first that is not finite, info dict).  `w_eb_rad_s`: the initial body
     rates relative to ECEF (ic/p-rad_sec is Earth-relative)."""
     import jsbsim
 
-    fdm = jsbsim.FGFDMExec(str(case.root), None)
-    fdm.set_debug_level(0)
     with tempfile.TemporaryDirectory() as tmp:
+        fdm = jsbsim.FGFDMExec(str(aircraft_root(case, Path(tmp))), None)
+        fdm.set_debug_level(0)
         planet_file = Path(tmp) / "planet.xml"
         planet_file.write_text(planet_xml)
         if not fdm.load_planet(str(planet_file), False):
             raise JSBSimError("JSBSim refused the case's planet")
-    if not fdm.load_model(case.vehicle):
-        raise JSBSimError(f"JSBSim could not load aircraft/{case.vehicle}/{case.vehicle}.xml")
+        if not fdm.load_model(case.vehicle):
+            raise JSBSimError(f"JSBSim could not load aircraft/{case.vehicle}/{case.vehicle}.xml")
     fdm["simulation/gravity-model"] = 0 if case.gravity == "point" else 1
     fdm.set_dt(case.dt_s)
     ini = case.initial

@@ -31,7 +31,7 @@ from typing import Iterable
 
 import numpy as np
 
-from harness.case import Case, CaseError
+from harness.case import Case, CaseError, empty_weight_lbs
 from harness.models.units import DEG_PER_RAD
 from harness.vehicle.frames import structural_to_body_ft
 from harness.vehicle.functions import Compiler, DERIVED, ENGINE_PROPERTIES, FORBIDDEN_PREFIXES, as_closure, input_node
@@ -425,12 +425,14 @@ def physical_problem(mass_slug: float, J) -> str | None:
     return None
 
 
-def load_vehicle(root: Path, name: str, extra_properties: Iterable[str] = ()) -> Vehicle:
+def load_vehicle(root: Path, name: str, extra_properties: Iterable[str] = (), empty_mass_slug: float | None = None) -> Vehicle:
     """Read aircraft/<name>/<name>.xml under `root`.  `extra_properties` are
     the properties the case supplies besides the engines' own
     (ENGINE_PROPERTIES): its open-loop inputs (fcs/..., ...).  A property the
     file reads that is none of these, nor defined or declared by the file,
-    nor a metrics/ or inertia/ constant, is an error."""
+    nor a metrics/ or inertia/ constant, is an error.  `empty_mass_slug`
+    replaces the file's <emptywt> (a case's [vehicle]), as JSBSim's copy of
+    the file has it (harness.engines.jsbsim_child.aircraft_root)."""
     path, r, doc, sections = _read_document(root, name)
     declared: dict[str, float] = {}
     declared_where: dict[str, int] = {}
@@ -438,6 +440,8 @@ def load_vehicle(root: Path, name: str, extra_properties: Iterable[str] = ()) ->
 
     metrics, aerorp_in = _read_metrics(r, sections["metrics"], declare)
     empty_lbs, base_cg, base_J, pms = read_mass_balance(r, sections["mass_balance"], declare)
+    if empty_mass_slug is not None:
+        empty_lbs = empty_weight_lbs(empty_mass_slug)
     try:
         weight, mass, cg, J = mass_properties(empty_lbs, base_cg, base_J, pms)
     except ValueError:
@@ -488,7 +492,7 @@ def vehicle_for(case: Case) -> Vehicle:
     """The case's vehicle as the harness reads it, its inputs supplied;
     CaseError for an input the aircraft file reads nowhere (a schedule on
     fcs/no-such flew nothing, silently)."""
-    vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
+    vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs], case.vehicle_overrides.empty_mass_slug)
     used = set(vehicle.input_properties) | set(vehicle.declared_properties)
     for i, schedule in enumerate(case.inputs):
         if schedule.property not in used:
