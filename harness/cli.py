@@ -420,9 +420,11 @@ def _gate(args) -> int:
 
     from harness.pipeline import expand
     from harness.sinks.files import BASELINES, REPORT
+    from harness.sweep import is_sweep
 
-    paths = expand(args.cases)
-    if not paths:
+    swept = [p for p in args.cases if Path(p).is_dir() and is_sweep(p)]  # sweep folders: their runs' percentiles
+    paths = expand([p for p in args.cases if p not in swept])
+    if not paths and not swept:
         _error("gate", "no case files given")
         return EXIT_BAD_INPUT
     junit_problem = args.junit and (output_problem(args.junit, "file") or (
@@ -440,10 +442,35 @@ def _gate(args) -> int:
             if lock is None:
                 return EXIT_BAD_INPUT
             held.enter_context(lock)
-        return _gate_locked(args, paths)
+        return _gate_locked(args, paths, swept)
 
 
-def _gate_locked(args, paths) -> int:
+def _sweep_rows(folders) -> tuple[list[tuple], int, int, bool]:
+    """The gate's rows of sweep folders (harness.sinks.sweep.judge): rows,
+    checks, failed checks, whether any run failed or is missing."""
+    from harness import sweep as sweeps
+    from harness.sinks import sweep as sweep_sink
+
+    rows, n_checks, n_failed, runs_failed = [], 0, 0, False
+    for folder in folders:
+        try:
+            checks, failed = sweep_sink.judge(Path(folder))
+        except (sweeps.SweepError, OSError, ValueError) as exc:
+            rows.append((printable(str(folder)), "sweep", "", "", "", "", "", "", f"FAILED: {printable(str(exc))}"))
+            runs_failed = True
+            continue
+        for c in checks:
+            rows.append((f"{c.case} (sweep)", c.name, c.pair, c.quantity, c.metric, f"{c.value:.3g}", f"{c.limit:.3g}", "", "ok" if c.passed else f"FAILED: {c.why}"))
+        if failed:
+            rows.append((f"{printable(str(folder))} (sweep)", "runs", "", "", "", str(len(failed)), "0", "", f"FAILED: {printable(failed[0])}"
+                         + (f" (and {len(failed) - 1} more)" if len(failed) > 1 else "")))
+        n_checks += len(checks)
+        n_failed += sum(not c.passed for c in checks)
+        runs_failed |= bool(failed)
+    return rows, n_checks, n_failed, runs_failed
+
+
+def _gate_locked(args, paths, swept=()) -> int:
     import time
 
     from harness.pipeline import fly_cases
@@ -467,12 +494,13 @@ def _gate_locked(args, paths) -> int:
     then = None
     if args.report:
         from harness.sinks.report import section as then
-    results = fly_cases(paths, args.workers, _progress_bar, then=then, keep_frames=False)
+    results = fly_cases(paths, args.workers, _progress_bar, then=then, keep_frames=False) if paths else []
     bad = [r for r in results if r.error]
     for r in bad:
         _error("gate", f"{r.error}")
     checks, failed = {}, False
-    rows = []
+    rows, sweep_checks, sweep_failed, sweep_runs_failed = _sweep_rows(swept)
+    failed = bool(sweep_failed or sweep_runs_failed)
     for r in results:
         why = r.failure
         if why:
@@ -504,9 +532,9 @@ def _gate_locked(args, paths) -> int:
 
         html_path, md_path = report.write_report(report.sections(results), Path(args.report))
         print(f"wrote {html_path} and {md_path}")
-    n_checks = sum(len(c) for c in checks.values())
-    n_failed = sum(not c.passed for cs in checks.values() for c in cs)
-    print(f"{len(results)} cases, {n_checks} checks, {n_failed} failed, {sum(1 for r in results if r.failure)} cases in error; {time.perf_counter() - t0:.1f} s")
+    n_checks = sum(len(c) for c in checks.values()) + sweep_checks
+    n_failed = sum(not c.passed for cs in checks.values() for c in cs) + sweep_failed
+    print(f"{len(results)} cases{f', {len(swept)} sweeps' if swept else ''}, {n_checks} checks, {n_failed} failed, {sum(1 for r in results if r.failure)} cases in error; {time.perf_counter() - t0:.1f} s")
     if bad:
         return EXIT_BAD_INPUT
     return EXIT_RUN_FAILED if failed else EXIT_OK
@@ -515,9 +543,14 @@ def _gate_locked(args, paths) -> int:
 def _report(args) -> int:
     from harness.pipeline import expand
     from harness.sinks.files import REPORT
+    from harness.sweep import is_sweep
 
+    swept = [p for p in args.cases if Path(p).is_dir() and is_sweep(p)]
+    if swept and (len(swept) > 1 or len(args.cases) > 1):
+        _error("report", f"a sweep's report is of that sweep alone: give {swept[0]} by itself")
+        return EXIT_BAD_INPUT
     paths = expand(args.cases)
-    if not paths:
+    if not paths and not swept:
         _error("report", "no case files given")
         return EXIT_BAD_INPUT
     problem = output_problem(args.out, "folder", holds=REPORT)
@@ -529,6 +562,18 @@ def _report(args) -> int:
     if lock is None:
         return EXIT_BAD_INPUT
     with lock:
+        if swept:
+            from harness import sweep as sweeps
+            from harness.sinks import sweep as sweep_sink
+
+            try:
+                html_path, md_path = sweep_sink.write_report(Path(swept[0]), Path(args.out))
+            except (sweeps.SweepError, OSError, ValueError, KeyError) as exc:
+                _error("report", f"{swept[0]}: {exc}")
+                return EXIT_BAD_INPUT
+            print(f"wrote {html_path} and {md_path}")
+            checks, failed = sweep_sink.judge(Path(swept[0]))
+            return EXIT_RUN_FAILED if failed or not all(c.passed for c in checks) else EXIT_OK
         return _report_locked(args, paths)
 
 
@@ -561,6 +606,97 @@ def _report_locked(args, paths) -> int:
     if bad:
         return EXIT_BAD_INPUT
     return EXIT_RUN_FAILED if failed else EXIT_OK
+
+
+def _sweep(args) -> int:
+    from harness import sweep as sweeps
+    from harness.sinks.files import SWEEP
+
+    out = Path(args.out) if args.out else None
+    if _missing("sweep", [args.case]):
+        return EXIT_BAD_INPUT
+    try:
+        case = load_case(Path(args.case))
+    except CaseError as exc:
+        _error("sweep", str(exc))
+        return EXIT_BAD_INPUT
+    if not case.dispersions:
+        _error("sweep", f"{args.case}: no [[dispersions]]: nothing to sweep (docs/cases.md, \"Dispersions\")")
+        return EXIT_BAD_INPUT
+    out = out or Path("out") / f"{case.name}-sweep"
+    problem = output_problem(out, "folder", (sweeps.RUNS_FILE, sweeps.SUMMARY_FILE, sweeps.SPEC_FILE), holds=SWEEP)
+    if problem:
+        _error("sweep", f"--out: {problem}")
+        return EXIT_BAD_INPUT
+    lock = _lock("sweep", "--out", out)
+    if lock is None:
+        return EXIT_BAD_INPUT
+    with lock:
+        return _sweep_locked(args, out)
+
+
+def _sweep_locked(args, out: Path) -> int:
+    from harness import sweep as sweeps
+    from harness.sinks import sweep as sweep_sink
+    from harness.sinks.files import MANIFEST, SWEEP, write_folder_manifest
+
+    (out / MANIFEST).unlink(missing_ok=True)  # a folder without it is a sweep that did not finish
+    engines = [e.strip() for e in args.engines.split(",") if e.strip()] if args.engines is not None else None
+    bar = _SweepBar()
+    try:
+        done = sweeps.sweep(args.case, out, runs=args.runs, seed=args.seed, engines=engines, scheduler=args.scheduler,
+                            workers=args.workers, resume=args.resume, progress=bar)
+    except sweeps.SweepError as exc:
+        _error("sweep", str(exc))
+        return EXIT_BAD_INPUT
+    finally:
+        bar.close()
+    s = done.summary
+    print(f"{s['case']}: {s['finished']} of {s['runs']} runs finished ({done.flown} flown now, {s['failed']} failed) on {done.workers} workers "
+          f"in {done.seconds:.1f} s, {done.flown / done.seconds:.2f} runs/s; {out / sweeps.RUNS_FILE}, {out / sweeps.SUMMARY_FILE}")
+    for pair, table in s["pairs"].items():
+        shown = [q for q in sweep_sink.DRAWN if q in table]
+        print(f"  {pair} ({s['metric']}):  " + ";  ".join(f"{q} p50 {table[q]['p50']:.3g} p99 {table[q]['p99']:.3g} max {table[q]['max']:.3g}" for q in shown))
+        drivers = s["drivers"].get(pair)
+        if drivers:
+            first = next(iter(drivers))
+            print(f"    driven most by {first} (rank correlation with {s['worst_by']} {drivers[first]:+.2f}); worst runs {s['worst'].get(pair)}")
+    for run, error in list(s["failures"].items())[:10]:
+        _error("sweep", f"run {run} failed: {printable(str(error))}")
+    if s["failed"] > 10:
+        _error("sweep", f"... and {s['failed'] - 10} more failed runs ({out / sweeps.RUNS_FILE}: status, error)")
+    if args.worst and s["worst"]:
+        reflown = sweep_sink.reflow_worst(out, recording=not args.no_recording, progress=lambda i, n, name: _progress_line(i, n, name))
+        print(f"  the worst runs flown again in full: {', '.join(str(p) for p in reflown.values())} (their case files in {out / sweep_sink.CASES})")
+    html_path, md_path = sweep_sink.write_report(out, out)
+    status = EXIT_RUN_FAILED if s["failed"] or s["finished"] < s["runs"] else EXIT_OK
+    write_folder_manifest(out, [sweeps.SPEC_FILE, sweeps.RUNS_FILE, sweeps.SUMMARY_FILE, html_path.name, md_path.name], what=SWEEP,
+                          case=s["case"], asked={"runs": s["runs"], "seed": s["seed"], "engines": s["engines"], "scheduler": s["scheduler"]},
+                          exit_status=status)
+    print(f"  wrote {html_path} and {md_path}")
+    return status
+
+
+class _SweepBar:
+    """A sweep's progress bar on a terminal (tqdm: runs done, failed, runs
+    per second, ETA); nothing in a log."""
+
+    def __init__(self):
+        self.bar = None
+
+    def __call__(self, done: int, total: int, failed: int) -> None:
+        if not sys.stderr.isatty():
+            return
+        if self.bar is None:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, unit="run", dynamic_ncols=True, file=sys.stderr)
+        self.bar.update(done - self.bar.n)
+        self.bar.set_postfix(failed=failed, refresh=False)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
 
 
 def _explain(args) -> int:
@@ -706,6 +842,19 @@ def build_parser() -> argparse.ArgumentParser:
     explain_p.add_argument("--workers", type=WORKERS, help="parallel processes, 1-256 (default: one per core, at most one per case)")
     explain_p.add_argument("--no-recording", action="store_true", help="skip explain.rrd")
     explain_p.set_defaults(run=_explain)
+    sweep_p = sub.add_parser("sweep", help="fly the dispersed runs of a case on Dask and write the distribution of every pair's differences")
+    sweep_p.add_argument("case", metavar="CASE", help="a case file with [[dispersions]] (cases/sweeps/*.toml)")
+    sweep_p.add_argument("--runs", type=_count(1, 10_000_000, "runs"), help="number of runs (default: the case's [sweep] runs)")
+    sweep_p.add_argument("--seed", type=_count(0, 2**63 - 1, "a seed"), help="seed of the draws (default: the case's [sweep] seed)")
+    sweep_p.add_argument("--engines", help="comma-separated engines (default: the case's)")
+    sweep_p.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler, as tcp://host:8786 (default: a LocalCluster here)")
+    sweep_p.add_argument("--workers", type=WORKERS, help="LocalCluster worker processes, 1-256 (default: one per core)")
+    sweep_p.add_argument("--out", metavar="DIR", help="output folder (default: out/<case name>-sweep)")
+    sweep_p.add_argument("--resume", action="store_true", help="keep the finished runs in DIR and fly only the others")
+    sweep_p.add_argument("--worst", type=_count(0, 1, "0 or 1"), default=1,
+                         help="1 (default): fly the worst runs of each pair again in full; 0: do not")
+    sweep_p.add_argument("--no-recording", action="store_true", help="no run.rrd for the worst runs")
+    sweep_p.set_defaults(run=_sweep)
     view = sub.add_parser("view", help="open a recording (DIR/run.rrd) in the Rerun viewer")
     view.add_argument("recording", metavar="RRD")
     view.set_defaults(run=_view)

@@ -240,7 +240,8 @@ def provenance(case: Case) -> dict[str, str]:
     """File hashes, package versions and the git revision, for the record."""
     props = {"case": case.name}
     for label, path in (("case_file", case.path), ("aircraft_file", case.vehicle_xml)):
-        props[f"{label}_sha256"] = hashlib.sha256(Path(path).read_bytes()).hexdigest()
+        # a case made in memory (a sweep's run, harness.dispersion) has no file until it is written
+        props[f"{label}_sha256"] = hashlib.sha256(Path(path).read_bytes()).hexdigest() if Path(path).is_file() else "no file"
         props[label] = str(path)
     for package in ("harness", "jsbsim", "numpy", "pandas", "scipy", "rerun-sdk"):
         try:

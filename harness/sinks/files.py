@@ -32,7 +32,7 @@ OUTPUT_FILES = (*(f"{e}.parquet" for e in ENGINES), "band.parquet", "diff.parque
 RECORDED_FILES = "recorded_*.parquet"
 
 
-RUN, BASELINES, REPORT = "harness run", "harness gate baselines", "harness report"  # what a manifest says its folder holds (a report writes none)
+RUN, BASELINES, REPORT, SWEEP = "harness run", "harness gate baselines", "harness report", "harness sweep"  # what a manifest says its folder holds (a report writes none)
 
 
 MAX_JSON_BYTES = 16 << 20  # a manifest or baseline: a few kB (metrics.json of a NESC case: 40 kB)
