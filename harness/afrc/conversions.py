@@ -59,13 +59,18 @@ def initial_state(
     return x
 
 
-def physical_state(x: np.ndarray, p: Params) -> dict:
+_NO_LOADS = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+def physical_state(x: np.ndarray, p: Params, c=None) -> dict:
     """The state in the common frames of harness.compare.trajectory.rows: ECEF
     position, inertial velocity (ECI axes), Earth-relative velocity (ECEF
     axes), ECEF->body matrix, inertial body rates, gravitation (ECEF), Earth
-    angle, air data and the force model's total force and moment."""
+    angle and air data (`c`: p.constants(), when the caller has them).  The
+    forces and moments are the trajectory's to evaluate (at the air data:
+    harness.engines.common.Outputs); none of these depends on them."""
     out: dict = {}
-    derivc(x.tolist(), p, out)
+    derivc(x.tolist(), p, out, c, _NO_LOADS)
     r_ft, lat_gc, lon = out["r_ft"], x[S.LAT], x[S.LON]
     T_ecef2lv = rotations.T_ecef2lv(lat_gc, lon)
     r_ecef = T_ecef2lv.T @ np.array([0.0, 0.0, -r_ft])  # eq. (114): R along -down
@@ -83,8 +88,6 @@ def physical_state(x: np.ndarray, p: Params) -> dict:
         "g_ecef_ftps2": T_ecef2lv.T @ np.array(out["g_lv_ftps2"]),
         "earth_angle_rad": earth_angle,
         "air": out["air"],
-        "force_body_lbf": out["force_body_lbf"],
-        "moment_body_ftlbf": out["moment_body_ftlbf"],
         "h_dot_fps": out["h_dot_fps"],
         "euler_rates_lv_rad_s": euler_rates(x[S.QUAT], out["rates_lv_rad_s"]),
     }

@@ -193,15 +193,17 @@ def rates(x, c: Constants, geometry, loads):
     return xdot, (g_north, g_down, a_xh, a_yh, a_zh, p_lv, q_lv, r_lv)
 
 
-def derivc(x, p: Params, outputs: dict | None = None) -> np.ndarray:
+def derivc(x, p: Params, outputs: dict | None = None, c: Constants | None = None, loads=None) -> np.ndarray:
     """xdot = f(x) for the state of harness.afrc.state, with the force model
-    of `p`.  If `outputs` is a dict, the derived parameters of the
-    evaluation are stored in it."""
+    of `p` (`c`: p.constants(), when the caller has them).  If `outputs` is
+    a dict, the derived parameters of the evaluation are stored in it.
+    With `loads` given the force model is not called: the outputs but the
+    forces do not depend on them, nor does xdot's DR component."""
     x = np.asarray(x, dtype=float)
-    c = p.constants()
+    c = p.constants() if c is None else c
     air, geometry = airmass(x, c)
     air = AirData(*air)
-    loads = p.force_model(air)
+    loads = p.force_model(air) if loads is None else loads
     xdot, (g_north, g_down, a_xh, a_yh, a_zh, p_lv, q_lv, r_lv) = rates(x, c, geometry, loads)
     if outputs is not None:
         r_ft, r_local, cos_lam, sin_lam, u_h, cos_psih, _sin_psih, u_lv, v_lv, w_lv, _D = geometry

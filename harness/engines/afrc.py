@@ -61,8 +61,10 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows
     every = case.steps_per_output
     outputs, states = Outputs(case, forces, on_rows=on_rows), []
 
+    constants = p.constants()
+
     def record(x):
-        ps = conversions.physical_state(x, p)
+        ps = conversions.physical_state(x, p, constants)
         outputs.add(ps)
         states.append([*x, ps["h_dot_fps"], *ps["euler_rates_lv_rad_s"]])
 

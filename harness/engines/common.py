@@ -92,6 +92,11 @@ class NonFiniteState(ArithmeticError):
 def require_finite(t_s: float, what: str = "", **quantities) -> None:
     """NonFiniteState for the first of `quantities` (name -> array) with a
     NaN or an infinity, at time t_s."""
+    try:  # at once: a sum of finite numbers is finite (or overflows, and the check below says they are)
+        if math.isfinite(sum(float(np.sum(v)) for v in quantities.values() if v is not None)):
+            return
+    except (TypeError, ValueError):
+        pass
     for name, value in quantities.items():
         if value is not None and not np.all(np.isfinite(value)):
             raise NonFiniteState(f"{what}{name.replace('_', ' ')} is not finite at t = {t_s:.9g} s: {np.asarray(value).tolist()}")

@@ -91,6 +91,17 @@ _AIR = {"rho_slug_ft3": "atmosphere/rho-slugs_ft3", "sound_fps": "atmosphere/a-f
         "alpha_rad": "aero/alpha-rad", "beta_rad": "aero/beta-rad"}
 
 
+class Info(dict):
+    """What the child says of a flight (mass properties, JSBSim's version,
+    its time), kept in the trajectory's attrs.  pandas deep-copies a frame's
+    attrs into every frame and column taken from it (5,000 copies in one
+    comparison of NESC case 9, 15 % of it); this is never changed after the
+    flight, so the copy is itself."""
+
+    def __deepcopy__(self, memo):
+        return self
+
+
 def trajectory_rows(readings: list[dict], case: Case) -> dict:
     """The trajectory columns (harness.compare.trajectory.rows) of the
     child's readings (jsbsim_child.PROPERTIES), at the case's nominal
@@ -294,5 +305,5 @@ def run_jsbsim(case: Case, vehicle=None, timing=None, on_rows=None):
         timing.seconds += info["seconds"]
         timing.steps += info["steps"]
         timing.evaluations = info["steps"]
-    frame.attrs["jsbsim"] = info
+    frame.attrs["jsbsim"] = Info(info)
     return frame
