@@ -623,6 +623,16 @@ def _sweep(args) -> int:
     if not case.dispersions:
         _error("sweep", f"{args.case}: no [[dispersions]]: nothing to sweep (docs/cases.md, \"Dispersions\")")
         return EXIT_BAD_INPUT
+    if args.print_run is not None:  # one run as its own case file, to fly alone
+        from harness.dispersion import DispersedCase
+
+        dc = DispersedCase(args.case)
+        try:
+            print(render_case(dc.run(args.print_run, args.seed)), end="")
+        except CaseError as exc:
+            _error("sweep", f"run {args.print_run}: {exc}")
+            return EXIT_RUN_FAILED
+        return EXIT_OK
     out = out or Path("out") / f"{case.name}-sweep"
     problem = output_problem(out, "folder", (sweeps.RUNS_FILE, sweeps.SUMMARY_FILE, sweeps.SPEC_FILE), holds=SWEEP)
     if problem:
@@ -854,6 +864,8 @@ def build_parser() -> argparse.ArgumentParser:
     sweep_p.add_argument("--worst", type=_count(0, 1, "0 or 1"), default=1,
                          help="1 (default): fly the worst runs of each pair again in full; 0: do not")
     sweep_p.add_argument("--no-recording", action="store_true", help="no run.rrd for the worst runs")
+    sweep_p.add_argument("--print-run", type=_count(0, 10_000_000, "a run's index"), metavar="K",
+                         help="print run K as its own case file (fly it with harness run) and fly nothing")
     sweep_p.set_defaults(run=_sweep)
     view = sub.add_parser("view", help="open a recording (DIR/run.rrd) in the Rerun viewer")
     view.add_argument("recording", metavar="RRD")

@@ -21,6 +21,7 @@ import pandas as pd
 import pytest
 
 from harness import pipeline, sweep as sweeps
+from harness.case import parse_case
 from harness.dispersion import DispersedCase
 from harness.sinks import sweep as sweep_sink
 
@@ -164,6 +165,11 @@ def test_the_worst_runs_fly_again_from_their_own_case_files_to_the_same_metrics(
     toml = out / sweep_sink.CASES / f"{flown[k].name}.toml"
     again = run_cli("run", str(toml), "--engines", "afrc", "--no-recording", "--out", str(tmp_path / "alone"), cwd=tmp_path, timeout=300)
     assert again.returncode == 0, again.stderr
+    # any run prints as its own case file, the same case as the sweep flew
+    printed = run_cli("sweep", str(case), "--print-run", "2", timeout=120)
+    assert printed.returncode == 0, printed.stderr
+    run2 = DispersedCase(case).run(2)
+    assert parse_case(printed.stdout, run2.path, root=run2.root) == run2
 
 
 def test_the_gate_holds_a_sweeps_percentiles_to_its_tolerances(tmp_path):

@@ -129,7 +129,7 @@ def _band_plots(result) -> list[tuple[str, str, bytes]]:
                 ax.tick_params(labelsize=7)
                 ax.grid(True, alpha=0.3)
         axes[0][0].legend(fontsize=6)
-        plots.append((f"band_{key.replace(' ', '_')}", f"Against the band {name}: {key}", _png(fig)))
+        plots.append((f"band_{key.replace(' ', '_')}", f"Against the band {name}: {key}", png(fig)))
     return plots
 
 
@@ -156,7 +156,7 @@ def _entry_rows(frames) -> list[dict]:
     return rows
 
 
-def _png(fig) -> bytes:
+def png(fig) -> bytes:
     import matplotlib.pyplot as plt
 
     buf = io.BytesIO()
@@ -189,7 +189,7 @@ def _log_lines(title, ylabel, series):
     ax.set(title=title, xlabel="time, s", ylabel=ylabel)
     ax.title.set_fontsize(9)
     ax.grid(True, alpha=0.3)
-    return _png(fig)
+    return png(fig)
 
 
 def _plots(frames, differences, model) -> list[tuple[str, str, bytes]]:
@@ -205,14 +205,14 @@ def _plots(frames, differences, model) -> list[tuple[str, str, bytes]]:
             ax.plot(f["time"], f["altitudeMsl_ft"], label=name, lw=1)
         ax.set(title="Altitude above the ellipsoid", xlabel="time, s", ylabel="ft")
         ax.legend(fontsize=7), ax.grid(True, alpha=0.3)
-        plots.append(("altitude", "Engines overlaid: altitude vs time", _png(fig)))
+        plots.append(("altitude", "Engines overlaid: altitude vs time", png(fig)))
         fig, ax = plt.subplots(figsize=_FIG)
         for name, f in frames.items():
             ax.plot(f["longitude_deg"], f["latitude_deg"], label=name, lw=1)
         ax.set(title="Ground track", xlabel="longitude, deg", ylabel="geodetic latitude, deg")
         ax.ticklabel_format(useOffset=False)
         ax.legend(fontsize=7), ax.grid(True, alpha=0.3)
-        plots.append(("ground_track", "Engines overlaid: ground track", _png(fig)))
+        plots.append(("ground_track", "Engines overlaid: ground track", png(fig)))
         fig, axes = plt.subplots(1, 3, figsize=(9.0, 3.0))
         for ax, axis in zip(axes, ("Roll", "Pitch", "Yaw")):
             for name, f in frames.items():
@@ -221,7 +221,7 @@ def _plots(frames, differences, model) -> list[tuple[str, str, bytes]]:
             ax.title.set_fontsize(9)
             ax.grid(True, alpha=0.3)
         axes[0].legend(fontsize=7)
-        plots.append(("euler", "Engines overlaid: Euler angles vs time", _png(fig)))
+        plots.append(("euler", "Engines overlaid: Euler angles vs time", png(fig)))
     entry_frames = {name: f for name, f in frames.items() if HEAT_RATE in f.columns}
     if entry_frames:
         fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.0))
@@ -234,7 +234,7 @@ def _plots(frames, differences, model) -> list[tuple[str, str, bytes]]:
         for ax in axes:
             ax.title.set_fontsize(9)
             ax.legend(fontsize=7), ax.grid(True, alpha=0.3)
-        plots.append(("entry", "Entry: heat rate and load factors", _png(fig)))
+        plots.append(("entry", "Entry: heat rate and load factors", png(fig)))
     if differences:
         for key, column, title, label, unit in (("position_error", "position_error_ft", "Position error per pair", "|position difference|", "ft"),
                                                 ("attitude_error", "attitude_error_rad", "Attitude error per pair", "attitude difference (rotation angle)", "rad")):
@@ -261,7 +261,7 @@ def _plots(frames, differences, model) -> list[tuple[str, str, bytes]]:
             ax.set(title=f"geodesy vs the oracle: {unit}", xlabel="time, s")
             ax.title.set_fontsize(9)
             ax.grid(True, alpha=0.3)
-        plots.append(("geodesy", "Same-point geodesy errors (vs the bisection oracle)", _png(fig)))
+        plots.append(("geodesy", "Same-point geodesy errors (vs the bisection oracle)", png(fig)))
     return plots
 
 

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import base64
 import html
-import io
 import json
 import math
 import shutil
@@ -35,6 +34,7 @@ from harness.case import CaseError, parse_case, render_case
 from harness.compare.tolerances import Check
 from harness.dispersion import DispersedCase, run_name
 from harness.sinks.files import atomic_write, write_manifest, write_outputs
+from harness.sinks.report import png
 
 WORST = "worst"
 CASES = "cases"
@@ -128,20 +128,9 @@ def judge(folder) -> tuple[list[Check], list[str]]:
 # --------------------------------------------------------------------------
 # The report
 
-_FIG = (5.0, 3.0)
-_DPI = 90
+_FIG = (5.0, 3.0)  # inches, a panel
 # the quantities drawn for every pair; the summary table has them all
 DRAWN = ("position_error_ft", "altitude_ft", "attitude_error_rad", "velocity_ned_fps_N", "gravity_magnitude_ftps2")
-
-
-def _png(fig) -> bytes:
-    import matplotlib.pyplot as plt
-
-    buf = io.BytesIO()
-    fig.tight_layout()
-    fig.savefig(buf, format="png", dpi=_DPI)
-    plt.close(fig)
-    return buf.getvalue()
 
 
 def _distribution(pair: str, quantity: str, metric: str, values) -> bytes:
@@ -172,7 +161,7 @@ def _distribution(pair: str, quantity: str, metric: str, values) -> bytes:
     b.legend(fontsize=7)
     for ax in (a, b):
         ax.title.set_fontsize(9)
-    return _png(fig)
+    return png(fig)
 
 
 def _scatter(pair: str, column: str, inputs: list[str], frame) -> bytes:
@@ -194,7 +183,7 @@ def _scatter(pair: str, column: str, inputs: list[str], frame) -> bytes:
         ax.grid(True, alpha=0.3)
         ax.xaxis.label.set_fontsize(8)
     fig.suptitle(f"{pair}: {column.split('.', 1)[1]} against each dispersed input", fontsize=9)
-    return _png(fig)
+    return png(fig)
 
 
 def _blocks(folder: Path, worst_links: bool):
