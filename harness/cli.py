@@ -676,8 +676,12 @@ def _sweep_locked(args, out: Path) -> int:
     if s["failed"] > 10:
         _error("sweep", f"... and {s['failed'] - 10} more failed runs ({out / sweeps.RUNS_FILE}: status, error)")
     if args.worst and s["worst"]:
-        reflown = sweep_sink.reflow_worst(out, recording=not args.no_recording, progress=lambda i, n, name: _progress_line(i, n, name))
-        print(f"  the worst runs flown again in full: {', '.join(str(p) for p in reflown.values())} (their case files in {out / sweep_sink.CASES})")
+        try:
+            reflown = sweep_sink.reflow_worst(out, recording=not args.no_recording, progress=lambda i, n, name: _progress_line(i, n, name))
+        except sweeps.SweepError as exc:
+            _error("sweep", f"the worst runs: {exc}")
+            return EXIT_RUN_FAILED
+        print(f"  the worst runs flown again in full: {', '.join(str(p) for p in reflown.values())} (their case files in {out / sweep_sink.WORST / sweep_sink.CASES})")
     html_path, md_path = sweep_sink.write_report(out, out)
     status = EXIT_RUN_FAILED if s["failed"] or s["finished"] < s["runs"] else EXIT_OK
     write_folder_manifest(out, [sweeps.SPEC_FILE, sweeps.RUNS_FILE, sweeps.SUMMARY_FILE, html_path.name, md_path.name], what=SWEEP,

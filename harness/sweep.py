@@ -251,8 +251,10 @@ def sweep(path, out, runs: int | None = None, seed: int | None = None, engines=N
         if why:
             raise SweepError(f"--resume: {folder} holds another sweep: {why}")
     elif (folder / PARTS).exists():
-        for p in (folder / PARTS).iterdir():  # a new sweep replaces the old one's runs
+        for p in (*(folder / PARTS).glob("part-*.parquet"), *(folder / PARTS).glob(".part-*.tmp")):  # a new sweep replaces the old one's runs
             p.unlink()
+    for name in (RUNS_FILE, SUMMARY_FILE):  # written anew at the end: until then none (a sweep that stops leaves its parts alone)
+        (folder / name).unlink(missing_ok=True)
     (folder / PARTS).mkdir(parents=True, exist_ok=True)
     (folder / SPEC_FILE).write_text(json.dumps(spec, indent=1))
     done_runs = set(read_runs(folder)["run"].tolist()) if resume else set()

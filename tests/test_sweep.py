@@ -148,6 +148,13 @@ def test_resume_refuses_another_sweeps_folder(tmp_path):
     sweeps.sweep(case, tmp_path / "out", engines=["afrc"], workers=1)
     with pytest.raises(sweeps.SweepError, match="seed differs"):
         sweeps.sweep(case, tmp_path / "out", engines=["afrc"], workers=1, seed=99, resume=True)
+    # nor does a sweep remove a worst/ folder it did not make (--out . in a project)
+    mine = tmp_path / "out" / sweep_sink.WORST / "mine.txt"
+    mine.parent.mkdir()
+    mine.write_text("keep")
+    with pytest.raises(sweeps.SweepError, match="not made by a sweep"):
+        sweep_sink.reflow_worst(tmp_path / "out")
+    assert mine.read_text() == "keep"
 
 
 def test_the_worst_runs_fly_again_from_their_own_case_files_to_the_same_metrics(tmp_path):
@@ -162,7 +169,7 @@ def test_the_worst_runs_fly_again_from_their_own_case_files_to_the_same_metrics(
     row = done.runs.set_index("run").loc[k]
     assert files["pairs"]["afrc-jsbsim"]["position_error_ft"]["max"] == row["afrc-jsbsim.position_error_ft.max"]
     # the case file flies alone from anywhere: its aircraft is beside it
-    toml = out / sweep_sink.CASES / f"{flown[k].name}.toml"
+    toml = out / sweep_sink.WORST / sweep_sink.CASES / f"{flown[k].name}.toml"
     again = run_cli("run", str(toml), "--engines", "afrc", "--no-recording", "--out", str(tmp_path / "alone"), cwd=tmp_path, timeout=300)
     assert again.returncode == 0, again.stderr
     # any run prints as its own case file, the same case as the sweep flew

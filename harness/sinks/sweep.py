@@ -3,13 +3,14 @@ folder alone: the worst runs flown again in full, the gate on the runs'
 percentiles, and the report of the distribution of every pair's
 differences.
 
-The worst runs: each is written as its own case file,
-`DIR/cases/<case>_runNNNNN.toml` (harness.case.render_case: the run's
+The worst runs, all in `DIR/worst/`: each is written as its own case
+file, `cases/<case>_runNNNNN.toml` (harness.case.render_case: the run's
 draws in it, nothing else of the sweep), beside a copy of its aircraft
-folder (`DIR/aircraft/<vehicle>/`), so `harness run DIR/cases/<file>`
+folder (`aircraft/<vehicle>/`), so `harness run DIR/worst/cases/<file>`
 flies it again anywhere; then flown from that file, as `harness run`
-does, into `DIR/worst/<case>_runNNNNN/` (trajectories, differences,
-metrics, run.rrd, manifest.json).
+does, into `<case>_runNNNNN/` (trajectories, differences, metrics,
+run.rrd, manifest.json).  A sweep replaces the `worst/` its folder holds
+only if a sweep made it (its MARKER file).
 
 The gate: each of the case's tolerances on a pair that the sweep flew,
 on the runs' `<pair>.<quantity>.<metric>` column: the tolerance's
@@ -37,8 +38,9 @@ from harness.sinks.files import atomic_write, write_manifest, write_outputs
 from harness.sinks.report import png
 
 WORST = "worst"
-CASES = "cases"
-AIRCRAFT = "aircraft"
+CASES = "cases"  # in WORST
+AIRCRAFT = "aircraft"  # in WORST
+MARKER = ".harness-sweep-worst"
 
 
 def _spec(folder: Path) -> dict:
@@ -66,21 +68,24 @@ def reflow_worst(folder, recording: bool = True, progress=None) -> dict[int, Pat
     spec = _spec(folder)
     summary = json.loads((folder / sweeps.SUMMARY_FILE).read_text())
     runs = sorted({k for worst in summary["worst"].values() for k in worst})
+    worst = folder / WORST
+    if worst.exists():  # an earlier sweep's worst runs are not this one's
+        if not (worst / MARKER).is_file():
+            raise sweeps.SweepError(f"{worst} was not made by a sweep: move it, or sweep into another folder")
+        shutil.rmtree(worst)
     if not runs:
         return {}
     dc = DispersedCase(spec["case_path"], Path(spec["root"]))
-    aircraft = folder / AIRCRAFT / dc.case.vehicle
-    if aircraft.exists():
-        shutil.rmtree(aircraft)
-    shutil.copytree(dc.case.root / AIRCRAFT / dc.case.vehicle, aircraft)
-    (folder / CASES).mkdir(exist_ok=True)
+    (worst / CASES).mkdir(parents=True)
+    (worst / MARKER).write_text("the worst runs of the sweep in this folder's parent (harness.sinks.sweep)\n")
+    shutil.copytree(dc.case.root / AIRCRAFT / dc.case.vehicle, worst / AIRCRAFT / dc.case.vehicle)
     out = {}
     for i, k in enumerate(runs):
-        case = dc.run(k, spec["seed"], folder / CASES)
-        path = folder / CASES / f"{case.name}.toml"
+        case = dc.run(k, spec["seed"], worst / CASES)
+        path = worst / CASES / f"{case.name}.toml"
         atomic_write(path, lambda tmp, case=case: Path(tmp).write_text(render_case(case)))
         result = fly_case(path, spec["engines"])  # from the file written: that file is the run
-        target = folder / WORST / case.name
+        target = worst / case.name
         if result.error:
             raise sweeps.SweepError(f"run {k}: its case file {path} does not fly: {result.error}")
         files = write_outputs(result, target, recording=recording)
@@ -232,7 +237,7 @@ def _blocks(folder: Path, worst_links: bool):
                 value = float(ok.loc[ok["run"] == k, column].iloc[0])
                 draws = ", ".join(f"{c[3:]} = {float(ok.loc[ok['run'] == k, c].iloc[0]):.6g}" for c in frame.columns if c.startswith("in."))
                 if worst_links and (folder / WORST / name).is_dir():
-                    links.append((f"run {k}: {value:.3g} ({draws})", [("case file", f"{CASES}/{name}.toml"), ("outputs", f"{WORST}/{name}/"),
+                    links.append((f"run {k}: {value:.3g} ({draws})", [("case file", f"{WORST}/{CASES}/{name}.toml"), ("outputs", f"{WORST}/{name}/"),
                                                                       ("recording", f"{WORST}/{name}/run.rrd")]))
                 else:
                     links.append((f"run {k}: {value:.3g} ({draws}; not flown again)", []))
