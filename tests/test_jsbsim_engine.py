@@ -279,9 +279,11 @@ def _perturbed(quantity: str, fraction: float):
 
     case, vehicle, a, j = _hl10_at_t0()
     a, j = a.copy(), j.copy()
-    j.attrs = copy.deepcopy(j.attrs)
+    # a copy of the child's info to change: deepcopy keeps the Info itself
+    # (harness.engines.jsbsim.Info: pandas copies attrs everywhere)
+    info = type(j.attrs["jsbsim"])(copy.deepcopy(dict(j.attrs["jsbsim"])))
+    j.attrs = {**j.attrs, "jsbsim": info}
     d = fraction * IDENTITY_LIMITS[quantity]
-    info = j.attrs["jsbsim"]
     weight = vehicle.weight_lbs
     moment = weight * max(vehicle.wingspan_ft, vehicle.chord_ft, 1.0)
 
