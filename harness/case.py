@@ -130,6 +130,23 @@ class _Num:
 
 
 @dataclass(frozen=True)
+class _Int:
+    """A whole number (a TOML integer) in [lo, hi]: read as an int, never
+    through a float (a seed above 2**53 keeps its digits)."""
+
+    default: object = _REQUIRED
+    lo: int = 0
+    hi: int = 2**63 - 1
+
+    def check(self, value, where):
+        if isinstance(value, bool) or not isinstance(value, int):
+            where.fail(f"expected a whole number, got {_show(value)}")
+        if not self.lo <= value <= self.hi:
+            where.fail(f"{value} is outside [{self.lo}, {self.hi}]")
+        return value
+
+
+@dataclass(frozen=True)
 class _Text:
     default: object = _REQUIRED
     choices: tuple[str, ...] | None = None
@@ -610,9 +627,9 @@ _DISPERSION_SPEC = {
 _DISTRIBUTION_FIELDS = {"normal": ("sigma",), "uniform": ("low", "high"), "choice": ("values",)}  # required; the others' are refused
 _OPTIONAL_FIELDS = {"normal": ("mean",), "uniform": (), "choice": ()}
 _SWEEP_SPEC = {
-    "runs": _Num(default=100.0, lo=1.0, hi=1e7),
-    "seed": _Num(default=0.0, lo=0.0, hi=2.0**63),
-    "worst": _Num(default=3.0, lo=0.0, hi=1000.0),
+    "runs": _Int(default=100, lo=1, hi=10_000_000),
+    "seed": _Int(default=0),
+    "worst": _Int(default=3, lo=0, hi=1000),
     "worst_quantity": _Text(default="position_error_ft", pattern=_QUANTITY_RE),
     "worst_metric": _Text(default="max", choices=METRICS),
 }
@@ -834,12 +851,6 @@ def _field_value(raw: dict, steps, where: _Where) -> float:
     return float(node)
 
 
-def _whole(value: float, where: _Where) -> int:
-    if value != round(value):
-        where.fail(f"{_num(value)} is not a whole number")
-    return int(value)
-
-
 def _resolve_dispersions(raw, where: _Where, case_raw: dict) -> tuple[Dispersion, ...]:
     if not isinstance(raw, list) or not raw:
         where.fail(f"expected [[dispersions]] entries, got {_show(raw)}")
@@ -852,7 +863,7 @@ def _resolve_dispersions(raw, where: _Where, case_raw: dict) -> tuple[Dispersion
         except ValueError as exc:
             w.child("field").fail(str(exc))
         nominal = _field_value(case_raw, steps, w.child("field"))
-        if any(d.field == fields["field"] for d in out):
+        if any(field_path(d.field) == steps for d in out):  # inputs[0] and inputs[00] are one field
             w.child("field").fail(f"{fields['field']} is dispersed twice")
         kind = fields["distribution"]
         for key in ("mean", "sigma", "low", "high", "values"):
@@ -862,6 +873,8 @@ def _resolve_dispersions(raw, where: _Where, case_raw: dict) -> tuple[Dispersion
                 w.child(key).fail(f"not a parameter of a {kind} distribution (it takes {', '.join(_DISTRIBUTION_FIELDS[kind] + _OPTIONAL_FIELDS[kind])})")
         if kind == "uniform" and not fields["low"] < fields["high"]:
             w.child("high").fail(f"{_num(fields['high'])} must be above low = {_num(fields['low'])}")
+        if kind == "uniform" and not math.isfinite(fields["high"] - fields["low"]):
+            w.child("high").fail(f"[{_num(fields['low'])}, {_num(fields['high'])}) is wider than a double holds")
         lo, hi = fields["clip_low"], fields["clip_high"]
         if lo is not None and hi is not None and not lo < hi:
             w.child("clip_high").fail(f"{_num(hi)} must be above clip_low = {_num(lo)}")
@@ -873,8 +886,7 @@ def _resolve_dispersions(raw, where: _Where, case_raw: dict) -> tuple[Dispersion
 
 def _resolve_sweep(raw, where: _Where) -> Sweep:
     fields = _fields(raw, where, _SWEEP_SPEC)
-    runs, seed, worst = (_whole(fields[k], where.child(k)) for k in ("runs", "seed", "worst"))
-    return Sweep(runs, seed, worst, fields["worst_quantity"], fields["worst_metric"])
+    return Sweep(fields["runs"], fields["seed"], fields["worst"], fields["worst_quantity"], fields["worst_metric"])
 
 
 def find_root(case_path: Path) -> Path:

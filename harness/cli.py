@@ -430,6 +430,9 @@ def _gate(args) -> int:
     junit_problem = args.junit and (output_problem(args.junit, "file") or (
         None if args.junit.endswith(".xml") else f"{args.junit}: a JUnit file ends in .xml"))  # not a baseline's .json or a manifest by a slip
     problems = [f"--junit: {junit_problem}"] if junit_problem else []
+    if swept and (args.baseline or args.update_baseline or args.report):
+        problems.append(f"{swept[0]}: a sweep's folder is gated on its runs' percentiles: --baseline, --update-baseline and --report are for "
+                        "cases (harness report DIR draws a sweep)")
     problems += [f"{flag}: {p}" for flag, value, holds in (("--report", args.report, REPORT), ("--update-baseline", args.update_baseline, BASELINES))
                  if value and (p := output_problem(value, "folder", holds=holds))]
     for p in problems:
@@ -445,20 +448,23 @@ def _gate(args) -> int:
         return _gate_locked(args, paths, swept)
 
 
-def _sweep_rows(folders) -> tuple[list[tuple], int, int, bool]:
+def _sweep_rows(folders) -> tuple[list[tuple], int, int, bool, list]:
     """The gate's rows of sweep folders (harness.sinks.sweep.judge): rows,
-    checks, failed checks, whether any run failed or is missing."""
+    checks, failed checks, whether any run failed or is missing, and per
+    folder (name, checks, failed runs or the error) for JUnit."""
     from harness import sweep as sweeps
     from harness.sinks import sweep as sweep_sink
 
-    rows, n_checks, n_failed, runs_failed = [], 0, 0, False
+    rows, n_checks, n_failed, runs_failed, judged = [], 0, 0, False, []
     for folder in folders:
         try:
             checks, failed = sweep_sink.judge(Path(folder))
-        except (sweeps.SweepError, OSError, ValueError) as exc:
+        except (sweeps.SweepError, OSError, ValueError, KeyError) as exc:
             rows.append((printable(str(folder)), "sweep", "", "", "", "", "", "", f"FAILED: {printable(str(exc))}"))
             runs_failed = True
+            judged.append((str(folder), [], [str(exc)]))
             continue
+        judged.append((str(folder), checks, failed))
         for c in checks:
             rows.append((f"{c.case} (sweep)", c.name, c.pair, c.quantity, c.metric, f"{c.value:.3g}", f"{c.limit:.3g}", "", "ok" if c.passed else f"FAILED: {c.why}"))
         if failed:
@@ -467,7 +473,7 @@ def _sweep_rows(folders) -> tuple[list[tuple], int, int, bool]:
         n_checks += len(checks)
         n_failed += sum(not c.passed for c in checks)
         runs_failed |= bool(failed)
-    return rows, n_checks, n_failed, runs_failed
+    return rows, n_checks, n_failed, runs_failed, judged
 
 
 def _gate_locked(args, paths, swept=()) -> int:
@@ -499,7 +505,7 @@ def _gate_locked(args, paths, swept=()) -> int:
     for r in bad:
         _error("gate", f"{r.error}")
     checks, failed = {}, False
-    rows, sweep_checks, sweep_failed, sweep_runs_failed = _sweep_rows(swept)
+    rows, sweep_checks, sweep_failed, sweep_runs_failed, judged = _sweep_rows(swept)
     failed = bool(sweep_failed or sweep_runs_failed)
     for r in results:
         why = r.failure
@@ -525,7 +531,7 @@ def _gate_locked(args, paths, swept=()) -> int:
     if args.junit:
         from harness.sinks.files import atomic_write
 
-        text = gate.junit(results, checks)
+        text = gate.junit(results, checks, judged)
         atomic_write(Path(args.junit), lambda tmp: Path(tmp).write_text(text))
     if args.report:
         from harness.sinks import report
@@ -650,12 +656,18 @@ def _sweep_locked(args, out: Path) -> int:
     from harness.sinks import sweep as sweep_sink
     from harness.sinks.files import MANIFEST, SWEEP, write_folder_manifest
 
-    (out / MANIFEST).unlink(missing_ok=True)  # a folder without it is a sweep that did not finish
     engines = [e.strip() for e in args.engines.split(",") if e.strip()] if args.engines is not None else None
     bar = _SweepBar()
+
+    def prepare():  # once the sweep is known to be usable: what this command wrote there before goes
+        (out / MANIFEST).unlink(missing_ok=True)  # a folder without it is a sweep that did not finish
+        for name in ("report.html", "report.md"):
+            (out / name).unlink(missing_ok=True)
+        sweep_sink.remove_worst(out)
+
     try:
         done = sweeps.sweep(args.case, out, runs=args.runs, seed=args.seed, engines=engines, scheduler=args.scheduler,
-                            workers=args.workers, resume=args.resume, progress=bar)
+                            workers=args.workers, resume=args.resume, progress=bar, prepare=prepare)
     except sweeps.SweepError as exc:
         _error("sweep", str(exc))
         return EXIT_BAD_INPUT
@@ -675,7 +687,7 @@ def _sweep_locked(args, out: Path) -> int:
         _error("sweep", f"run {run} failed: {printable(str(error))}")
     if s["failed"] > 10:
         _error("sweep", f"... and {s['failed'] - 10} more failed runs ({out / sweeps.RUNS_FILE}: status, error)")
-    if args.worst and s["worst"]:
+    if args.worst and any(s["worst"].values()):
         try:
             reflown = sweep_sink.reflow_worst(out, recording=not args.no_recording, progress=lambda i, n, name: _progress_line(i, n, name))
         except sweeps.SweepError as exc:

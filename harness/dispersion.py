@@ -56,14 +56,18 @@ def run_name(case_name: str, run: int) -> str:
 class DispersedCase:
     """A case with [[dispersions]], read once; `run(k)` is run k's Case."""
 
-    def __init__(self, path, root: Path | None = None):
-        from harness.case import load_case
+    def __init__(self, path, root: Path | None = None, text: str | None = None):
+        """The case at `path`, or given as its `text` (a sweep's workers fly
+        the text the sweep read, not the file as it may be by then)."""
+        from harness.case import load_case, parse_case
 
         self.path = Path(path)
-        self.case: Case = load_case(self.path, Path(root) if root is not None else None)
+        root = Path(root) if root is not None else None
+        self.case: Case = load_case(self.path, root) if text is None else parse_case(text, self.path, root)
         if not self.case.dispersions:
             raise ValueError(f"{self.path}: no [[dispersions]]: nothing to sweep")
-        self.tables = read_toml(self.path.read_text(encoding="utf-8-sig"), self.path)
+        self.text = self.path.read_text(encoding="utf-8-sig") if text is None else text
+        self.tables = read_toml(self.text, self.path)
         judges = {r.name for r in self.case.recorded} | ({self.case.band.name} if self.case.band else set())
         nominal = {k: v for k, v in self.tables.items() if k not in ("dispersions", "sweep", "recorded", "band")}
         nominal["tolerances"] = {n: t for n, t in self.tables.get("tolerances", {}).items()

@@ -35,10 +35,13 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import math
 import os
+import signal
 import socket
 import time
+import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -46,8 +49,8 @@ import numpy as np
 import pandas as pd
 
 from harness import pipeline
-from harness.case import CaseError
-from harness.dispersion import DispersedCase
+from harness.case import MAX_NAME_CHARS, CaseError
+from harness.dispersion import DispersedCase, run_name
 from harness.vehicle import VehicleError
 
 SPEC_FILE = "sweep.json"
@@ -67,12 +70,14 @@ class SweepError(ValueError):
 
 
 _WORKER: dict = {}  # per process: the case read once, the vehicles read
+VEHICLES_KEPT = 8  # a sweep of the mass reads a vehicle a run (115 kB each): the last few are kept
 
 
 def _dispersed(spec: dict) -> DispersedCase:
+    """The sweep's case, from the text the sweep read (sweep.json), once a process."""
     key = (spec["case_path"], spec["case_sha256"])
     if _WORKER.get("key") != key:
-        dc = DispersedCase(spec["case_path"], Path(spec["root"]))
+        dc = DispersedCase(spec["case_path"], Path(spec["root"]), spec["case_text"])
         _WORKER.clear()
         _WORKER.update(key=key, case=dc, vehicles={})
     return _WORKER["case"]
@@ -85,23 +90,39 @@ def _vehicle(case):
     key = (str(case.vehicle_xml), tuple(s.property for s in case.inputs), case.vehicle_overrides)
     vehicles = _WORKER["vehicles"]
     if key not in vehicles:
+        if len(vehicles) >= VEHICLES_KEPT:
+            del vehicles[next(iter(vehicles))]
         vehicles[key] = vehicle_for(case)
     return vehicles[key]
 
 
 def fly_run(spec: dict, run: int) -> dict:
     """Run `run` of the sweep `spec` (sweep.json's contents), flown and
-    compared: its row.  Never raises for the run's own failure."""
+    compared: its row.  Never raises for the run's own failure: an invalid
+    draw, an engine's failure, anything else it raises is a failed row."""
+    import warnings
+
     t0 = time.perf_counter()
-    dc = _dispersed(spec)
-    row: dict = {"run": run, **{f"in.{k}": v for k, v in dc.draws(run, spec["seed"]).items()}}
-    row.update(status="ok", error=None, worker=f"{socket.gethostname()}:{os.getpid()}")
+    row: dict = {"run": run, "status": "ok", "error": None, "worker": f"{socket.gethostname()}:{os.getpid()}"}
     try:
-        case = dc.run(run, spec["seed"])
-        vehicle = _vehicle(case)
-    except (CaseError, VehicleError) as exc:
-        row.update(status="failed", error=str(exc), wall_s=time.perf_counter() - t0)
-        return row
+        with warnings.catch_warnings():
+            # numpy's overflow and invalid-value warnings are not for the
+            # user: a state they make non-finite fails its engine, named
+            warnings.simplefilter("ignore", RuntimeWarning)
+            _fly_into(row, spec, run)
+    except Exception as exc:
+        row.update(status="failed", error=str(exc) if isinstance(exc, (CaseError, VehicleError)) else f"{type(exc).__name__}: {exc}")
+    row["wall_s"] = time.perf_counter() - t0
+    return row
+
+
+def _fly_into(row: dict, spec: dict, run: int) -> None:
+    from harness.compare import identity
+
+    dc = _dispersed(spec)
+    row.update({f"in.{k}": v for k, v in dc.draws(run, spec["seed"]).items()})
+    case = dc.run(run, spec["seed"])
+    vehicle = _vehicle(case)
     result = pipeline.fly(case, vehicle, spec["engines"])
     pipeline.compare_flown(result, vehicle)
     for engine, status in result.engine_status().items():
@@ -117,9 +138,11 @@ def fly_run(spec: dict, run: int) -> dict:
         for metric, value in values.items():
             row[f"model.{quantity}.{metric}"] = value
     if result.identity is not None:
-        row["identity.passed"] = all(r["passed"] for r in result.identity)
-    row["wall_s"] = time.perf_counter() - t0
-    return row
+        bad = identity.failures(result.identity)  # the case's [identity] reasons honoured
+        row["identity.passed"] = not bad
+        if bad and row["status"] == "ok":  # harness run fails on it: so does the run
+            row.update(status="failed", error="the t=0 identity check fails: " + ", ".join(
+                f"{r['quantity']} {r['difference']:.3g} {r['unit']} > {r['limit']:.0e}" for r in bad))
 
 
 # --------------------------------------------------------------------------
@@ -131,9 +154,13 @@ def read_spec(folder) -> dict | None:
     if not path.is_file():
         return None
     try:
-        return json.loads(path.read_text())
+        spec = json.loads(path.read_text())
     except (OSError, ValueError) as exc:
         raise SweepError(f"{path}: unreadable ({exc})") from None
+    missing = [k for k in SPEC_KEYS if not isinstance(spec, dict) or k not in spec]
+    if missing:
+        raise SweepError(f"{path}: not a sweep's record (no {', '.join(missing)})")
+    return spec
 
 
 def is_sweep(folder) -> bool:
@@ -147,8 +174,14 @@ def read_runs(folder) -> pd.DataFrame:
     an old part, counts once)."""
     parts = sorted((Path(folder) / PARTS).glob("part-*.parquet"))
     if not parts:
-        return pd.DataFrame({"run": pd.Series(dtype="int64")})
-    frame = pd.concat([pd.read_parquet(p) for p in parts], ignore_index=True, sort=False)
+        return pd.DataFrame({"run": pd.Series(dtype="int64"), "status": pd.Series(dtype="object")})
+    frames = []
+    for p in parts:
+        try:
+            frames.append(pd.read_parquet(p))
+        except Exception as exc:  # pyarrow's errors of a damaged file are of several kinds
+            raise SweepError(f"{p}: not a readable part ({type(exc).__name__}: {exc}); remove it and --resume flies its runs again") from None
+    frame = pd.concat(frames, ignore_index=True, sort=False)
     return frame.drop_duplicates("run", keep="first").sort_values("run", kind="stable").reset_index(drop=True)
 
 
@@ -161,12 +194,14 @@ def _write_part(folder: Path, rows: list[dict]) -> None:
     os.replace(tmp, parts / f"part-{n:06d}.parquet")  # a part is whole or absent
 
 
+SPEC_KEYS = ("case_path", "case_sha256", "case_text", "root", "case", "runs", "seed", "engines", "fields", "sweep")
+
+
 def _spec(dc: DispersedCase, runs: int, seed: int, engines: list[str]) -> dict:
-    text = dc.path.read_bytes()
     return {
         "case_path": str(dc.path.resolve()),
-        "case_sha256": hashlib.sha256(text).hexdigest(),
-        "case_text": text.decode("utf-8-sig"),
+        "case_sha256": hashlib.sha256(dc.text.encode("utf-8")).hexdigest(),
+        "case_text": dc.text,
         "root": str(dc.case.root),
         "case": dc.case.name,
         "vehicle": dc.case.vehicle,
@@ -197,19 +232,26 @@ def _client(scheduler: str | None, workers: int | None):
     from distributed import Client, LocalCluster
 
     if scheduler:
+        if workers is not None:
+            raise SweepError("--workers: the cluster at --scheduler has its own workers (--workers sizes a LocalCluster)")
         try:
             return Client(scheduler, timeout="10s"), None
-        except (OSError, TimeoutError) as exc:
-            raise SweepError(f"--scheduler {scheduler}: no Dask scheduler answers ({exc})") from None
+        except (OSError, TimeoutError, ValueError, TypeError) as exc:  # refused, no answer, not an address
+            raise SweepError(f"--scheduler {scheduler}: no Dask scheduler answers there ({type(exc).__name__}: {exc})") from None
     # A worker that dies fails its task at once (KilledWorker); the sweep
-    # flies that run once more itself, the same on any cluster.  A worker
-    # holds one run at a time (worker-saturation 1.0 of its one thread; by
-    # default it queues a second), so a death counts against the run that
-    # killed it alone.
-    dask.config.set({"distributed.scheduler.allowed-failures": 0, "distributed.scheduler.worker-saturation": 1.0})
+    # flies that run once more itself, the same on any cluster.
+    dask.config.set({"distributed.scheduler.allowed-failures": 0})
     n = workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                           silence_logs=40, worker_class="distributed.Nanny")
+    # Its processes ignore Ctrl-C, which reaches the whole process group:
+    # the sweep stops them (a worker's KeyboardInterrupt is a traceback on
+    # the terminal).  An ignored signal stays ignored in the processes they
+    # start in turn.
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
+                               silence_logs=logging.CRITICAL, worker_class="distributed.Nanny")
+    finally:
+        signal.signal(signal.SIGINT, previous)
     return Client(cluster), cluster
 
 
@@ -229,10 +271,13 @@ class Done:
 
 
 def sweep(path, out, runs: int | None = None, seed: int | None = None, engines=None, scheduler: str | None = None,
-          workers: int | None = None, resume: bool = False, progress=None, task=None) -> Done:
+          workers: int | None = None, resume: bool = False, progress=None, task=None, prepare=None) -> Done:
     """Fly the sweep of the case at `path` into the folder `out` (see the
-    module's docstring).  `progress(done, total, failed)` after each run;
-    `task` replaces fly_run (the tests' worker that dies)."""
+    module's docstring).  Everything is checked, and the cluster reached,
+    before the folder changes; then `prepare()` (the command line removes
+    what the sweep's sinks wrote there), the folder's own files.
+    `progress(done, total, failed)` after each run; `task` replaces
+    fly_run (the tests' worker that dies)."""
     t0 = time.perf_counter()
     try:
         dc = DispersedCase(path)
@@ -243,6 +288,8 @@ def sweep(path, out, runs: int | None = None, seed: int | None = None, engines=N
     seed = dc.case.sweep.seed if seed is None else seed
     if runs < 1 or seed < 0:
         raise SweepError(f"--runs {runs} --seed {seed}: at least one run, and a seed >= 0")
+    if len(run_name(dc.case.name, runs - 1)) > MAX_NAME_CHARS:
+        raise SweepError(f"{path}: case.name: its runs' names ({run_name(dc.case.name, runs - 1)}) are over the limit of {MAX_NAME_CHARS} characters")
     spec = _spec(dc, runs, seed, names)
     folder = Path(out)
     old = read_spec(folder)
@@ -250,20 +297,22 @@ def sweep(path, out, runs: int | None = None, seed: int | None = None, engines=N
         why = _same_sweep(old, spec)
         if why:
             raise SweepError(f"--resume: {folder} holds another sweep: {why}")
-    elif (folder / PARTS).exists():
-        for p in (*(folder / PARTS).glob("part-*.parquet"), *(folder / PARTS).glob(".part-*.tmp")):  # a new sweep replaces the old one's runs
-            p.unlink()
-    for name in (RUNS_FILE, SUMMARY_FILE):  # written anew at the end: until then none (a sweep that stops leaves its parts alone)
-        (folder / name).unlink(missing_ok=True)
-    (folder / PARTS).mkdir(parents=True, exist_ok=True)
-    (folder / SPEC_FILE).write_text(json.dumps(spec, indent=1))
     done_runs = set(read_runs(folder)["run"].tolist()) if resume else set()
     todo = [k for k in range(runs) if k not in done_runs]
 
-    client, cluster = _client(scheduler, workers)
-    n_workers = len(client.scheduler_info().get("workers", {}))
-    flown = failed = 0
+    client, cluster = _client(scheduler, workers)  # everything asked is usable: the folder is changed from here on
     try:
+        if prepare is not None:
+            prepare()
+        if not resume and (folder / PARTS).exists():
+            for p in (*(folder / PARTS).glob("part-*.parquet"), *(folder / PARTS).glob(".part-*.tmp")):  # a new sweep replaces the old one's runs
+                p.unlink()
+        for name in (RUNS_FILE, SUMMARY_FILE):  # written anew at the end: until then none (a sweep that stops leaves its parts alone)
+            (folder / name).unlink(missing_ok=True)
+        (folder / PARTS).mkdir(parents=True, exist_ok=True)
+        (folder / SPEC_FILE).write_text(json.dumps(spec, indent=1))
+        n_workers = len(client.scheduler_info().get("workers", {}))
+        flown = failed = 0
         flown, failed = _fly_all(client, task or fly_run, spec, todo, folder, progress)
     finally:
         client.close()
@@ -282,28 +331,66 @@ def sweep(path, out, runs: int | None = None, seed: int | None = None, engines=N
     return Done(folder, frame, summary, flown, failed, seconds, n_workers, summary["worst"])
 
 
-def _fly_all(client, task, spec: dict, todo: list[int], folder: Path, progress) -> tuple[int, int]:
-    from distributed import as_completed
+BATCH_MAX = 8  # runs a task: a task's round trip through the scheduler, paid once for them
 
-    futures = {client.submit(task, spec, k, key=f"run-{spec['case_sha256'][:8]}-{spec['seed']}-{k}", pure=False): (k, 1) for k in todo}
+
+def _fly_batch(task, spec: dict, runs: list[int]) -> list[dict]:
+    """One task: `task(spec, k)` for each run k, in a worker."""
+    return [task(spec, k) for k in runs]
+
+
+def _fly_all(client, task, spec: dict, todo: list[int], folder: Path, progress) -> tuple[int, int]:
+    """Fly the runs `todo` in tasks of up to BATCH_MAX runs, as many tasks
+    at once as the cluster has threads: a worker holds the task it flies
+    and no other (submitted all at once, tasks are spread over the workers
+    ahead, and a worker that dies fails every task it holds).  A task whose
+    worker dies is flown again a run a task, so the run that killed it
+    dies alone, on its second worker, and the others fly."""
+    from distributed import KilledWorker, as_completed
+
+    token = uuid.uuid4().hex[:12]  # this sweep's own keys: two sweeps of one case on one scheduler do not share results
+    waiting = list(reversed(todo))  # popped from the end: run order
+    retries: list[int] = []
+    futures: dict = {}
+    pending = as_completed()
+    threads, threads_at, n_tasks = 1, -math.inf, 0
+
+    def top_up():
+        nonlocal threads, threads_at, n_tasks
+        if time.monotonic() - threads_at > FLUSH_S:  # workers may join or leave
+            threads, threads_at = max(1, sum(client.nthreads().values())), time.monotonic()
+        while (waiting or retries) and len(futures) < threads:
+            if retries:
+                batch, attempt = [retries.pop()], 2
+            else:  # smaller tasks towards the end, so the workers finish together
+                size = max(1, min(BATCH_MAX, len(waiting) // (4 * threads)))
+                batch, attempt = [waiting.pop() for _ in range(min(size, len(waiting)))], 1
+            future = client.submit(_fly_batch, task, spec, batch, key=f"runs-{token}-{n_tasks}", pure=False)
+            n_tasks += 1
+            futures[future] = (batch, attempt)
+            pending.add(future)
+
     rows, last_flush, flown, failed = [], time.monotonic(), 0, 0
-    pending = as_completed(futures)
     try:
+        top_up()
         for future in pending:
-            k, attempt = futures.pop(future)
+            batch, attempt = futures.pop(future)
             try:
-                row = future.result()
-            except Exception as exc:  # the worker died (KilledWorker), or the task could not run
+                done = future.result()
+            except KilledWorker as exc:  # the worker died flying it
                 if attempt == 1:
-                    retry = client.submit(task, spec, k, key=f"run-{spec['case_sha256'][:8]}-{spec['seed']}-{k}-retry", pure=False)
-                    futures[retry] = (k, 2)
-                    pending.add(retry)
+                    retries.extend(reversed(batch))
+                    top_up()
                     continue
-                row = {"run": k, "status": "failed", "error": f"the worker died twice ({type(exc).__name__}: {exc})"}
-            row["attempts"] = attempt
-            rows.append(row)
-            flown += 1
-            failed += row.get("status") != "ok"
+                done = [{"run": batch[0], "status": "failed", "error": f"the worker died twice ({exc})"}]
+            except Exception as exc:  # the task could not run at all (a worker without the harness, ...)
+                done = [{"run": k, "status": "failed", "error": f"{type(exc).__name__}: {exc}"} for k in batch]
+            top_up()
+            for row in done:
+                row["attempts"] = attempt
+                rows.append(row)
+                flown += 1
+                failed += row.get("status") != "ok"
             if progress:
                 progress(flown, len(todo), failed)
             if time.monotonic() - last_flush > FLUSH_S:
@@ -329,6 +416,21 @@ def _json_default(value):
     raise TypeError(f"not JSON: {value!r}")
 
 
+def metric_values(frame: pd.DataFrame, column: str) -> np.ndarray:
+    """The runs' values of a `<pair>.<quantity>.<metric>` column as the
+    gate judges one run (harness.compare.tolerances.metric_value): `final`
+    as its magnitude."""
+    v = frame[column].to_numpy(dtype=float)
+    return np.abs(v) if column.endswith(".final") else v
+
+
+def percentile(values: np.ndarray, p: float) -> float:
+    """The p-th percentile of the runs' values, never below the value of a
+    run: numpy's "higher" method, so p99 of 10 runs is their worst (the
+    linear default would pass a limit one run in ten exceeds)."""
+    return float(np.percentile(values, p, method="higher"))
+
+
 def metric_columns(frame: pd.DataFrame, metric: str = "max") -> dict[str, list[str]]:
     """pair -> the quantities that have `<pair>.<quantity>.<metric>` columns."""
     out: dict[str, list[str]] = {}
@@ -337,6 +439,23 @@ def metric_columns(frame: pd.DataFrame, metric: str = "max") -> dict[str, list[s
         if len(parts) == 3 and parts[2] == metric and parts[0] not in ("in", "model") and "-" in parts[0]:
             out.setdefault(parts[0], []).append(parts[1])
     return out
+
+
+def summary_of(folder) -> dict:
+    """summary.json of the sweep in `folder`, or, for a sweep that did not
+    finish, the summary of the runs it has."""
+    folder = Path(folder)
+    path = folder / SUMMARY_FILE
+    if path.is_file():
+        try:
+            return json.loads(path.read_text())
+        except (OSError, ValueError) as exc:
+            raise SweepError(f"{path}: unreadable ({exc})") from None
+    spec = read_spec(folder)
+    if spec is None:
+        raise SweepError(f"{folder}: no {SPEC_FILE}: not a sweep's folder")
+    frame = read_runs(folder)
+    return summarize(frame[frame["run"] < spec["runs"]], spec)
 
 
 def summarize(frame: pd.DataFrame, spec: dict) -> dict:
@@ -355,21 +474,22 @@ def summarize(frame: pd.DataFrame, spec: dict) -> dict:
     for pair, quantities in metric_columns(ok, metric).items():
         table = {}
         for q in quantities:
-            v = ok[f"{pair}.{q}.{metric}"].to_numpy(dtype=float)
-            v = v[np.isfinite(v)]
+            all_v = metric_values(ok, f"{pair}.{q}.{metric}")
+            v = all_v[np.isfinite(all_v)]
             if not len(v):
                 continue
-            table[q] = {**{f"p{p:g}": float(np.percentile(v, p)) for p in PERCENTILES}, "max": float(v.max()),
-                        "run_of_max": int(ok["run"].to_numpy()[np.nanargmax(ok[f"{pair}.{q}.{metric}"].to_numpy(dtype=float))])}
+            table[q] = {**{f"p{p:g}": percentile(v, p) for p in PERCENTILES}, "max": float(v.max()),
+                        "run_of_max": int(ok["run"].to_numpy()[np.nanargmax(all_v)])}
         out["pairs"][pair] = table
         column = f"{pair}.{quantity}.{metric}"
-        if column not in ok or not len(ok):
+        if column not in ok or not len(ok) or not sw["worst"]:
             continue
-        ranked = ok.sort_values(column, ascending=False, kind="stable")
-        out["worst"][pair] = [int(r) for r in ranked["run"].head(sw["worst"])]
+        y_all = metric_values(ok, column)
+        order = np.argsort(-np.where(np.isfinite(y_all), y_all, -np.inf), kind="stable")  # worst first, NaN last
+        out["worst"][pair] = [int(r) for r in ok["run"].to_numpy()[order[: sw["worst"]]]]
         drivers = {}
         for c in inputs:
-            x, y = ok[c].to_numpy(dtype=float), ok[column].to_numpy(dtype=float)
+            x, y = ok[c].to_numpy(dtype=float), y_all
             good = np.isfinite(x) & np.isfinite(y)
             if good.sum() >= 3 and np.ptp(x[good]) > 0 and np.ptp(y[good]) > 0:
                 drivers[c[3:]] = float(pd.Series(x[good]).corr(pd.Series(y[good]), method="spearman"))

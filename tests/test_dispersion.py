@@ -79,7 +79,8 @@ BAD = [
     ('[[dispersions]]\nfield = "initial.alt_gd_ft"\ndistribution = "normal"\nsigma = 1.0\n' * 2, "dispersions[1].field", "dispersed twice"),
     ('[[dispersions]]\nfield = "initial.alt_gd_ft"\ndistribution = "normal"\nsigma = 1.0\nclip_low = 5.0\nclip_high = 1.0\n', "dispersions[0].clip_high", "must be above"),
     ('[sweep]\nruns = 5\n', "sweep", "needs [[dispersions]]"),
-    ('[[dispersions]]\nfield = "initial.alt_gd_ft"\ndistribution = "normal"\nsigma = 1.0\n[sweep]\nruns = 2.5\n', "sweep.runs", "not a whole number"),
+    ('[[dispersions]]\nfield = "initial.alt_gd_ft"\ndistribution = "normal"\nsigma = 1.0\n[sweep]\nruns = 2.5\n', "sweep.runs", "expected a whole number"),
+    ('[[dispersions]]\nfield = "initial.alt_gd_ft"\ndistribution = "uniform"\nlow = -1e308\nhigh = 1e308\n', "dispersions[0].high", "wider than a double"),
     ('[vehicle]\nempty_mass_slug = -1.0\n', "vehicle.empty_mass_slug", "outside"),
 ]
 
@@ -90,6 +91,17 @@ def test_a_bad_dispersion_names_its_field(extra, field, message):
     with pytest.raises(CaseError) as info:
         parse(extra)
     assert info.value.field == field and message in str(info.value), str(info.value)
+
+
+@pytest.mark.kernel
+def test_a_seed_keeps_every_digit_and_the_worst_quantity_must_exist():
+    case = parse(SWEPT.replace("seed = 7", "seed = 9007199254740993"))  # 2**53 + 1: a float would make it 2**53
+    assert case.sweep.seed == 2**53 + 1
+    from harness.compare.tolerances import check_quantities
+
+    with pytest.raises(CaseError) as info:
+        check_quantities(parse(SWEPT + 'worst_quantity = "positon_error_ft"\n'))
+    assert info.value.field == "sweep.worst_quantity"
 
 
 def test_harness_check_refuses_a_bad_dispersion_in_one_line(tmp_path):

@@ -72,7 +72,8 @@ def test_a_local_sweep_gives_each_run_as_flown_alone_from_one_worker_or_two(tmp_
     pd.testing.assert_frame_equal(values(pd.read_parquet(tmp_path / "two" / sweeps.RUNS_FILE)), values(runs))
     summary = json.loads((tmp_path / "two" / sweeps.SUMMARY_FILE).read_text())
     errors = runs["afrc-jsbsim.position_error_ft.max"].to_numpy()
-    assert summary["pairs"]["afrc-jsbsim"]["position_error_ft"]["p50"] == pytest.approx(np.percentile(errors, 50), rel=1e-15)
+    # p50 never below a run's value: numpy's "higher" (of 6 runs, the 4th smallest)
+    assert summary["pairs"]["afrc-jsbsim"]["position_error_ft"]["p50"] == np.sort(errors)[3]
     assert summary["worst"]["afrc-jsbsim"] == list(runs.sort_values("afrc-jsbsim.position_error_ft.max", ascending=False)["run"][:3])
 
 
@@ -143,11 +144,16 @@ def test_a_killed_sweep_resumes_without_flying_its_finished_runs_again(tmp_path)
     pd.testing.assert_frame_equal(values(after[after["run"] < 20]), values(fresh.runs))
 
 
-def test_resume_refuses_another_sweeps_folder(tmp_path):
+def test_resume_refuses_another_sweeps_folder_and_leaves_it_as_it_was(tmp_path):
     case = short_case(tmp_path / "case", runs=2, seconds=0.5)
     sweeps.sweep(case, tmp_path / "out", engines=["afrc"], workers=1)
+    before = {p: p.read_bytes() for p in (tmp_path / "out").rglob("*") if p.is_file()}
     with pytest.raises(sweeps.SweepError, match="seed differs"):
         sweeps.sweep(case, tmp_path / "out", engines=["afrc"], workers=1, seed=99, resume=True)
+    # and a new sweep whose scheduler cannot be reached changes nothing either
+    with pytest.raises(sweeps.SweepError, match="no Dask scheduler answers"):
+        sweeps.sweep(case, tmp_path / "out", engines=["afrc"], scheduler="tcp://127.0.0.1:1", seed=99)
+    assert {p: p.read_bytes() for p in (tmp_path / "out").rglob("*") if p.is_file()} == before
     # nor does a sweep remove a worst/ folder it did not make (--out . in a project)
     mine = tmp_path / "out" / sweep_sink.WORST / "mine.txt"
     mine.parent.mkdir()
@@ -198,16 +204,34 @@ metric = "max"
 percentile = 80
 limit = 1e-30
 reason = "test: fails"
+
+[tolerances.final_altitude]
+pair = "afrc-jsbsim"
+quantity = "altitude_ft"
+metric = "final"
+limit = 1.0
+reason = "test: the final difference's magnitude, as a case's gate takes it"
+
+[tolerances.on_reference]
+pair = "afrc-reference"
+quantity = "position_error_ft"
+metric = "max"
+limit = 1.0
+reason = "test: a pair the sweep does not fly fails, not passes"
 ''')
     out = tmp_path / "out"
     done = sweeps.sweep(case, out, engines=["afrc", "jsbsim"], workers=1)
     checks, failed = sweep_sink.judge(out)
     by_name = {c.name: c for c in checks}
-    p80 = np.percentile(done.runs["afrc-jsbsim.position_error_ft.max"], 80)
+    p80 = np.percentile(done.runs["afrc-jsbsim.position_error_ft.max"], 80, method="higher")
     assert by_name["p80_position"].passed and by_name["p80_position"].value == p80
     assert not by_name["p80_too_tight"].passed and failed == []
-    gate = run_cli("gate", str(out), timeout=120)
+    assert by_name["final_altitude"].value == np.abs(done.runs["afrc-jsbsim.altitude_ft.final"]).max()
+    assert not by_name["on_reference"].passed and "not reference" in by_name["on_reference"].why
+    gate = run_cli("gate", str(out), "--junit", str(tmp_path / "gate.xml"), timeout=120)
     assert gate.returncode == 1 and "p80_too_tight" in gate.stdout and "FAILED" in gate.stdout, gate.stdout + gate.stderr
+    junit = (tmp_path / "gate.xml").read_text()
+    assert 'name="p80_too_tight"' in junit and junit.count("<failure") == 2  # p80_too_tight and on_reference
     report = run_cli("report", str(out), "--out", str(tmp_path / "report"), timeout=120)
     assert report.returncode == 1, report.stderr  # a check fails
     html = (tmp_path / "report" / "report.html").read_text()
@@ -251,3 +275,12 @@ def test_a_sweep_on_a_dask_scheduler_and_two_workers_started_from_the_command_li
                 p.wait(timeout=20)
             except subprocess.TimeoutExpired:
                 os.killpg(p.pid, signal.SIGKILL)
+
+
+@pytest.mark.kernel
+def test_a_distribution_flat_but_for_round_off_is_drawn_as_one_bar():
+    # 6.6466832e-12 rad in every run but for the last bits: numpy's
+    # histogram has no 30 bins in that range ("Too many bins")
+    values = 6.6466832e-12 * (1.0 + np.array([0.0, 1.0, 2.0, 3.0]) * 2.2e-16)
+    png = sweep_sink._distribution("afrc-jsbsim", "attitude_error_rad", "max", values)
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"

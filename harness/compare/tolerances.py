@@ -39,6 +39,9 @@ def check_quantities(case) -> None:
         if t.quantity not in DIFFERENCE_QUANTITIES:
             raise CaseError(case.path, f"tolerances.{t.name}.quantity",
                             f"{t.quantity!r} is no difference quantity (harness/compare/differences.py: {', '.join(DIFFERENCE_QUANTITIES)})")
+    if case.sweep is not None and case.sweep.worst_quantity not in DIFFERENCE_QUANTITIES:
+        raise CaseError(case.path, "sweep.worst_quantity",
+                        f"{case.sweep.worst_quantity!r} is no difference quantity (harness/compare/differences.py: {', '.join(DIFFERENCE_QUANTITIES)})")
 
 
 def metric_value(metrics: dict, pair: str, quantity: str, metric: str) -> float:

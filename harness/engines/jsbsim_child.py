@@ -93,6 +93,9 @@ def aircraft_root(case: Case, tmp: Path) -> Path:
 
     folder = tmp / "aircraft" / case.vehicle
     shutil.copytree(case.root / "aircraft" / case.vehicle, folder)
+    for shared in ("engine", "systems"):  # what an aircraft file may name beside aircraft/ (JSBSim's root folders)
+        if (case.root / shared).is_dir():
+            (tmp / shared).symlink_to(case.root / shared)
     tree = ET.parse(folder / f"{case.vehicle}.xml")
     weights = tree.getroot().findall("mass_balance/emptywt")
     if len(weights) != 1:  # the harness's reader refuses such a file before JSBSim flies it

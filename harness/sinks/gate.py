@@ -103,9 +103,27 @@ def finish_baseline(folder: Path, files) -> None:
     write_folder_manifest(folder, sorted(set(files)), what=BASELINES)
 
 
-def junit(results, checks: dict[str, list[Check]]) -> str:
-    """JUnit XML: a test suite per case, a test case per tolerance."""
+def _testcase(c: Check) -> list[str]:
+    lines = [f'    <testcase name={quoteattr(c.name)} classname={quoteattr(c.case)}>']
+    if not c.passed:
+        lines.append(f"      <failure message={quoteattr(c.why)}>{escape(c.pair)} {escape(c.quantity)} {c.metric} = {c.value!r}, limit {c.limit!r}: {escape(c.reason)}</failure>")
+    return lines + ["    </testcase>"]
+
+
+def junit(results, checks: dict[str, list[Check]], sweeps=()) -> str:
+    """JUnit XML: a test suite per case, a test case per tolerance; and per
+    sweep folder of `sweeps` ((folder, checks, failed runs) of
+    harness.sinks.sweep.judge) a suite of its checks and a test case of
+    its runs."""
     lines = ['<?xml version="1.0" encoding="UTF-8"?>', "<testsuites>"]
+    for folder, cs, failed in sweeps:
+        lines.append(f'  <testsuite name={quoteattr(folder)} tests="{len(cs) + 1}" failures="{sum(not c.passed for c in cs) + bool(failed)}" errors="0">')
+        lines.append(f'    <testcase name="runs" classname={quoteattr(folder)}>')
+        if failed:
+            lines.append(f"      <failure message={quoteattr(f'{len(failed)} runs failed or missing')}>{escape(chr(10).join(failed[:100]))}</failure>")
+        lines.append("    </testcase>")
+        lines += [line for c in cs for line in _testcase(c)]
+        lines.append("  </testsuite>")
     for r in results:
         cs = checks.get(r.path, [])
         failed = sum(not c.passed for c in cs)
@@ -114,11 +132,7 @@ def junit(results, checks: dict[str, list[Check]]) -> str:
         lines.append(f'  <testsuite name={quoteattr(name)} tests="{max(len(cs), 1)}" failures="{failed}" errors="{1 if error else 0}" time="{r.seconds:.3f}">')
         if error:
             lines.append(f'    <testcase name="flight" classname={quoteattr(name)}><error message={quoteattr(error)}/></testcase>')
-        for c in cs:
-            lines.append(f'    <testcase name={quoteattr(c.name)} classname={quoteattr(c.case)}>')
-            if not c.passed:
-                lines.append(f"      <failure message={quoteattr(c.why)}>{escape(c.pair)} {escape(c.quantity)} {c.metric} = {c.value!r}, limit {c.limit!r}: {escape(c.reason)}</failure>")
-            lines.append("    </testcase>")
+        lines += [line for c in cs for line in _testcase(c)]
         lines.append("  </testsuite>")
     lines.append("</testsuites>")
     return "\n".join(lines) + "\n"

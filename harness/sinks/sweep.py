@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import base64
 import html
-import json
 import math
 import shutil
 from pathlib import Path
@@ -59,6 +58,16 @@ def nominal_case(folder: Path):
         raise sweeps.SweepError(f"{folder}: the sweep's case no longer resolves: {exc}") from None
 
 
+def remove_worst(folder) -> None:
+    """Remove the worst runs a sweep wrote into `folder` (SweepError, and
+    nothing removed, for a worst/ that no sweep made)."""
+    worst = Path(folder) / WORST
+    if worst.exists():
+        if not (worst / MARKER).is_file():
+            raise sweeps.SweepError(f"{worst} was not made by a sweep: move it, or sweep into another folder")
+        shutil.rmtree(worst)
+
+
 def reflow_worst(folder, recording: bool = True, progress=None) -> dict[int, Path]:
     """Write and fly again each run of summary.json's worst lists (each
     run once, whichever pairs name it): run -> its output folder."""
@@ -66,16 +75,13 @@ def reflow_worst(folder, recording: bool = True, progress=None) -> dict[int, Pat
 
     folder = Path(folder)
     spec = _spec(folder)
-    summary = json.loads((folder / sweeps.SUMMARY_FILE).read_text())
+    summary = sweeps.summary_of(folder)
     runs = sorted({k for worst in summary["worst"].values() for k in worst})
-    worst = folder / WORST
-    if worst.exists():  # an earlier sweep's worst runs are not this one's
-        if not (worst / MARKER).is_file():
-            raise sweeps.SweepError(f"{worst} was not made by a sweep: move it, or sweep into another folder")
-        shutil.rmtree(worst)
+    remove_worst(folder)
     if not runs:
         return {}
-    dc = DispersedCase(spec["case_path"], Path(spec["root"]))
+    worst = folder / WORST
+    dc = DispersedCase(spec["case_path"], Path(spec["root"]), spec["case_text"])  # the case the sweep flew
     (worst / CASES).mkdir(parents=True)
     (worst / MARKER).write_text("the worst runs of the sweep in this folder's parent (harness.sinks.sweep)\n")
     shutil.copytree(dc.case.root / AIRCRAFT / dc.case.vehicle, worst / AIRCRAFT / dc.case.vehicle)
@@ -111,18 +117,23 @@ def judge(folder) -> tuple[list[Check], list[str]]:
         failed.append(f"{missing} of {spec['runs']} runs not flown (interrupted: harness sweep --resume)")
     ok = frame[frame["status"] == "ok"] if len(frame) else frame
     flown = set(spec["engines"])
+    judges = {r.name for r in case.recorded} | ({case.band.name} if case.band else set())
     checks = []
     for t in case.tolerances:
+        if t.pair[1] in judges:
+            continue  # a pair with a recorded engine or band: the sweep's runs have none (docs/cases.md)
         if not set(t.pair) <= flown:
-            continue  # a pair with a recorded engine or band: the sweep's runs have none
-        column = f"{'-'.join(t.pair)}.{t.quantity}.{t.metric}"
-        values = ok[column].to_numpy(dtype=float) if column in ok else np.array([])
-        percentile = 100.0 if t.percentile is None else t.percentile
-        if not len(values):
             checks.append(Check(case.name, t.name, "-".join(t.pair), t.quantity, t.metric, math.nan, t.limit, t.reason, None, False,
-                                "no run has this metric"))
+                                f"the sweep flew {', '.join(spec['engines'])}, not {' and '.join(e for e in t.pair if e not in flown)}"))
             continue
-        value = float(np.percentile(values, percentile))
+        column = f"{'-'.join(t.pair)}.{t.quantity}.{t.metric}"
+        values = sweeps.metric_values(ok, column) if column in ok else np.array([])
+        percentile = 100.0 if t.percentile is None else t.percentile
+        if not len(values) or not np.isfinite(values).all():
+            checks.append(Check(case.name, t.name, "-".join(t.pair), t.quantity, t.metric, math.nan, t.limit, t.reason, None, False,
+                                "no run has this metric" if not len(values) else "a run's metric is not a number"))
+            continue
+        value = sweeps.percentile(values, percentile)
         passed = bool(value <= t.limit)
         why = "" if passed else f"p{percentile:g} of {len(values)} runs {value:.3g} > {t.limit:.3g}"
         checks.append(Check(case.name, t.name, "-".join(t.pair), t.quantity, f"{t.metric} p{percentile:g}", value, t.limit, t.reason,
@@ -139,8 +150,10 @@ DRAWN = ("position_error_ft", "altitude_ft", "attitude_error_rad", "velocity_ned
 
 
 def _distribution(pair: str, quantity: str, metric: str, values) -> bytes:
-    """Histogram (log-spaced bins where the values span decades) and the
-    empirical CDF with the 50th, 90th and 99th percentiles marked."""
+    """Histogram (log-spaced bins where the values span decades; one bar,
+    said so, where the runs agree to 1e-9 of their size: the same number
+    but for round-off, not a spread to draw) and the empirical CDF with the
+    50th, 90th and 99th percentiles marked."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -149,19 +162,20 @@ def _distribution(pair: str, quantity: str, metric: str, values) -> bytes:
     v = np.sort(values[np.isfinite(values)])
     fig, (a, b) = plt.subplots(1, 2, figsize=(2 * _FIG[0], _FIG[1]))
     positive = v[v > 0]
-    logx = len(positive) == len(v) and len(v) > 1 and positive[-1] / positive[0] > 100
-    bins = np.geomspace(positive[0], positive[-1], 30) if logx else 30
-    a.hist(v, bins=bins, color="#4c72b0")
+    flat = v[-1] - v[0] <= 1e-9 * max(abs(v[0]), abs(v[-1]))
+    logx = not flat and len(positive) == len(v) and positive[-1] / positive[0] > 100
+    bins = np.geomspace(positive[0], positive[-1], 30) if logx else 1 if flat else 30
+    a.hist(v, bins=bins, range=(v[0] - 0.5 * abs(v[0]) - 1e-300, v[-1] + 0.5 * abs(v[-1]) + 1e-300) if flat else None, color="#4c72b0")
     b.step(v, np.arange(1, len(v) + 1) / len(v), where="post", color="#4c72b0")
     for p, style in zip(sweeps.PERCENTILES, (":", "--", "-")):
-        x = np.percentile(v, p)
+        x = sweeps.percentile(v, p)
         b.axvline(x, color="#c44e52", ls=style, lw=1, label=f"p{p:g} = {x:.3g}")
     for ax in (a, b):
         if logx:
             ax.set_xscale("log")
         ax.set_xlabel(f"{quantity} {metric}")
         ax.grid(True, alpha=0.3)
-    a.set(title=f"{pair}: {quantity} ({len(v)} runs)", ylabel="runs")
+    a.set(title=f"{pair}: {quantity} ({len(v)} runs" + (f"; all {v[0]:.6g} to 1e-9)" if flat else ")"), ylabel="runs")
     b.set(title="empirical CDF", ylabel="fraction of runs")
     b.legend(fontsize=7)
     for ax in (a, b):
@@ -178,7 +192,7 @@ def _scatter(pair: str, column: str, inputs: list[str], frame) -> bytes:
 
     n = len(inputs)
     fig, axes = plt.subplots(1, n, figsize=(min(4.0 * n, 16.0), _FIG[1]), squeeze=False)
-    y = frame[column].to_numpy(dtype=float)
+    y = sweeps.metric_values(frame, column)
     logy = np.all(y[np.isfinite(y)] > 0) and np.nanmax(y) / max(np.nanmin(y), 1e-300) > 100
     for ax, name in zip(axes[0], inputs):
         ax.scatter(frame[f"in.{name}"].to_numpy(dtype=float), y, s=6, color="#4c72b0")
@@ -194,7 +208,7 @@ def _scatter(pair: str, column: str, inputs: list[str], frame) -> bytes:
 def _blocks(folder: Path, worst_links: bool):
     """The report's content: ("h2"|"h3"|"p", text), ("table", (header, rows)), ("plot", (key, title, png)), ("links", [(text, href)])."""
     spec = _spec(folder)
-    summary = json.loads((folder / sweeps.SUMMARY_FILE).read_text())
+    summary = sweeps.summary_of(folder)
     frame = sweeps.read_runs(folder)
     ok = frame[frame["status"] == "ok"] if len(frame) else frame
     metric = summary["metric"]
@@ -223,7 +237,7 @@ def _blocks(folder: Path, worst_links: bool):
         for q in DRAWN:
             column = f"{pair}.{q}.{metric}"
             if column in ok and np.isfinite(ok[column].to_numpy(dtype=float)).any():
-                yield "plot", (f"{pair}_{q}", f"{pair} {q}", _distribution(pair, q, metric, ok[column].to_numpy(dtype=float)))
+                yield "plot", (f"{pair}_{q}", f"{pair} {q}", _distribution(pair, q, metric, sweeps.metric_values(ok, column)))
         column = f"{pair}.{summary['worst_by']}"
         inputs = [c[3:] for c in frame.columns if c.startswith("in.")]
         if column in ok and inputs and len(ok):
