@@ -231,7 +231,8 @@ reason = "test: a pair the sweep does not fly fails, not passes"
     gate = run_cli("gate", str(out), "--junit", str(tmp_path / "gate.xml"), timeout=120)
     assert gate.returncode == 1 and "p80_too_tight" in gate.stdout and "FAILED" in gate.stdout, gate.stdout + gate.stderr
     junit = (tmp_path / "gate.xml").read_text()
-    assert 'name="p80_too_tight"' in junit and junit.count("<failure") == 2  # p80_too_tight and on_reference
+    # a failure a failed check (p80_too_tight; on_reference and the shipped case's afrc-reference one: no reference flew)
+    assert 'name="p80_too_tight"' in junit and junit.count("<failure") == sum(not c.passed for c in checks) >= 2
     report = run_cli("report", str(out), "--out", str(tmp_path / "report"), timeout=120)
     assert report.returncode == 1, report.stderr  # a check fails
     html = (tmp_path / "report" / "report.html").read_text()
