@@ -388,6 +388,14 @@ def _bench_case(args, path: str, import_s: float | None) -> int:
     }
     if "afrc" in best and "jsbsim" in best:
         report["afrc_over_jsbsim"] = best["afrc"].us_per_step / best["jsbsim"].us_per_step
+    if args.sweep:
+        if not case.dispersions:
+            _error("bench", f"--sweep: {case.path} has no [[dispersions]]")
+            return EXIT_BAD_INPUT
+        swept = _bench_sweep(path, names, args.sweep, args.workers, simulation_s)
+        if swept is None:
+            return EXIT_BAD_INPUT
+        report["sweep"] = swept
     if args.json:
         print(json.dumps(report), flush=True)
     else:
@@ -399,7 +407,36 @@ def _bench_case(args, path: str, import_s: float | None) -> int:
         print(f"  harness overhead (compare, parquet, Rerun): {overhead_s:.3f} s = {100 * report['overhead_fraction']:.1f} % of the simulation time")
         print("  the first run, by phase: " + ", ".join(f"{name} {seconds:.2f} s" for name, seconds in phases.items())
               + f"; {sum(phases.values()):.2f} s in all", flush=True)
+        if "sweep" in report:
+            w = report["sweep"]
+            print(f"  sweep of {w['runs']} runs on {w['workers']} workers: {w['seconds']:.1f} s, {w['runs_per_s']:.2f} runs/s "
+                  f"({w['steady_runs_per_s']:.2f} once the cluster is up); ideal {w['ideal_runs_per_s']:.2f} runs/s "
+                  f"(workers / the engines' integration a run, {simulation_s:.3f} s): {100 * w['fraction_of_ideal']:.0f} %", flush=True)
     return EXIT_OK
+
+
+def _bench_sweep(path: str, names, runs: int, workers: int | None, integration_s: float) -> dict | None:
+    """A sweep of `runs` runs of the case into a temporary folder on a
+    LocalCluster: its rate, whole and once the first run is in, against
+    the ideal of the issue that asked for it: the workers, each flying
+    runs of the engines' integration time alone (`integration_s`)."""
+    import tempfile
+    import time
+
+    from harness import sweep as sweeps
+
+    stamps = []
+    with tempfile.TemporaryDirectory() as tmp:
+        try:
+            done = sweeps.sweep(path, Path(tmp) / "sweep", runs=runs, engines=names, workers=workers,
+                                progress=lambda n, total, failed: stamps.append((n, time.perf_counter())))
+        except sweeps.SweepError as exc:
+            _error("bench", f"--sweep: {exc}")
+            return None
+    steady = (stamps[-1][0] - stamps[0][0]) / (stamps[-1][1] - stamps[0][1]) if len(stamps) > 1 and stamps[-1][1] > stamps[0][1] else math.nan
+    ideal = done.workers / integration_s if integration_s else math.nan
+    return {"runs": runs, "workers": done.workers, "failed": done.failed, "seconds": done.seconds, "runs_per_s": done.flown / done.seconds,
+            "steady_runs_per_s": steady, "ideal_runs_per_s": ideal, "fraction_of_ideal": steady / ideal}
 
 
 def _progress_bar(done: int, total: int, result, stream=sys.stderr) -> None:
@@ -845,6 +882,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--repeat", type=REPEAT, default=3, help="runs per engine, 1-1000; the best counts (default 3)")
     bench.add_argument("--json", action="store_true", help="print one JSON object a case, a line each")
     bench.add_argument("--no-recording", action="store_true", help="leave the Rerun recording out of the overhead")
+    bench.add_argument("--sweep", type=_count(2, 1_000_000, "runs"), metavar="N",
+                       help="also fly a sweep of N runs of a case with [[dispersions]] on a LocalCluster: runs per second against the ideal")
+    bench.add_argument("--workers", type=WORKERS, help="the sweep's worker processes, 1-256 (default: one per core)")
     bench.set_defaults(run=_bench)
     gate_p = sub.add_parser("gate", help="check cases against their tolerances and a baseline (exit 0 pass, 1 fail, 2 bad input)")
     gate_p.add_argument("cases", nargs="+", metavar="CASE", help="case files or folders of them")

@@ -285,3 +285,17 @@ def test_a_distribution_flat_but_for_round_off_is_drawn_as_one_bar():
     values = 6.6466832e-12 * (1.0 + np.array([0.0, 1.0, 2.0, 3.0]) * 2.2e-16)
     png = sweep_sink._distribution("afrc-jsbsim", "attitude_error_rad", "max", values)
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.slow
+def test_bench_measures_a_sweeps_rate_against_its_ideal(tmp_path):
+    case = short_case(tmp_path / "case", runs=4, seconds=1.0)
+    out = run_cli("bench", str(case), "--engines", "afrc,jsbsim", "--repeat", "1", "--no-recording", "--sweep", "6", "--workers", "1", "--json",
+                  timeout=300)
+    assert out.returncode == 0, out.stderr
+    swept = json.loads(out.stdout.strip().splitlines()[-1])["sweep"]
+    assert swept["runs"] == 6 and swept["workers"] == 1 and swept["failed"] == 0
+    engines = json.loads(out.stdout.strip().splitlines()[-1])["engines"]
+    # the ideal: one worker flying the two engines' integration alone, back to back
+    assert swept["ideal_runs_per_s"] == pytest.approx(1.0 / sum(e["seconds"] for e in engines.values()))
+    assert 0.0 < swept["fraction_of_ideal"] < 1.0 and swept["steady_runs_per_s"] > 0.0
