@@ -656,6 +656,9 @@ def _sweep(args) -> int:
     from harness.sinks.files import SWEEP
 
     out = Path(args.out) if args.out else None
+    if args.scheduler is not None and not args.scheduler.strip():  # an unset variable: not a LocalCluster by a slip
+        _error("sweep", "--scheduler: an empty address (tcp://host:8786)")
+        return EXIT_BAD_INPUT
     if _missing("sweep", [args.case]):
         return EXIT_BAD_INPUT
     try:

@@ -173,6 +173,8 @@ def read_runs(folder) -> pd.DataFrame:
     row a run in run order (a run flown twice, by a resumed sweep racing
     an old part, counts once)."""
     parts = sorted((Path(folder) / PARTS).glob("part-*.parquet"))
+    if not parts and (Path(folder) / RUNS_FILE).is_file():  # a finished sweep's folder handed on without its parts
+        parts = [Path(folder) / RUNS_FILE]
     if not parts:
         return pd.DataFrame({"run": pd.Series(dtype="int64"), "status": pd.Series(dtype="object")})
     frames = []

@@ -228,6 +228,13 @@ reason = "test: a pair the sweep does not fly fails, not passes"
     assert not by_name["p80_too_tight"].passed and failed == []
     assert by_name["final_altitude"].value == np.abs(done.runs["afrc-jsbsim.altitude_ft.final"]).max()
     assert not by_name["on_reference"].passed and "not reference" in by_name["on_reference"].why
+    # a finished sweep's folder handed on without its parts: runs.parquet is the runs
+    import shutil
+
+    kept = out.parent / "kept"
+    shutil.copytree(out, kept, ignore=shutil.ignore_patterns(sweeps.PARTS))
+    again, failed_again = sweep_sink.judge(kept)
+    assert [(c.name, c.value, c.passed) for c in again] == [(c.name, c.value, c.passed) for c in checks] and failed_again == []
     gate = run_cli("gate", str(out), "--junit", str(tmp_path / "gate.xml"), timeout=120)
     assert gate.returncode == 1 and "p80_too_tight" in gate.stdout and "FAILED" in gate.stdout, gate.stdout + gate.stderr
     junit = (tmp_path / "gate.xml").read_text()
@@ -285,6 +292,8 @@ def test_a_distribution_flat_but_for_round_off_is_drawn_as_one_bar():
     values = 6.6466832e-12 * (1.0 + np.array([0.0, 1.0, 2.0, 3.0]) * 2.2e-16)
     png = sweep_sink._distribution("afrc-jsbsim", "attitude_error_rad", "max", values)
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    # and a spread of a few subnormal steps
+    assert sweep_sink._distribution("a-b", "q", "max", np.array([5e-324, 1e-323, 1.5e-323]))[:4] == b"\x89PNG"
 
 
 @pytest.mark.slow

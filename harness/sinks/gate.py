@@ -120,7 +120,7 @@ def junit(results, checks: dict[str, list[Check]], sweeps=()) -> str:
         lines.append(f'  <testsuite name={quoteattr(folder)} tests="{len(cs) + 1}" failures="{sum(not c.passed for c in cs) + bool(failed)}" errors="0">')
         lines.append(f'    <testcase name="runs" classname={quoteattr(folder)}>')
         if failed:
-            lines.append(f"      <failure message={quoteattr(f'{len(failed)} runs failed or missing')}>{escape(chr(10).join(failed[:100]))}</failure>")
+            lines.append(f"      <failure message={quoteattr(failed[0] + (f' (and {len(failed) - 1} more)' if len(failed) > 1 else ''))}>{escape(chr(10).join(failed[:100]))}</failure>")
         lines.append("    </testcase>")
         lines += [line for c in cs for line in _testcase(c)]
         lines.append("  </testsuite>")

@@ -33,7 +33,7 @@ from harness import sweep as sweeps
 from harness.case import CaseError, parse_case, render_case
 from harness.compare.tolerances import Check
 from harness.dispersion import DispersedCase, run_name
-from harness.sinks.files import atomic_write, write_manifest, write_outputs
+from harness.sinks.files import MANIFEST, atomic_write, write_manifest, write_outputs
 from harness.sinks.report import png
 
 WORST = "worst"
@@ -165,7 +165,11 @@ def _distribution(pair: str, quantity: str, metric: str, values) -> bytes:
     flat = v[-1] - v[0] <= 1e-9 * max(abs(v[0]), abs(v[-1]))
     logx = not flat and len(positive) == len(v) and positive[-1] / positive[0] > 100
     bins = np.geomspace(positive[0], positive[-1], 30) if logx else 1 if flat else 30
-    a.hist(v, bins=bins, range=(v[0] - 0.5 * abs(v[0]) - 1e-300, v[-1] + 0.5 * abs(v[-1]) + 1e-300) if flat else None, color="#4c72b0")
+    try:
+        a.hist(v, bins=bins, range=(v[0] - 0.5 * abs(v[0]) - 1e-300, v[-1] + 0.5 * abs(v[-1]) + 1e-300) if flat else None, color="#4c72b0")
+    except ValueError:  # a spread of a few subnormal steps: no bins to be had in it
+        a.cla()
+        a.hist(v, bins=1, range=(v[0] - 1e-300, v[-1] + 1e-300), color="#4c72b0")
     b.step(v, np.arange(1, len(v) + 1) / len(v), where="post", color="#4c72b0")
     for p, style in zip(sweeps.PERCENTILES, (":", "--", "-")):
         x = sweeps.percentile(v, p)
@@ -217,7 +221,7 @@ def _blocks(folder: Path, worst_links: bool):
     yield "p", (f"Sweep of {spec['case']} ({spec['case_path']}): {summary['finished']} of {spec['runs']} runs finished, "
                 f"{summary['failed']} failed; seed {spec['seed']}; engines {', '.join(spec['engines'])}; dispersed: {', '.join(spec['fields'])}.")
     yield "p", ("Verdict: " + ("every tolerance holds" if verdict else "FAILED") + f" ({sum(c.passed for c in checks)} of {len(checks)} checks pass"
-                + (f"; {len(failed)} runs failed or missing" if failed else "") + ").")
+                + (f"; {failed[0]}" + (f" and {len(failed) - 1} more" if len(failed) > 1 else "") if failed else "") + ").")
     if checks:
         yield "table", (("check", "pair", "quantity", "metric", "value", "limit", "verdict"),
                         [((c.name, None), (c.pair, None), (c.quantity, None), (c.metric, None), (f"{c.value:.3g}", None), (f"{c.limit:.3g}", None),
@@ -250,7 +254,7 @@ def _blocks(folder: Path, worst_links: bool):
                 name = run_name(spec["case"], k)
                 value = float(ok.loc[ok["run"] == k, column].iloc[0])
                 draws = ", ".join(f"{c[3:]} = {float(ok.loc[ok['run'] == k, c].iloc[0]):.6g}" for c in frame.columns if c.startswith("in."))
-                if worst_links and (folder / WORST / name).is_dir():
+                if worst_links and (folder / WORST / name / MANIFEST).is_file():  # flown again to its end
                     links.append((f"run {k}: {value:.3g} ({draws})", [("case file", f"{WORST}/{CASES}/{name}.toml"), ("outputs", f"{WORST}/{name}/"),
                                                                       ("recording", f"{WORST}/{name}/run.rrd")]))
                 else:
