@@ -258,8 +258,7 @@ def _run_locked(args, loaded, out: Path) -> int:
     if result.identity is not None:
         print(identity.table(result.identity))
         if bad:
-            worst = ", ".join(f"{r['quantity']} {r['difference']:.3g} {r['unit']} > {r['limit']:.0e}" for r in bad)
-            _error("run", f"{case.name}: the t=0 identity check fails ({worst}): AFRC and JSBSim do not start from the same state and vehicle")
+            _error("run", f"{case.name}: the t=0 identity check fails ({identity.describe(bad)}): AFRC and JSBSim do not start from the same state and vehicle")
     return status
 
 

@@ -129,7 +129,7 @@ def _fly_into(row: dict, spec: dict, run: int) -> None:
         row[f"{engine}.status"] = status["status"]
         row[f"{engine}.error"] = status.get("error")
     if result.failures:
-        row.update(status="failed", error="; ".join(f"{e}: {m}" for e, m in result.failures.items()))
+        row.update(status="failed", error=result.failure)
     for prefix, metrics in result.metrics.items():
         for quantity, values in metrics.items():
             for metric, value in values.items():
@@ -141,8 +141,7 @@ def _fly_into(row: dict, spec: dict, run: int) -> None:
         bad = identity.failures(result.identity)  # the case's [identity] reasons honoured
         row["identity.passed"] = not bad
         if bad and row["status"] == "ok":  # harness run fails on it: so does the run
-            row.update(status="failed", error="the t=0 identity check fails: " + ", ".join(
-                f"{r['quantity']} {r['difference']:.3g} {r['unit']} > {r['limit']:.0e}" for r in bad))
+            row.update(status="failed", error=f"the t=0 identity check fails ({identity.describe(bad)})")
 
 
 # --------------------------------------------------------------------------
@@ -467,12 +466,12 @@ def summarize(frame: pd.DataFrame, spec: dict) -> dict:
     the worst runs."""
     sw = spec["sweep"]
     metric, quantity = sw["worst_metric"], sw["worst_quantity"]
-    ok = frame[frame["status"] == "ok"] if "status" in frame else frame
+    ok = frame[frame["status"] == "ok"]
     inputs = [c for c in frame.columns if c.startswith("in.")]
     out = {"case": spec["case"], "runs": spec["runs"], "seed": spec["seed"], "engines": spec["engines"], "fields": spec["fields"],
            "finished": int(len(frame)), "ok": int(len(ok)), "failed": int(len(frame) - len(ok)), "metric": metric,
            "pairs": {}, "drivers": {}, "worst": {}, "worst_by": f"{quantity}.{metric}",
-           "failures": {str(int(r.run)): r.error for r in frame[frame.get("status", "ok") != "ok"].itertuples()} if len(frame) else {}}
+           "failures": {str(int(r.run)): r.error for r in frame[frame["status"] != "ok"].itertuples()}}
     for pair, quantities in metric_columns(ok, metric).items():
         table = {}
         for q in quantities:

@@ -70,6 +70,11 @@ def failures(rows) -> list[dict]:
     return [r for r in rows if not r["passed"] and not r["expected"]]
 
 
+def describe(rows) -> str:
+    """Failed rows in one line: quantity, difference and limit each."""
+    return ", ".join(f"{r['quantity']} {r['difference']:.3g} {r['unit']} > {r['limit']:.0e}" for r in rows)
+
+
 def table(rows) -> str:
     lines = [f"  {'t=0 identity':<16} {'afrc - jsbsim':>14} {'limit':>9}  unit"]
     for r in rows:

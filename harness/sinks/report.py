@@ -495,7 +495,7 @@ def explain_blocks(e) -> list:
     return out
 
 
-_CSS = """
+CSS = """
 body { font-family: sans-serif; font-size: 13px; margin: 1.5em; color: #222; }
 table { border-collapse: collapse; margin: 0.5em 0 1em 0; }
 th, td { border: 1px solid #bbb; padding: 2px 6px; text-align: left; vertical-align: top; }
@@ -507,7 +507,7 @@ img { display: inline-block; margin: 2px; border: 1px solid #ddd; }
 """
 
 
-def _html_table(header, rows, cls=""):
+def html_table(header, rows, cls=""):
     e = html.escape
     lines = [f'<table class="{cls}">', "<tr>" + "".join(f"<th>{e(str(h))}</th>" for h in header) + "</tr>"]
     for row in rows:
@@ -526,11 +526,11 @@ def _anchor(name):
 
 def render_html(results, title="harness report") -> str:
     e = html.escape
-    parts = [f"<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{e(title)}</title><style>{_CSS}</style></head><body>"]
+    parts = [f"<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{e(title)}</title><style>{CSS}</style></head><body>"]
     parts.append(f"<h1>{e(title)}</h1>")
     parts.append('<h2 id="summary">Summary</h2>')
     header, rows = _summary(results)
-    parts.append(_html_table(header, rows, "summary"))
+    parts.append(html_table(header, rows, "summary"))
     for r in results:
         parts.append(f'<h2 id="{_anchor(r["name"])}">{e(r["name"])}</h2>')
         for kind, payload in _case_blocks(r):
@@ -540,7 +540,7 @@ def render_html(results, title="harness report") -> str:
                 parts.append(f"<p>{e(payload)}</p>")
             elif kind == "table":
                 caption, header, rows = payload
-                parts.append(_html_table(header, rows, caption.split()[0].replace("=", "")))
+                parts.append(html_table(header, rows, caption.split()[0].replace("=", "")))
             elif kind == "plot":
                 key, ptitle, png = payload
                 b64 = base64.b64encode(png).decode("ascii")
@@ -556,7 +556,7 @@ def _md_cell(text, ok):
     return text
 
 
-def _md_table(header, rows):
+def md_table(header, rows):
     lines = ["| " + " | ".join(str(h).replace("|", "\\|") for h in header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(_md_cell(t, ok) for t, ok in row) + " |" for row in rows]
     return "\n".join(lines)
@@ -567,7 +567,7 @@ def render_markdown(results, plots_dir: Path, title="harness report") -> str:
     plots_dir.mkdir(parents=True, exist_ok=True)
     parts = [f"# {title}", "", "## Summary", ""]
     header, rows = _summary(results)
-    parts += [_md_table(header, rows), ""]
+    parts += [md_table(header, rows), ""]
     for r in results:
         parts += [f"## {r['name']}", ""]
         for kind, payload in _case_blocks(r):
@@ -577,7 +577,7 @@ def render_markdown(results, plots_dir: Path, title="harness report") -> str:
                 parts += [payload, ""]
             elif kind == "table":
                 _, header, rows = payload
-                parts += [_md_table(header, rows), ""]
+                parts += [md_table(header, rows), ""]
             elif kind == "plot":
                 key, ptitle, png = payload
                 name = f"{r['name']}_{key}.png"

@@ -34,7 +34,7 @@ from harness.case import CaseError, parse_case, render_case
 from harness.compare.tolerances import Check
 from harness.dispersion import DispersedCase, run_name
 from harness.sinks.files import MANIFEST, atomic_write, write_manifest, write_outputs
-from harness.sinks.report import png
+from harness.sinks.report import CSS, html_table, md_table, png
 
 WORST = "worst"
 CASES = "cases"  # in WORST
@@ -111,11 +111,11 @@ def judge(folder) -> tuple[list[Check], list[str]]:
     case = nominal_case(folder)
     frame = sweeps.read_runs(folder)
     frame = frame[frame["run"] < spec["runs"]]
-    failed = [f"run {int(r.run)}: {r.error}" for r in frame.itertuples() if r.status != "ok"] if len(frame) else []
+    failed = [f"run {int(r.run)}: {r.error}" for r in frame.itertuples() if r.status != "ok"]
     missing = spec["runs"] - len(frame)
     if missing:
         failed.append(f"{missing} of {spec['runs']} runs not flown (interrupted: harness sweep --resume)")
-    ok = frame[frame["status"] == "ok"] if len(frame) else frame
+    ok = frame[frame["status"] == "ok"]
     flown = set(spec["engines"])
     judges = {r.name for r in case.recorded} | ({case.band.name} if case.band else set())
     checks = []
@@ -214,7 +214,7 @@ def _blocks(folder: Path, worst_links: bool):
     spec = _spec(folder)
     summary = sweeps.summary_of(folder)
     frame = sweeps.read_runs(folder)
-    ok = frame[frame["status"] == "ok"] if len(frame) else frame
+    ok = frame[frame["status"] == "ok"]
     metric = summary["metric"]
     checks, failed = judge(folder)
     verdict = all(c.passed for c in checks) and not failed
@@ -262,16 +262,6 @@ def _blocks(folder: Path, worst_links: bool):
             yield "links", links
 
 
-_CSS = """
-body { font-family: sans-serif; font-size: 13px; margin: 1.5em; color: #222; }
-table { border-collapse: collapse; margin: 0.5em 0 1em 0; }
-th, td { border: 1px solid #bbb; padding: 2px 6px; text-align: left; }
-th { background: #eee; } td.pass { background: #dff3df; } td.fail { background: #f8d7d7; }
-h2 { border-top: 2px solid #888; padding-top: 0.5em; margin-top: 2em; }
-img { margin: 2px; border: 1px solid #ddd; }
-"""
-
-
 def write_report(folder, out) -> tuple[Path, Path]:
     """out/report.html (self-contained) and out/report.md (plots in
     out/plots/) of the sweep in `folder`; the links to the worst runs are
@@ -282,18 +272,15 @@ def write_report(folder, out) -> tuple[Path, Path]:
     base = "" if out.resolve() == folder.resolve() else str(folder.resolve()) + "/"
     e = html.escape
     title = f"harness sweep report: {_spec(folder)['case']}"
-    h, md = [f'<!DOCTYPE html>\n<html><head><meta charset="utf-8"><title>{e(title)}</title><style>{_CSS}</style></head><body>', f"<h1>{e(title)}</h1>"], [f"# {title}", ""]
+    h, md = [f'<!DOCTYPE html>\n<html><head><meta charset="utf-8"><title>{e(title)}</title><style>{CSS}</style></head><body>', f"<h1>{e(title)}</h1>"], [f"# {title}", ""]
     for kind, payload in _blocks(folder, True):
         if kind in ("h2", "h3", "p"):
             h.append(f"<{kind}>{e(payload)}</{kind}>")
             md += [("## " if kind == "h2" else "### " if kind == "h3" else "") + payload, ""]
         elif kind == "table":
             header, rows = payload
-            h.append("<table><tr>" + "".join(f"<th>{e(x)}</th>" for x in header) + "</tr>" + "".join(
-                "<tr>" + "".join(f"<td{'' if ok is None else ' class=pass' if ok else ' class=fail'}>{e(str(t))}</td>" for t, ok in row) + "</tr>"
-                for row in rows) + "</table>")
-            md += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-            md += ["| " + " | ".join(str(t).replace("|", "\\|") for t, _ in row) + " |" for row in rows] + [""]
+            h.append(html_table(header, rows))
+            md += [md_table(header, rows), ""]
         elif kind == "plot":
             key, ptitle, png = payload
             (out / "plots" / f"{key}.png").write_bytes(png)
