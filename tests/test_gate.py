@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 
 from harness.sinks.files import write_folder_manifest
+from projects import short_project
 
 pytestmark = pytest.mark.jsbsim  # these run JSBSim
 
@@ -28,12 +29,7 @@ def run_cli(*args):
 @pytest.fixture
 def project(tmp_path):
     """Two shipped cases, shortened to 2 s, in a scratch project."""
-    (tmp_path / "aircraft").symlink_to(ROOT / "aircraft")
-    (tmp_path / "cases").mkdir()
-    for name in ("nesc_atmos_01", "nesc_atmos_09"):
-        text = (ROOT / "cases" / f"{name}.toml").read_text().replace("duration_s = 30.0", "duration_s = 2.0")
-        (tmp_path / "cases" / f"{name}.toml").write_text(text)
-    return tmp_path
+    return short_project(tmp_path, ("nesc_atmos_01", "nesc_atmos_09"), 2.0)
 
 
 def test_gate_passes_and_writes_junit_and_the_report_of_the_same_flights(project):

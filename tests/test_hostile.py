@@ -711,7 +711,7 @@ def test_retest2_a_full_disk_is_one_line_and_no_manifest(project, capsys, monkey
 
     from harness.sinks import files
 
-    def full(frame, path):
+    def full(frame, path, provenance=None):
         raise OSError(errno.ENOSPC, "No space left on device", str(path))
 
     monkeypatch.setattr(files, "write_parquet", full)
@@ -737,7 +737,7 @@ def test_retest2_report_of_a_case_past_its_wall_time(project, capsys):
     path = _slow_gate_case(project, limit_s=1)
     out = project / "report"
     assert main(["report", str(path), "--out", str(out)]) == 1
-    assert "Not flown: case: exceeded its wall-time limit of 1 s" in (out / "report.md").read_text()
+    assert "fails: not flown: case: exceeded its wall-time limit of 1 s" in (out / "report.md").read_text()
 
 
 def test_retest2_folders_keep_to_their_kind(project, capsys):

@@ -25,7 +25,8 @@ from scipy.spatial.transform import Rotation  # noqa: E402
 from harness import engines  # noqa: E402
 from harness.models import rotations  # noqa: E402
 from harness.case import load_case  # noqa: E402
-from harness.sinks.recording import ENGINE_COLORS, LiveView, view  # noqa: E402
+from harness.sinks.palette import ENGINE_COLORS  # noqa: E402
+from harness.sinks.recording import LiveView, view  # noqa: E402
 from harness.sinks.recording import write_recording as _write_result  # noqa: E402
 from harness.vehicle import load_vehicle  # noqa: E402
 

@@ -3,6 +3,7 @@ two shipped cases shortened to 2 s."""
 
 from __future__ import annotations
 
+import hashlib
 import os
 import re
 import subprocess
@@ -11,10 +12,15 @@ from pathlib import Path
 
 import pytest
 
+from projects import short_project
+
 pytestmark = pytest.mark.jsbsim  # these run JSBSim
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = ("nesc_atmos_01", "nesc_atmos_09")
+# figures a case: its story (differences, flight, Euler angles), its same-point
+# models (gravitation, geodesy) and five against the NESC band
+PLOTS = 3 + 2 + 5
 
 
 def run_cli(*args):
@@ -23,12 +29,7 @@ def run_cli(*args):
 
 
 def _project(folder: Path) -> Path:
-    (folder / "aircraft").symlink_to(ROOT / "aircraft")
-    (folder / "cases").mkdir()
-    for name in CASES:
-        text = (ROOT / "cases" / f"{name}.toml").read_text().replace("duration_s = 30.0", "duration_s = 2.0")
-        (folder / "cases" / f"{name}.toml").write_text(text)
-    return folder
+    return short_project(folder, CASES, 2.0)
 
 
 @pytest.fixture(scope="module")
@@ -42,7 +43,7 @@ def report(tmp_path_factory):
 def _section(text: str, name: str) -> str:
     """The HTML of one case's section."""
     start = text.index(f'<h2 id="case-{name}">')
-    end = text.find("<h2 ", start + 1)
+    end = text.find("</section>", start + 1)
     return text[start:] if end < 0 else text[start:end]
 
 
@@ -51,10 +52,13 @@ def test_the_html_is_written_and_self_contained(report):
     assert proc.returncode == 0, proc.stdout + proc.stderr
     text = (out / "report.html").read_text()
     assert 'src="http' not in text and "<script src" not in text and "<link" not in text
-    assert "url(" not in text  # no external CSS resources either
+    style = text[text.index("<style>"):text.index("</style>")]
+    assert "url(" not in style and "@import" not in style  # no external CSS resources either (the browser test sees every request)
     sources = re.findall(r'<img [^>]*src="([^"]*)"', text)
-    assert len(sources) == (7 + 5) * len(CASES)  # seven figures per case, five against the NESC band
+    assert len(sources) == PLOTS * len(CASES)
     assert all(s.startswith("data:image/png;base64,") for s in sources)
+    # the zoomable differences: plotly.js inlined once, one figure a case
+    assert text.count("<script>") == 1 + len(CASES) and text.count('Plotly.newPlot("interactive-case-') == len(CASES)
 
 
 def test_the_summary_table_names_both_cases(report):
@@ -63,8 +67,38 @@ def test_the_summary_table_names_both_cases(report):
     summary = text[text.index('<table class="summary">'):]
     summary = summary[: summary.index("</table>")]
     for name in CASES:
-        assert f"<td>{name}</td>" in summary
+        assert f'<td><a href="#case-{name}">{name}</a></td>' in summary
     assert "all 6 tolerances pass" in summary and "inside the band nesc: afrc " in summary
+
+
+def test_the_verdict_comes_first_and_the_band_does_not_contradict_the_gate(report):
+    _, out = report
+    text = (out / "report.html").read_text()
+    banner = text[text.index('<div class="banner'):]
+    assert text.index('<div class="banner') < text.index('<h2 id="summary">')
+    assert banner.startswith('<div class="banner pass" id="verdict"><strong>2 of 2 cases pass</strong>')
+    # the band is shown, not judged: a quantity outside it is a warning beside a passing gate, never a red cell
+    summary = text[text.index('<table class="summary">'):]
+    summary = summary[: summary.index("</table>")]
+    assert 'class="fail"' not in summary
+    for row in re.findall(r"<tr>.*?</tr>", summary)[1:]:
+        band = re.findall(r"<td( class=\"(\w+)\")?>([^<]*)</td>", row)[-1]
+        assert band[1] in ("pass", "warn") and ("(shown, not a tolerance)" in band[2]) == (band[1] == "warn"), row
+
+
+def test_the_evidence_is_collapsed_and_the_provenance_is_last(report):
+    _, out = report
+    text = (out / "report.html").read_text()
+    for name in CASES:
+        section = _section(text, name)
+        assert section.index("Verifies:") < section.index('class="verdict pass"') < section.index("interactive-case-") < section.index("<details>")
+        summaries = re.findall(r"<details><summary>([^<]*)</summary>", section)
+        assert summaries[:3] == ["Engines and settings", "t = 0 identity (afrc - jsbsim)", "Metrics per pair"], summaries
+    provenance = text[text.index('<h2 id="provenance">'):]
+    for name in CASES:
+        digest = hashlib.sha256((out.parent / "cases" / f"{name}.toml").read_bytes()).hexdigest()
+        assert f"<td>{name}</td>" in provenance and f"<td>{digest}</td>" in provenance
+    assert "<td>version_jsbsim</td>" in provenance
 
 
 def test_each_case_has_its_identity_metrics_and_settings(report):
@@ -86,7 +120,7 @@ def test_a_band_table_for_case_1(report):
     assert "Against the band nesc (NESC SIMs 04, 05, 06)" in section
     assert "<th>afrc: quantity</th><th>band spread</th><th>floor</th><th>distance from median</th><th>ratio</th>" in section
     assert "<th>vs sim04</th>" in section and "<td>altitude_ft</td>" in section
-    assert "over the case&#x27;s output times, 0 to 2 s" in section
+    assert "over the case&#39;s output times, 0 to 2 s" in section
     assert "sim05 (NESC SIM 05): time float32 stamps of a 0.1 s grid, snapped to it." in section
 
 
@@ -97,7 +131,7 @@ def test_the_markdown_has_the_same_sections_and_its_plots(report):
     assert md.count("### t = 0 identity") == len(CASES) and "| afrc-jsbsim: quantity |" in md
     assert "### Against the band nesc" in md and "| afrc: quantity | band spread | floor | distance from median | ratio |" in md
     links = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md)
-    assert len(links) == (7 + 5) * len(CASES)
+    assert len(links) == PLOTS * len(CASES)
     for link in links:
         assert link.startswith("plots/") and (out / link).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
@@ -135,3 +169,89 @@ def test_an_entry_case_shows_heating_and_loads(tmp_path):
     peaks = {engine: float(v) for engine, v in rows}
     assert 10.0 < peaks["flightpath"] < 200.0 and peaks["flightpath"] == peaks["reference"]
     assert "t = 0 identity" in section and "does not fly both afrc and jsbsim" in section
+
+
+# --------------------------------------------------------------------------
+# The report in a real browser: Debian's chromium driven by Playwright (no
+# browser download; .ci/run installs chromium and sets HARNESS_BROWSER_REQUIRED,
+# so in CI a missing browser fails instead of skipping).
+
+BROWSER_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                "--no-first-run", "--disable-quic"]  # fmt: skip  (this machine's closed network: no background connections)
+
+
+@pytest.fixture(scope="module")
+def page(report):
+    import shutil
+
+    executable = os.environ.get("HARNESS_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
+    if executable is None:
+        if os.environ.get("HARNESS_BROWSER_REQUIRED"):
+            pytest.fail("no chromium on PATH, and HARNESS_BROWSER_REQUIRED is set")
+        pytest.skip("no chromium on PATH (Debian: apt-get install chromium); .ci/run installs it")
+    sync_api = pytest.importorskip("playwright.sync_api")
+    _, out = report
+    errors = []
+    with sync_api.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=executable, args=BROWSER_ARGS)
+        tab = browser.new_page(viewport={"width": 1400, "height": 1000})
+        tab.on("console", lambda m: errors.append(f"console {m.type}: {m.text}") if m.type in ("error", "warning") else None)
+        tab.on("pageerror", lambda e: errors.append(f"page error: {e}"))
+        tab.on("requestfailed", lambda r: errors.append(f"request failed: {r.url}"))
+        # self-contained: the page asks for nothing but itself and its data: URIs
+        tab.on("request", lambda r: None if r.url.startswith(("file://", "data:")) else errors.append(f"request: {r.url}"))
+        tab.goto((out / "report.html").as_uri(), wait_until="load")
+        tab.wait_for_function(f"document.querySelectorAll('.js-plotly-plot').length === {len(CASES)}", timeout=30_000)
+        yield tab, errors, out
+        browser.close()
+
+
+def test_the_report_renders_in_a_browser_without_errors(page):
+    tab, errors, out = page
+    assert errors == []
+    shot = out / "screenshot.png"
+    tab.screenshot(path=str(shot))
+    import matplotlib.image
+
+    pixels = matplotlib.image.imread(shot)
+    assert pixels.shape[:2] == (1000, 1400) and float(pixels[..., :3].std()) > 0.05  # a page drawn, not a blank one
+    # what a reader sees first: the title, then the verdict banner, above the fold
+    top = tab.evaluate("document.getElementById('verdict').getBoundingClientRect().top")
+    assert 0 < top < 300
+    assert tab.inner_text("#verdict").startswith("2 of 2 cases pass")
+
+
+def test_every_plot_is_drawn_and_every_link_resolves(page):
+    tab, _, _ = page
+    images = tab.evaluate("[...document.images].map(i => [i.complete, i.naturalWidth, i.naturalHeight])")
+    assert len(images) == PLOTS * len(CASES) and all(done and w > 200 and h > 100 for done, w, h in images), images
+    # each interactive figure drew one trace per pair and quantity, as SVG
+    traces = tab.evaluate("[...document.querySelectorAll('.js-plotly-plot')].map(d => [d.data.length, d.querySelectorAll('g.trace').length])")
+    assert all(n > 0 and drawn == n for n, drawn in traces), traces
+    links = tab.evaluate("[...document.querySelectorAll('a[href]')].map(a => a.getAttribute('href'))")
+    assert len(links) >= 2 * len(CASES) + 2
+    missing = tab.evaluate("[...document.querySelectorAll('a[href^=\"#\"]')].map(a => a.getAttribute('href').slice(1)).filter(id => !document.getElementById(id))")
+    assert missing == [] and all(h.startswith("#") for h in links)  # self-contained: no link leaves the page
+    # the evidence is collapsed until asked for
+    assert tab.evaluate("document.querySelectorAll('details[open]').length") == 0
+    assert tab.evaluate("document.querySelectorAll('details').length") >= 5 * len(CASES)
+
+
+def test_a_summary_link_scrolls_to_its_case_and_a_drag_zooms_its_differences(page):
+    tab, _, _ = page
+    name = CASES[1]
+    tab.click(f"table.summary a[href='#case-{name}']")
+    tab.wait_for_function(f"Math.abs(document.getElementById('case-{name}').getBoundingClientRect().top) < 5")
+    div = f"#interactive-case-{name}"
+    before = tab.evaluate(f"document.querySelector('{div}')._fullLayout.xaxis.range.slice()")
+    box = tab.locator(f"{div} .nsewdrag").first.bounding_box()
+    y = box["y"] + box["height"] / 2
+    tab.mouse.move(box["x"] + 0.2 * box["width"], y)
+    tab.mouse.down()
+    tab.mouse.move(box["x"] + 0.5 * box["width"], y + 2, steps=8)
+    tab.mouse.up()
+    tab.wait_for_function(f"document.querySelector('{div}')._fullLayout.xaxis.range[1] < {before[1]} * 0.9")
+    after = tab.evaluate(f"document.querySelector('{div}')._fullLayout.xaxis.range")
+    # the box dragged over 20-50 % of the axis is what the axis now spans
+    span = before[1] - before[0]
+    assert after[0] == pytest.approx(before[0] + 0.2 * span, abs=0.03 * span) and after[1] == pytest.approx(before[0] + 0.5 * span, abs=0.03 * span)

@@ -24,6 +24,7 @@ class Engine:
     streams_rows: bool  # hands its rows to a live viewer while it flies (harness.engines.common.RowStream)
     step: str  # "fixed" (the case's dt_s) or "adaptive" (error-controlled)
     color_rgb: tuple[int, int, int]  # one fixed colour in every plot and recording
+    line: tuple[str, float] = ("-", 1.4)  # matplotlib style and width in points, drawn in registry order (harness.sinks.palette)
     judge: int | None = None  # as the second of a pair (a - judge): its rank in the pair order; None: never
     compared_with: tuple[str, ...] = ()  # the judges this engine is compared with, when both fly
     settings: Callable[[object], str] = lambda case: ""  # its integrator settings in a case, for the report
@@ -47,18 +48,18 @@ ENGINES: dict[str, Engine] = {
     e.name: e
     for e in (
         Engine("afrc", "harness.engines.afrc:run_afrc", "NASA/TP-2016-218956, the TP's modified RK2",
-               attitude=True, point_mass=False, streams_rows=True, step="fixed", color_rgb=(31, 119, 180),
+               attitude=True, point_mass=False, streams_rows=True, step="fixed", color_rgb=(31, 119, 180), line=("-", 3.0),
                compared_with=("jsbsim", "reference", "flightpath"),
                settings=lambda case: f"TP method {case.integrators.afrc_method}"),
         Engine("reference", "harness.engines.reference:run_reference", "ECI Cartesian truth, scipy DOP853",
-               attitude=True, point_mass=True, streams_rows=True, step="adaptive", color_rgb=(44, 160, 44), judge=1,
+               attitude=True, point_mass=True, streams_rows=True, step="adaptive", color_rgb=(44, 160, 44), line=("-", 1.9), judge=1,
                settings=lambda case: f"scipy DOP853, rtol {case.integrators.reference_rtol:g}, atol {case.integrators.reference_atol_ft:g} ft"),
         Engine("jsbsim", "harness.engines.jsbsim:run_jsbsim", "JSBSim 1.3 in a child process",
-               attitude=True, point_mass=False, streams_rows=False, step="fixed", color_rgb=(255, 127, 14), judge=0,
+               attitude=True, point_mass=False, streams_rows=False, step="fixed", color_rgb=(255, 127, 14), line=("--", 1.4), judge=0,
                compared_with=("reference", "flightpath"), starter="harness.engines.jsbsim:start_jsbsim",
                settings=lambda case: ", ".join(f"{k} {v}" for k, v in case.integrators.jsbsim.items())),
         Engine("flightpath", "harness.engines.flightpath:run_flightpath", "point-mass flight-path equations, RK4",
-               attitude=False, point_mass=True, streams_rows=True, step="fixed", color_rgb=(148, 103, 189), judge=2,
+               attitude=False, point_mass=True, streams_rows=True, step="fixed", color_rgb=(148, 103, 189), line=(":", 1.4), judge=2,
                compared_with=("reference",), settings=lambda case: f"RK4 at dt {case.dt_s:g} s"),
     )
 }  # fmt: skip

@@ -36,7 +36,8 @@ that are compared are float64 `Scalars`; the 3D scenes are float32 (Rerun's
 precision for geometry), for pictures only.
 
 Series are named after the engine (or pair, or model group) and the
-component; each engine has one fixed hue (`ENGINE_COLORS`), components of
+component; each engine has one fixed hue and each pair another (harness.sinks.palette, the
+report's), components of
 a vector are shades of it.  The recording carries the case and the caller's
 provenance (file hashes, versions, revision) as recording properties, and a
 default blueprint: per quantity group the engines overlaid beside the
@@ -48,7 +49,6 @@ run to a viewer while it goes (`harness run --spawn`).
 
 from __future__ import annotations
 
-import hashlib
 import math
 import os
 import re
@@ -65,8 +65,8 @@ import numpy as np
 import pandas as pd
 
 from harness.compare import band as bands
-from harness.engines import ENGINES
 from harness.models import rotations
+from harness.sinks.palette import MODEL_COLOR, engine_color, pair_color, shades
 from harness.models.units import RAD_PER_DEG
 
 APPLICATION_ID = "harness"
@@ -74,12 +74,6 @@ TIMELINE = "sim_time"
 VIEWER_PORT = 9876  # Rerun's default gRPC port
 VIEWER_BIND = "127.0.0.1"  # the viewer's own default, 0.0.0.0, serves the recording to every network the machine is on
 
-# Fixed colour (RGB) per engine name, the same in every view (the registry's,
-# matplotlib's tab10 order).  Unknown names get a colour of _EXTRA_COLORS chosen by a hash
-# of the name, so it is stable across runs and processes.
-ENGINE_COLORS = {name: engine.color_rgb for name, engine in ENGINES.items()}
-_EXTRA_COLORS = ((214, 39, 40), (140, 86, 75), (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207))
-MODEL_COLOR = (148, 103, 189)
 
 # Component suffixes that make a vector entity, each set in its order.  A base
 # whose suffixes fit no single set (or that is also a column itself) stays as
@@ -173,31 +167,6 @@ def entity_path(*parts: str) -> str:
     return "/" + "/".join(rr.escape_entity_path_part(str(p)) for p in parts)
 
 
-def engine_color(name: str) -> tuple[int, int, int]:
-    if name in ENGINE_COLORS:
-        return ENGINE_COLORS[name]
-    digest = hashlib.sha256(name.encode()).digest()
-    return _EXTRA_COLORS[digest[0] % len(_EXTRA_COLORS)]
-
-
-def pair_color(pair: str) -> tuple[int, int, int]:
-    """The mean of the two engines' colours of "a-b" (any other name: its own)."""
-    a, sep, b = pair.partition("-")
-    if not sep:
-        return engine_color(pair)
-    ca, cb = engine_color(a), engine_color(b)
-    return tuple((x + y) // 2 for x, y in zip(ca, cb))
-
-
-def shades(rgb, n: int) -> list[tuple[int, int, int]]:
-    """n shades of one hue: the colour itself first, then lighter and darker."""
-    mixes = (0.0, 0.55, -0.55, 0.8, -0.8, 0.3, -0.3)
-    out = []
-    for i in range(n):
-        f = mixes[i % len(mixes)]
-        target = 255 if f > 0 else 0
-        out.append(tuple(int(round(c + abs(f) * (target - c))) for c in rgb))
-    return out
 
 
 def time_ns(times) -> np.ndarray:

@@ -1,19 +1,30 @@
 """The human-readable report of a set of cases: `harness report CASE|FOLDER...
---out DIR` writes DIR/report.html (self-contained: every plot embedded as a
-base64 PNG, no external file or URL) and DIR/report.md (the same content,
-the plots as PNG files in DIR/plots/).
+--out DIR` writes DIR/report.html (self-contained: every plot embedded, the
+interactive ones with plotly.js inlined; no external file or URL) and
+DIR/report.md (the same content, the plots as PNG files in DIR/plots/),
+both from the Jinja2 templates in harness/sinks/templates/.
 
-Per case (a harness.pipeline.Result; `section` draws it, in the worker
-process that flew it): what it verifies, the engines and their settings,
-the t = 0 identity table (harness.compare.identity), the metrics of every
-engine pair (harness.compare) with the case's tolerances judged
-(harness.compare.tolerances), each engine against the case's [band] of
-recorded engines (harness.compare.band: the NESC SIMs of the NESC cases),
-and plots: the engines overlaid (altitude, ground track, Euler angles), the
-differences (position and attitude per pair, same-point gravity models,
-same-point geodesy methods) and, with a band, each quantity and its
-difference from the band's median with the band shaded.  A summary table
-heads the report, one row per case.
+What a reader sees, in order: the verdict banner (how many cases pass, and
+each failure with its reason, linked); the summary table, one row per case
+linking to its section; per case its story (what it verifies, its verdict,
+the differences of every pair on log scales, zoomable in the HTML, and the
+engines overlaid: the flight, the Euler angles), then the evidence behind
+it in collapsed sections: the engines and their settings, the t = 0 identity
+table (harness.compare.identity), the metrics of every engine pair
+(harness.compare) with the case's tolerances judged
+(harness.compare.tolerances), the recorded engines, each engine against the
+case's [band] of recorded engines (harness.compare.band: the NESC SIMs of
+the NESC cases) with its plots, and the same-point model plots; last the
+provenance of every case (file hashes, versions, git revision).  Plots:
+harness.sinks.plots; colours: harness.sinks.palette.
+
+Content is plain data: a case's section (`section`, drawn in the worker
+process that flew it) and (kind, payload) blocks: ("h2"|"h3"|"p", text),
+("table", (caption, header, rows)) with rows of (text, verdict) cells
+(verdict True, False, "warn" or None) or (text, verdict, link),
+("plot", (key, title, png)), ("links", [(text, [(label, href)])]).  The
+sweep report (harness.sinks.sweep) renders its blocks with the same
+templates.
 
 A bad case file is one line on stderr naming the file (exit 2); the other
 cases are still reported.
@@ -22,20 +33,21 @@ cases are still reported.
 from __future__ import annotations
 
 import base64
-import html
-import io
 import math
 import time
+from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
 
 from harness.compare import identity
 from harness.engines import ENGINES
+from harness.sinks import plots as figures
 from harness.sinks.files import atomic_write
 
-_FIG = (6.0, 3.0)  # inches; small, to keep the report light
-_DPI = 80
+# The plots of a case's story (in this order), and those of its details.
+STORY_PLOTS = ("differences", "flight", "euler", "entry")
+MODEL_PLOTS = ("gravity_models", "geodesy")
 
 
 # --------------------------------------------------------------------------
@@ -76,63 +88,6 @@ def _band_section(result) -> dict | None:
             "span_s": float(result.band["time"].iloc[-1]),
             "labels": {n: rec.label for n, rec in result.recordings.items()}}
 
-
-# The band's plots: per figure the quantities, drawn when the band has them.
-BAND_FIGURES = (
-    ("altitude", ("altitude_ft",)),
-    ("velocity", ("velocity_ned_fps_N", "velocity_ned_fps_E", "velocity_ned_fps_D")),
-    ("attitude", ("euler_deg_Roll", "euler_deg_Pitch", "euler_deg_Yaw")),
-    ("rates", ("rates_deg_s_Roll", "rates_deg_s_Pitch", "rates_deg_s_Yaw")),
-    ("air data", ("mach", "dynamic_pressure_psf")),
-)
-
-
-def _band_plots(result) -> list[tuple[str, str, bytes]]:
-    """Per figure of BAND_FIGURES: the quantity of every engine and member
-    (top) and its difference from the band's median (bottom), the band
-    shaded."""
-    import matplotlib.pyplot as plt
-
-    from harness.compare import band as bands
-
-    case = result.case
-    if case.band is None or result.band is None or not result.frames:
-        return []
-    name, members = case.band.name, case.band.members
-    lower, upper = bands.about_median(result.band)
-    t = result.band["time"].to_numpy()
-    plots = []
-    for key, quantities in BAND_FIGURES:
-        present = [q for q in quantities if q in lower.columns]
-        if not present:
-            continue
-        fig, axes = plt.subplots(2, len(present), figsize=(3.2 * len(present) + 1.0, 5.0), squeeze=False)
-        for j, q in enumerate(present):
-            column = bands.BAND_QUANTITIES[q]
-            top, bottom = axes[0][j], axes[1][j]
-            top.fill_between(t, result.band[f"{column}/min"], result.band[f"{column}/max"], color="0.8", label=f"band {name}")
-            bottom.fill_between(t, lower[q], upper[q], color="0.8", label=f"band {name}")
-            for m in members:
-                frame = result.recorded[m]
-                if column in frame.columns:
-                    top.plot(t, frame[column], lw=0.8, ls=":", label=m)
-                    bottom.plot(t, bands.from_median(frame[column], result.band, column), lw=0.8, ls=":", label=m)
-            for e, frame in result.frames.items():
-                top.plot(frame["time"], frame[column], lw=1, label=e)
-                if q in result.differences.get(f"{e}-{name}", {}):
-                    d = result.differences[f"{e}-{name}"]
-                    bottom.plot(d["time"], d[q], lw=1, label=e)
-            top.set(title=column, xlabel="")
-            bottom.set(title=f"{q}: minus the {name} median", xlabel="time, s")
-            for ax in (top, bottom):
-                ax.title.set_fontsize(8)
-                ax.tick_params(labelsize=7)
-                ax.grid(True, alpha=0.3)
-        axes[0][0].legend(fontsize=6)
-        plots.append((f"band_{key.replace(' ', '_')}", f"Against the band {name}: {key}", png(fig)))
-    return plots
-
-
 HEAT_RATE = "heatRateChapman_BTU_ft2_s"
 
 
@@ -155,114 +110,20 @@ def _entry_rows(frames) -> list[dict]:
         })
     return rows
 
-
-def png(fig) -> bytes:
-    import matplotlib.pyplot as plt
-
-    buf = io.BytesIO()
-    fig.tight_layout()
-    fig.savefig(buf, format="png", dpi=_DPI)
-    plt.close(fig)
-    return buf.getvalue()
-
-
-def _positive(v):
-    v = np.abs(np.asarray(v, dtype=float))
-    return np.where(v > 0.0, v, np.nan)  # zeros cannot be drawn on a log scale
-
-
-def _log_lines(title, ylabel, series):
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=_FIG)
-    drawn = False
-    for label, t, v in series:
-        v = _positive(v)
-        if np.isfinite(v).any():
-            ax.plot(t, v, label=label, lw=1)
-            drawn = True
-    if drawn:
-        ax.set_yscale("log")
-        ax.legend(fontsize=7)
-    else:
-        ax.text(0.5, 0.5, "identically zero", ha="center", va="center", transform=ax.transAxes)
-    ax.set(title=title, xlabel="time, s", ylabel=ylabel)
-    ax.title.set_fontsize(9)
-    ax.grid(True, alpha=0.3)
-    return png(fig)
-
-
-def _plots(frames, differences, model) -> list[tuple[str, str, bytes]]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    plots = []
-    if frames:
-        fig, ax = plt.subplots(figsize=_FIG)
-        for name, f in frames.items():
-            ax.plot(f["time"], f["altitudeMsl_ft"], label=name, lw=1)
-        ax.set(title="Altitude above the ellipsoid", xlabel="time, s", ylabel="ft")
-        ax.legend(fontsize=7), ax.grid(True, alpha=0.3)
-        plots.append(("altitude", "Engines overlaid: altitude vs time", png(fig)))
-        fig, ax = plt.subplots(figsize=_FIG)
-        for name, f in frames.items():
-            ax.plot(f["longitude_deg"], f["latitude_deg"], label=name, lw=1)
-        ax.set(title="Ground track", xlabel="longitude, deg", ylabel="geodetic latitude, deg")
-        ax.ticklabel_format(useOffset=False)
-        ax.legend(fontsize=7), ax.grid(True, alpha=0.3)
-        plots.append(("ground_track", "Engines overlaid: ground track", png(fig)))
-        fig, axes = plt.subplots(1, 3, figsize=(9.0, 3.0))
-        for ax, axis in zip(axes, ("Roll", "Pitch", "Yaw")):
-            for name, f in frames.items():
-                ax.plot(f["time"], f[f"eulerAngle_deg_{axis}"], label=name, lw=1)
-            ax.set(title=f"{axis} (NED), deg", xlabel="time, s")
-            ax.title.set_fontsize(9)
-            ax.grid(True, alpha=0.3)
-        axes[0].legend(fontsize=7)
-        plots.append(("euler", "Engines overlaid: Euler angles vs time", png(fig)))
-    entry_frames = {name: f for name, f in frames.items() if HEAT_RATE in f.columns}
-    if entry_frames:
-        fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.0))
-        for name, f in entry_frames.items():
-            axes[0].plot(f["time"], f[HEAT_RATE], label=name, lw=1)
-            for kind, style in (("total", "-"), ("axial", "--"), ("normal", ":")):
-                axes[1].plot(f["time"], f[f"loadFactor_{kind}"], style, label=f"{name} {kind}", lw=1)
-        axes[0].set(title="Chapman stagnation-point heat rate", xlabel="time, s", ylabel="BTU/(ft^2 s)")
-        axes[1].set(title="load factors (W = m g0)", xlabel="time, s", ylabel="g")
-        for ax in axes:
-            ax.title.set_fontsize(9)
-            ax.legend(fontsize=7), ax.grid(True, alpha=0.3)
-        plots.append(("entry", "Entry: heat rate and load factors", png(fig)))
-    if differences:
-        for key, column, title, label, unit in (("position_error", "position_error_ft", "Position error per pair", "|position difference|", "ft"),
-                                                ("attitude_error", "attitude_error_rad", "Attitude error per pair", "attitude difference (rotation angle)", "rad")):
-            series = [(p, d["time"], d[column]) for p, d in differences.items() if column in d.columns]  # a recorded file may not have it
-            if series:
-                plots.append((key, title, _log_lines(label, unit, series)))
-    if model is not None:
-        cols = [c for c in model.columns if c.startswith("gravity/") and c.endswith("_ftps2") and "_ecef_" not in c]
-        plots.append(("gravity_models", "Same-point gravity model differences", _log_lines("same-point gravitation differences", "ft/s^2", [(c[len("gravity/"):-len("_ftps2")], model["time"], model[c]) for c in cols])))
-        import matplotlib.pyplot as plt
-
-        fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.0))
-        for ax, suffix, unit in ((axes[0], "_lat_error_rad", "latitude error, rad"), (axes[1], "_alt_error_ft", "altitude error, ft")):
-            drawn = False
-            for c in model.columns:
-                if c.startswith("geodesy/") and c.endswith(suffix):
-                    v = _positive(model[c])
-                    if np.isfinite(v).any():
-                        ax.plot(model["time"], v, label=c[len("geodesy/"):-len(suffix)], lw=1)
-                        drawn = True
-            if drawn:
-                ax.set_yscale("log")
-                ax.legend(fontsize=7)
-            ax.set(title=f"geodesy vs the oracle: {unit}", xlabel="time, s")
-            ax.title.set_fontsize(9)
-            ax.grid(True, alpha=0.3)
-        plots.append(("geodesy", "Same-point geodesy errors (vs the bisection oracle)", png(fig)))
-    return plots
+def _plots(result) -> list[tuple[str, str, bytes]]:
+    band = (*result.case.band.members, result.case.band.name) if result.case.band is not None else ()
+    differences = {p: d for p, d in result.differences.items() if p.partition("-")[2] not in band}
+    frames = result.frames
+    drawn = [
+        ("differences", "How far apart each pair is: position, altitude and attitude differences", figures.differences_png(differences) if differences else None),
+        ("flight", "The engines overlaid: altitude, airspeed, Mach, angle of attack, dynamic pressure, ground track", figures.flight_png(frames)),
+        ("euler", "The engines overlaid: Euler angles", figures.euler_png(frames)),
+        ("entry", "Entry: heat rate and load factors", figures.entry_png(frames, HEAT_RATE)),
+    ]
+    if result.model is not None:
+        drawn += [("gravity_models", "Same-point gravitation differences", figures.gravity_png(result.model)),
+                  ("geodesy", "Same-point geodesy errors (against the bisection oracle)", figures.geodesy_png(result.model))]
+    return [p for p in drawn if p[2] is not None] + figures.band_pngs(result)
 
 
 def section(result) -> dict:
@@ -287,9 +148,10 @@ def section(result) -> dict:
                       "ignored": list(rec.ignored), "resolution": rec.resolution} for n, rec in result.recordings.items()]
     r["band"] = _band_section(result)
     r["entry"] = _entry_rows(frames)
+    r["plots"] = _plots(result)
     band = (*case.band.members, case.band.name) if case.band is not None else ()
-    r["plots"] = _plots(frames, {p: d for p, d in result.differences.items() if p.partition("-")[2] not in band}, result.model)
-    r["plots"] += _band_plots(result)
+    r["interactive"] = figures.differences_plotly({p: d for p, d in result.differences.items() if p.partition("-")[2] not in band})
+    r["provenance"] = dict(result.provenance)
     r["seconds"] = result.seconds + time.perf_counter() - t0
     return r
 
@@ -319,7 +181,6 @@ def gate_verdict(r) -> tuple[bool | None, str]:
 
 
 def identity_verdict(r) -> tuple[bool | None, str]:
-
     rows = r.get("identity")
     if rows is None:
         return None, "n/a (needs afrc and jsbsim)"
@@ -340,7 +201,8 @@ def band_verdict(r) -> tuple[bool | None, str]:
         inside = sum(m["band_ratio"] <= 1.0 for m in judged)
         ok &= inside == len(judged)
         parts.append(f"{engine} {inside}/{len(judged)}")
-    return ok, f"inside the band {b['name']}: " + ", ".join(parts)
+    # shown, not judged: the case's tolerances on its band pairs are the gate's (gate_verdict)
+    return (True if ok else "warn"), f"inside the band {b['name']}: " + ", ".join(parts) + ("" if ok else " (shown, not a tolerance)")
 
 
 def _worst(r, quantity):
@@ -354,35 +216,107 @@ def _g(x, digits=3):
     return "n/a" if math.isnan(x) else f"{x:.{digits}g}"  # NaN: a quantity one engine has not got
 
 
+def case_verdict(r) -> tuple[bool | None, str]:
+    """The one verdict of a case: it fails on unusable input, an engine's
+    failure, a failed tolerance or a failed identity check; it passes when
+    its tolerances were judged and every one holds; otherwise (no
+    tolerances) it is not judged."""
+    if r.get("bad_input"):
+        return False, f"unusable input: {r['error']}"
+    if "settings" not in r:  # it never came back: past its wall-time limit, or its worker died
+        return False, f"not flown: {r['error']}"
+    g, i = gate_verdict(r), identity_verdict(r)
+    why = [text for ok, text in (g, i) if ok is False]
+    if r.get("error"):
+        why.insert(0, f"engine failed: {r['error']}")
+    if why:
+        return False, "; ".join(why)
+    if g[0] is None:
+        return None, f"not judged: {g[1]}"
+    return True, g[1] + ("" if i[0] is None else "; t = 0 identity holds")
+
+
+
 # --------------------------------------------------------------------------
-# Content as (kind, payload) blocks, rendered to HTML and to markdown
+# The view: the banner, the summary, each case's story and details
+
+
+def _anchor(name):
+    return "case-" + "".join(c if c.isalnum() or c in "-_" else "-" for c in name)
+
+
+def _banner(results) -> dict:
+    verdicts = [(r, case_verdict(r)) for r in results]
+    failed = [{"name": r["name"], "anchor": _anchor(r["name"]), "why": why} for r, (ok, why) in verdicts if ok is False]
+    unjudged = [{"name": r["name"], "anchor": _anchor(r["name"]), "why": why} for r, (ok, why) in verdicts if ok is None]
+    passed = sum(ok is True for _, (ok, _) in verdicts)
+    n = len(results)
+    headline = (f"{passed} of {n} cases pass" + (f", {len(failed)} fail" if failed else "")
+                + (f", {len(unjudged)} not judged (no tolerances)" if unjudged else ""))
+    return {"ok": False if failed else (True if passed == n else None), "headline": headline, "failed": failed, "unjudged": unjudged}
 
 
 def _summary(results):
-    header = ["case", "title", "engines", "gate", "t=0 identity", "afrc-jsbsim max position, ft", "afrc-jsbsim max attitude, rad", "band"]
+    header = ["case", "verdict", "title", "engines", "gate", "t=0 identity", "afrc-jsbsim max position, ft", "afrc-jsbsim max attitude, rad", "band"]
     rows = []
     for r in results:
-        if r.get("bad_input"):
-            rows.append([(r["name"], None), (f"unusable input: {r['error']}", False), ("", None), ("", None), ("", None), ("", None), ("", None), ("", None)])
+        link = "#" + _anchor(r["name"])
+        v = case_verdict(r)
+        verdict = ("pass" if v[0] else "FAIL" if v[0] is False else "not judged", v[0])
+        if r.get("bad_input") or "settings" not in r:
+            rows.append([(r["name"], None, link), (v[1], False), *[("", None)] * 7])
             continue
         g, i, n = gate_verdict(r), identity_verdict(r), band_verdict(r)
-        if r.get("error"):
-            g = (False, f"{g[1]}; engine failed: {r['error']}")
-        rows.append([(r["name"], None), (r.get("title", ""), None), (", ".join(r.get("engines", [])), None), (g[1], g[0]), (i[1], i[0]), (_g(_worst(r, "position_error_ft")), None), (_g(_worst(r, "attitude_error_rad")), None), (n[1], n[0])])
+        rows.append([(r["name"], None, link), verdict, (r.get("title", ""), None), (", ".join(r.get("engines", [])), None), (g[1], g[0]), (i[1], i[0]),
+                     (_g(_worst(r, "position_error_ft")), None), (_g(_worst(r, "attitude_error_rad")), None), (n[1], n[0])])  # fmt: skip
     return header, rows
 
 
-def _case_blocks(r):
-    """[(kind, payload)]: ("h3", text), ("p", text), ("table", (caption, header, rows)), ("plot", (key, title, png))."""
+def _groups(blocks) -> list[tuple[str, list]]:
+    """Blocks split at each ("h3", title): [(title, blocks)]."""
     out = []
-    if r.get("bad_input"):
-        return [("p", f"Unusable input: {r['error']}")]
-    if "settings" not in r:  # it never came back: past its wall-time limit, or its worker died
-        return [("p", f"Not flown: {r['error']}")]
+    for kind, payload in blocks:
+        if kind == "h3":
+            out.append((payload, []))
+        elif out:
+            out[-1][1].append((kind, payload))
+    return out
+
+
+def _case_view(r) -> dict:
+    ok, why = case_verdict(r)
+    intro, story = [], []
+    if "settings" in r:
+        intro.append(("p", f"{r.get('title', '')}.  Verifies: {', '.join(r['verifies'])}."))
+        if r.get("error"):
+            intro.append(("p", f"Engine failure: {r['error']} (the other engines are reported)."))
+        story += [("plot", p) for key in STORY_PLOTS for p in r.get("plots", ()) if p[0] == key]
+    details = _groups(_detail_blocks(r))
+    if r.get("explain"):
+        story += explain_blocks(r["explain"])
+    return {"name": r["name"], "anchor": _anchor(r["name"]), "verdict": (ok, why), "intro": intro, "story": story, "details": details,
+            "interactive": r.get("interactive")}
+
+
+def _provenance(results) -> dict:
+    """What every case shares (versions, revision) once; the files per case."""
+    provenances = [r["provenance"] for r in results if r.get("provenance")]
+    keys = sorted({k for p in provenances for k in p if k.startswith("version_") or k in ("git_revision", "python")})
+    common = [(k, provenances[0][k]) for k in keys if provenances and all(p.get(k) == provenances[0].get(k) for p in provenances)]
+    varying = [k for k in keys if k not in dict(common)]
+    header = ["case", "case file", "sha256", "aircraft file", "sha256", *varying]
+    rows = [[(p.get("case", ""), None), (p.get("case_file", ""), None), (p.get("case_file_sha256", ""), None), (p.get("aircraft_file", ""), None),
+             (p.get("aircraft_file_sha256", ""), None), *((p.get(k, ""), None) for k in varying)] for p in provenances]  # fmt: skip
+    return {"common": [[(k, None), (v, None)] for k, v in common], "header": header, "rows": rows}
+
+def _detail_blocks(r):
+    """The tables behind a case's verdict and its other plots, each group
+    headed by an ("h3", title) block: [(kind, payload)] as in the module's
+    docstring."""
+    out = []
+    if "settings" not in r:
+        return out
     s = r["settings"]
-    out.append(("p", f"{r.get('title', '')}.  Verifies: {', '.join(r['verifies'])}."))
-    if r.get("error"):
-        out.append(("p", f"Engine failure: {r['error']} (the other engines are reported)."))
     out.append(("h3", "Engines and settings"))
     rows = [[(k, None), (v, None)] for k, v in s["integrators"].items()]
     out.append(("table", ("Integrators", ["engine", "integrators"], rows)))
@@ -458,6 +392,7 @@ def _case_blocks(r):
             for c in r.get("checks", []):
                 if c.pair == pair:
                     out.append(("p", f"Tolerance {c.name} ({c.quantity} {c.metric} <= {c.limit:.3g}): {c.reason}"))
+        out += [("plot", p) for p in r.get("plots", ()) if p[0].startswith("band_")]
     if r.get("entry"):
         out.append(("h3", "Entry: heating and loads"))
         out.append(("p", "Chapman's stagnation-point heat rate and the load factors of seed 001 (harness.models.entry); heat load: the heat rate integrated over the run "
@@ -467,12 +402,12 @@ def _case_blocks(r):
                  (_g(x["peak_load_factor"], 4), None), (_g(x["t_peak_load_factor"]), None), (_g(x["downrange_ft"], 7), None), (_g(x["crossrange_ft"], 5), None)]
                 for x in r["entry"]]  # fmt: skip
         out.append(("table", ("entry", header, rows)))
-    if r.get("plots"):
-        out.append(("h3", "Plots"))
-        for key, title, png in r["plots"]:
-            out.append(("plot", (key, title, png)))
-    if r.get("explain"):
-        out += explain_blocks(r["explain"])
+    models = [p for p in r.get("plots", ()) if p[0] in MODEL_PLOTS]
+    if models:
+        out.append(("h3", f"Same-point models along {r.get('model_engine', 'the first engine')}'s trajectory"))
+        out.append(("p", "Gravity models and geodesy methods evaluated at one engine's positions (harness.compare.differences.model_differences): "
+                         "what the models disagree by at the same point, apart from where the trajectories have gone."))  # fmt: skip
+        out += [("plot", p) for p in models]
     return out
 
 
@@ -496,98 +431,93 @@ def explain_blocks(e) -> list:
 
 
 CSS = """
-body { font-family: sans-serif; font-size: 13px; margin: 1.5em; color: #222; }
+body { font-family: system-ui, sans-serif; font-size: 14px; margin: 0 auto; max-width: 1500px; padding: 1em 1.5em; color: #222; }
 table { border-collapse: collapse; margin: 0.5em 0 1em 0; }
 th, td { border: 1px solid #bbb; padding: 2px 6px; text-align: left; vertical-align: top; }
 th { background: #eee; }
-td.pass { background: #dff3df; } td.fail { background: #f8d7d7; }
+td.pass, .verdict.pass { background: #dff3df; } td.fail, .verdict.fail { background: #f8d7d7; } td.warn, .verdict.warn { background: #fff1c9; }
+.banner { padding: 0.8em 1em; border-radius: 6px; margin: 1em 0; font-size: 16px; border: 1px solid #999; background: #eee; }
+.banner.pass { background: #dff3df; border-color: #5a5; } .banner.fail { background: #f8d7d7; border-color: #c55; }
+.verdict { padding: 0.4em 0.8em; display: inline-block; border-radius: 4px; background: #eee; }
 h2 { border-top: 2px solid #888; padding-top: 0.5em; margin-top: 2em; }
-img { display: inline-block; margin: 2px; border: 1px solid #ddd; }
-.plot { display: inline-block; vertical-align: top; }
+details { margin: 0.4em 0; border: 1px solid #ddd; border-radius: 4px; padding: 0.3em 0.8em; }
+summary { cursor: pointer; font-weight: bold; }
+img { max-width: 100%; margin: 4px 0; border: 1px solid #ddd; }
+figure { margin: 0.5em 0; } figcaption { font-size: 13px; color: #444; }
+.interactive { width: 100%; max-width: 1100px; }
+.meta, .back { color: #555; font-size: 12px; }
 """
 
 
-def html_table(header, rows, cls=""):
-    e = html.escape
-    lines = [f'<table class="{cls}">', "<tr>" + "".join(f"<th>{e(str(h))}</th>" for h in header) + "</tr>"]
-    for row in rows:
-        cells = []
-        for text, ok in row:
-            klass = "" if ok is None else (' class="pass"' if ok else ' class="fail"')
-            cells.append(f"<td{klass}>{e(str(text))}</td>")
-        lines.append("<tr>" + "".join(cells) + "</tr>")
-    lines.append("</table>")
-    return "\n".join(lines)
+# --------------------------------------------------------------------------
+# Rendering (Jinja2 templates)
 
 
-def _anchor(name):
-    return "case-" + "".join(c if c.isalnum() or c in "-_" else "-" for c in name)
+def _environment(markdown: bool):
+    import jinja2
+
+    env = jinja2.Environment(loader=jinja2.PackageLoader("harness.sinks", "templates"), autoescape=not markdown,
+                             trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True, undefined=jinja2.StrictUndefined)
+    env.filters["mdcell"] = _md_cell
+    env.filters["css_class"] = lambda caption: "".join(c for c in (caption.split() or [""])[0] if c.isalnum() or c in "-_")
+    env.filters["verdict_class"] = lambda ok: {True: "pass", False: "fail", "warn": "warn"}.get(ok, "")
+    return env
 
 
-def render_html(results, title="harness report") -> str:
-    e = html.escape
-    parts = [f"<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{e(title)}</title><style>{CSS}</style></head><body>"]
-    parts.append(f"<h1>{e(title)}</h1>")
-    parts.append('<h2 id="summary">Summary</h2>')
+def _md_cell(text):
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def with_sources(blocks, src):
+    """Plot payloads (key, title, png) as (key, title, src(key, png))."""
+    return [(k, (p[0], p[1], src(p[0], p[2])) if k == "plot" else p) for k, p in blocks]
+
+
+def data_uri(_key, png: bytes) -> str:
+    return "data:image/png;base64," + base64.b64encode(png).decode("ascii")
+
+
+def render(template: str, markdown: bool, **view) -> str:
+    """A report template (harness/sinks/templates/) rendered with `view`;
+    HTML reports get CSS and, when `plotly` is set, plotly.js inlined."""
+    if not markdown:
+        view.setdefault("css", CSS)
+        if view.get("plotly"):
+            from plotly.offline import get_plotlyjs
+
+            view["plotly_js"] = get_plotlyjs()
+    return _environment(markdown).get_template(template).render(**view)
+
+
+def _view(results, src) -> dict:
     header, rows = _summary(results)
-    parts.append(html_table(header, rows, "summary"))
+    cases = []
     for r in results:
-        parts.append(f'<h2 id="{_anchor(r["name"])}">{e(r["name"])}</h2>')
-        for kind, payload in _case_blocks(r):
-            if kind == "h3":
-                parts.append(f"<h3>{e(payload)}</h3>")
-            elif kind == "p":
-                parts.append(f"<p>{e(payload)}</p>")
-            elif kind == "table":
-                caption, header, rows = payload
-                parts.append(html_table(header, rows, caption.split()[0].replace("=", "")))
-            elif kind == "plot":
-                key, ptitle, png = payload
-                b64 = base64.b64encode(png).decode("ascii")
-                parts.append(f'<div class="plot"><img alt="{e(ptitle)}" title="{e(ptitle)}" src="data:image/png;base64,{b64}"></div>')
-    parts.append("</body></html>\n")
-    return "\n".join(parts)
+        c = _case_view(r)
+        c["story"] = with_sources(c["story"], lambda key, png, n=r["name"]: src(f"{n}_{key}", png))
+        c["details"] = [(title, with_sources(b, lambda key, png, n=r["name"]: src(f"{n}_{key}", png))) for title, b in c["details"]]
+        cases.append(c)
+    return {"title": "harness report", "generated": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC"), "banner": _banner(results),
+            "summary": {"header": header, "rows": rows}, "cases": cases, "provenance": _provenance(results),
+            "plotly": any(c["interactive"] for c in cases)}
 
 
-def _md_cell(text, ok):
-    text = str(text).replace("|", "\\|").replace("\n", " ")
-    if ok is False and text:
-        return f"**{text}**"
-    return text
+def render_html(results) -> str:
+    return render("report.html.j2", False, **_view(results, data_uri))
 
 
-def md_table(header, rows):
-    lines = ["| " + " | ".join(str(h).replace("|", "\\|") for h in header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(_md_cell(t, ok) for t, ok in row) + " |" for row in rows]
-    return "\n".join(lines)
-
-
-def render_markdown(results, plots_dir: Path, title="harness report") -> str:
+def render_markdown(results, plots_dir: Path) -> str:
     """The markdown report; writes the plots into plots_dir (relative links)."""
     plots_dir.mkdir(parents=True, exist_ok=True)
-    parts = [f"# {title}", "", "## Summary", ""]
-    header, rows = _summary(results)
-    parts += [md_table(header, rows), ""]
-    for r in results:
-        parts += [f"## {r['name']}", ""]
-        for kind, payload in _case_blocks(r):
-            if kind == "h3":
-                parts += [f"### {payload}", ""]
-            elif kind == "p":
-                parts += [payload, ""]
-            elif kind == "table":
-                _, header, rows = payload
-                parts += [md_table(header, rows), ""]
-            elif kind == "plot":
-                key, ptitle, png = payload
-                name = f"{r['name']}_{key}.png"
-                (plots_dir / name).write_bytes(png)
-                parts += [f"![{ptitle}]({plots_dir.name}/{name})", ""]
-    return "\n".join(parts)
+
+    def src(name, png):
+        (plots_dir / f"{name}.png").write_bytes(png)
+        return f"{plots_dir.name}/{name}.png"
+
+    return render("report.md.j2", True, **_view(results, src))
 
 
 def write_report(results, out: Path) -> tuple[Path, Path]:
-
     out.mkdir(parents=True, exist_ok=True)
     html_text = render_html(results)
     md_text = render_markdown(results, out / "plots")

@@ -21,8 +21,6 @@ would have measured is unknown).
 
 from __future__ import annotations
 
-import base64
-import html
 import math
 import shutil
 from pathlib import Path
@@ -34,7 +32,8 @@ from harness.case import CaseError, parse_case, render_case
 from harness.compare.tolerances import Check
 from harness.dispersion import DispersedCase, run_name
 from harness.sinks.files import MANIFEST, atomic_write, write_manifest, write_outputs
-from harness.sinks.report import CSS, html_table, md_table, png
+from harness.sinks import report
+from harness.sinks.plots import png
 
 WORST = "worst"
 CASES = "cases"  # in WORST
@@ -160,7 +159,7 @@ def _distribution(pair: str, quantity: str, metric: str, values) -> bytes:
     import matplotlib.pyplot as plt
 
     v = np.sort(values[np.isfinite(values)])
-    fig, (a, b) = plt.subplots(1, 2, figsize=(2 * _FIG[0], _FIG[1]))
+    fig, (a, b) = plt.subplots(1, 2, figsize=(2 * _FIG[0], _FIG[1]), layout="constrained")
     positive = v[v > 0]
     flat = v[-1] - v[0] <= 1e-9 * max(abs(v[0]), abs(v[-1]))
     logx = not flat and len(positive) == len(v) and positive[-1] / positive[0] > 100
@@ -195,7 +194,7 @@ def _scatter(pair: str, column: str, inputs: list[str], frame) -> bytes:
     import matplotlib.pyplot as plt
 
     n = len(inputs)
-    fig, axes = plt.subplots(1, n, figsize=(min(4.0 * n, 16.0), _FIG[1]), squeeze=False)
+    fig, axes = plt.subplots(1, n, figsize=(min(4.0 * n, 16.0), _FIG[1]), squeeze=False, layout="constrained")
     y = sweeps.metric_values(frame, column)
     logy = np.all(y[np.isfinite(y)] > 0) and np.nanmax(y) / max(np.nanmin(y), 1e-300) > 100
     for ax, name in zip(axes[0], inputs):
@@ -270,27 +269,18 @@ def write_report(folder, out) -> tuple[Path, Path]:
     out.mkdir(parents=True, exist_ok=True)
     (out / "plots").mkdir(exist_ok=True)
     base = "" if out.resolve() == folder.resolve() else str(folder.resolve()) + "/"
-    e = html.escape
     title = f"harness sweep report: {_spec(folder)['case']}"
-    h, md = [f'<!DOCTYPE html>\n<html><head><meta charset="utf-8"><title>{e(title)}</title><style>{CSS}</style></head><body>', f"<h1>{e(title)}</h1>"], [f"# {title}", ""]
+    items = []
     for kind, payload in _blocks(folder, True):
-        if kind in ("h2", "h3", "p"):
-            h.append(f"<{kind}>{e(payload)}</{kind}>")
-            md += [("## " if kind == "h2" else "### " if kind == "h3" else "") + payload, ""]
-        elif kind == "table":
-            header, rows = payload
-            h.append(html_table(header, rows))
-            md += [md_table(header, rows), ""]
-        elif kind == "plot":
-            key, ptitle, png = payload
-            (out / "plots" / f"{key}.png").write_bytes(png)
-            h.append(f'<img alt="{e(ptitle)}" title="{e(ptitle)}" src="data:image/png;base64,{base64.b64encode(png).decode("ascii")}">')
-            md += [f"![{ptitle}](plots/{key}.png)", ""]
+        if kind == "table":
+            payload = ("", *payload)
         elif kind == "links":
-            h.append("<ul>" + "".join(f"<li>{e(text)} " + " ".join(f'<a href="{e(base + href)}">{e(label)}</a>' for label, href in refs) + "</li>"
-                                      for text, refs in payload) + "</ul>")
-            md += [f"- {text} " + " ".join(f"[{label}]({base + href})" for label, href in refs) for text, refs in payload] + [""]
-    h.append("</body></html>\n")
-    atomic_write(out / "report.html", lambda tmp: Path(tmp).write_text("\n".join(h), encoding="utf-8"))
-    atomic_write(out / "report.md", lambda tmp: Path(tmp).write_text("\n".join(md), encoding="utf-8"))
+            payload = [(text, [(label, base + href) for label, href in refs]) for text, refs in payload]
+        items.append((kind, payload))
+    for _, (key, _, image) in (b for b in items if b[0] == "plot"):
+        (out / "plots" / f"{key}.png").write_bytes(image)
+    page = report.render("sweep.html.j2", False, title=title, items=report.with_sources(items, report.data_uri))
+    md = report.render("sweep.md.j2", True, title=title, items=report.with_sources(items, lambda key, _png: f"plots/{key}.png"))
+    atomic_write(out / "report.html", lambda tmp: Path(tmp).write_text(page, encoding="utf-8"))
+    atomic_write(out / "report.md", lambda tmp: Path(tmp).write_text(md, encoding="utf-8"))
     return out / "report.html", out / "report.md"
