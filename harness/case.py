@@ -13,6 +13,7 @@ from __future__ import annotations
 import bisect
 import json
 import math
+import os
 import re
 import tomllib
 from dataclasses import dataclass, field
@@ -889,13 +890,31 @@ def _resolve_sweep(raw, where: _Where) -> Sweep:
     return Sweep(fields["runs"], fields["seed"], fields["worst"], fields["worst_quantity"], fields["worst_metric"])
 
 
+ROOT_VARIABLE = "HARNESS_ROOT"  # `--root DIR` of every command sets it, for its workers too
+
+
 def find_root(case_path: Path) -> Path:
-    """The project folder: the nearest folder above the case file that holds
-    an `aircraft/` folder."""
+    """The project folder, which holds `aircraft/`: $HARNESS_ROOT (the
+    commands' --root; "jsbsim" names the aircraft catalogue installed with
+    JSBSim), else the nearest folder above the case file with an
+    `aircraft/` folder."""
+    forced = os.environ.get(ROOT_VARIABLE)
+    if forced:
+        root = Path(jsbsim_root() if forced == "jsbsim" else forced)
+        if not (root / "aircraft").is_dir():
+            raise CaseError(case_path, "case.vehicle", f"--root {forced}: {root} has no aircraft/ folder")
+        return root.resolve()
     for folder in case_path.resolve().parents:
         if (folder / "aircraft").is_dir():
             return folder
-    raise CaseError(case_path, "case.vehicle", "no aircraft/ folder in any folder above the case file")
+    raise CaseError(case_path, "case.vehicle", "no aircraft/ folder in any folder above the case file (name the project folder with --root DIR)")
+
+
+def jsbsim_root() -> str:
+    """The folder of the aircraft, engines and systems installed with JSBSim."""
+    import jsbsim
+
+    return jsbsim.get_default_root_dir()
 
 
 def _resolve_vehicle(name: str, case_path: Path, root: Path | None, where: _Where) -> tuple[str, Path]:
@@ -1029,6 +1048,15 @@ def with_recorded(case: Case, name: str, path) -> Case:
     from dataclasses import replace
 
     return replace(case, recorded=(*case.recorded, Recorded(name, Path(path).resolve(), name, {}, {}, str(path))))
+
+
+def case_files(paths) -> list[str]:
+    """Case files and folders (every *.toml inside) in order."""
+    out = []
+    for p in paths:
+        p = Path(p)
+        out += [str(f) for f in sorted(p.glob("*.toml"))] if p.is_dir() else [str(p)]
+    return out
 
 
 def load_case(path, root: Path | None = None) -> Case:

@@ -1,4 +1,4 @@
-"""Command line: `harness check | run | bench | gate | report | explain | view`.
+"""Command line: `harness check | run | bench | gate | report | explain | sweep | view`.
 
 Exit codes: 0 all good, 1 a run failed, 2 unusable input (one line on
 stderr naming the file, the field and what is wrong; never a traceback;
@@ -17,13 +17,85 @@ import os
 import sys
 from pathlib import Path
 
-from harness.case import CaseError, load_case, render_case
+from harness.case import CaseError, case_files, load_case, render_case
 from harness.interrupts import EXIT_INTERRUPTED
 from harness.vehicle.check import VehicleError, check_loads
 
 EXIT_OK = 0
 EXIT_RUN_FAILED = 1
 EXIT_BAD_INPUT = 2
+
+# -q: errors and each command's one closing line; -v: also a plain line per
+# finished item where stderr is a log (a terminal gets tqdm's bar either way).
+QUIET, NORMAL, VERBOSE = 0, 1, 2
+_verbosity = NORMAL
+
+
+def _say(*args, **kwargs) -> None:
+    """print, unless -q."""
+    if _verbosity > QUIET:
+        print(*args, **kwargs)
+
+
+class Progress:
+    """Progress of `total` items on stderr.  On a terminal a tqdm bar (done,
+    rate, ETA, the last item; tqdm tells a terminal from a log, so a
+    redirected stderr gets no carriage returns or escapes); where stderr is
+    a log, nothing, or with -v one plain line per item; with -q nothing."""
+
+    def __init__(self, total: int | None, unit: str, desc: str = ""):
+        self.bar, self.lines, self.total = None, False, total
+        if _verbosity > QUIET and sys.stderr.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, unit=unit, desc=desc, dynamic_ncols=True, file=sys.stderr, leave=False)
+        else:
+            self.lines = _verbosity >= VERBOSE
+        self.desc = desc
+
+    def update(self, done: int, label: str = "", **postfix) -> None:
+        if self.bar is not None:
+            self.bar.update(done - self.bar.n)
+            if postfix:
+                self.bar.set_postfix(postfix, refresh=False)
+            elif label:
+                self.bar.set_postfix_str(printable(label), refresh=False)
+        elif self.lines and label:
+            print(f"[{done}/{self.total}] {self.desc + ': ' if self.desc else ''}{printable(label)}", file=sys.stderr, flush=True)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
+
+
+def _case_progress(total_hint: str = "case"):
+    """fly_cases' progress callback (done, total, result) as a Progress."""
+    state = {}
+
+    def progress(done: int, total: int, result) -> None:
+        bar = state.get("bar") or state.setdefault("bar", Progress(total, total_hint))
+        bar.update(done, f"{result.name}: {'error' if (result.error or result.failures) else 'flown'}")
+        if done == total:
+            bar.close()
+
+    return progress
+
+
+class _Counted:
+    """A progress callback (done, total, label) as a Progress, made on the
+    first call (when the total is known) and closed at the last."""
+
+    def __init__(self, unit: str):
+        self.unit, self.bar = unit, None
+
+    def __call__(self, done: int, total: int, label: str) -> None:
+        if self.bar is None:
+            self.bar = Progress(total, self.unit)
+        self.bar.update(done, label)
+        if done == total:
+            self.bar.close()
+            self.bar = None
 
 
 def _error(command: str, message: str) -> None:
@@ -50,7 +122,13 @@ def _check(args) -> int:
     from harness.compare import tolerances
 
     status = EXIT_OK
-    for path in args.cases:
+    paths = case_files(args.cases)
+    if not paths:
+        _error("check", f"{', '.join(args.cases)}: no case files (*.toml)")
+        return EXIT_BAD_INPUT
+    if _duplicate_names("check", paths) is None:
+        status = EXIT_BAD_INPUT
+    for path in paths:
         try:
             case = load_case(Path(path))
             tolerances.check_quantities(case)
@@ -75,11 +153,15 @@ def _check(args) -> int:
             status = EXIT_BAD_INPUT
             continue
         inertia = ", ".join(f"{vehicle.inertia_slug_ft2[i][i]:.9g}" for i in range(3))
+        if _verbosity == QUIET:
+            continue
         print(render_case(case), end="")
         print(
             f"# vehicle check: JSBSim {vehicle.jsbsim_version} loads {case.vehicle_xml.relative_to(case.root)}"
             f" ({vehicle.model_name}): mass {vehicle.mass_slug:.12g} slug, Ixx Iyy Izz {inertia} slug ft^2\n"
         )
+    if status == EXIT_OK:  # a bad one: its line on stderr is all there is to say
+        print(f"# {len(paths)} case files checked: all valid")
     return status
 
 
@@ -174,13 +256,50 @@ def _lock(command: str, flag: str, folder: Path):
 
 
 def _run(args) -> int:
+    """One case; or a folder: each case in it, into DIR/<case name>."""
+    if not Path(args.case).is_dir():
+        return _run_one(args, args.case, Path(args.out) if args.out else None)
+    paths = case_files([args.case])
+    if not paths:
+        _error("run", f"{args.case}: a folder without case files (*.toml)")
+        return EXIT_BAD_INPUT
+    if args.recorded or args.spawn:
+        _error("run", f"{args.case}: --recorded and --spawn are for one case: give its file")
+        return EXIT_BAD_INPUT
+    names = _duplicate_names("run", paths)
+    if names is None:
+        return EXIT_BAD_INPUT
+    statuses = [_run_one(args, path, Path(args.out or "out") / name) for path, name in zip(paths, names)]
+    return max(statuses)  # 2 unusable input over 1 a failed run over 0
+
+
+def _duplicate_names(command: str, paths) -> list[str] | None:
+    """Each case file's `name` (its stem where it cannot be read: the
+    flight says why), or None after one line per name two files share:
+    outputs, baselines and report sections are keyed by it."""
+    names = []
+    for path in paths:
+        try:
+            names.append(load_case(Path(path)).name)
+        except CaseError:
+            names.append(Path(path).stem)
+    seen, clash = {}, False
+    for path, name in zip(paths, names):
+        if name in seen:
+            _error(command, f"{path}: case name {name!r} is also the name of {seen[name]}: outputs, baselines and reports are keyed by it")
+            clash = True
+        seen.setdefault(name, path)
+    return None if clash else names
+
+
+def _run_one(args, path, out: Path | None) -> int:
     from harness.sinks.files import OUTPUT_FILES, RUN
 
-    loaded = _load_or_complain("run", args)
+    loaded = _load_or_complain("run", args, path)
     if loaded is None:
         return EXIT_BAD_INPUT
     case = loaded[0]
-    out = Path(args.out) if args.out else Path("out") / case.name
+    out = out if out is not None else Path("out") / case.name
     problem = output_problem(out, "folder", OUTPUT_FILES, holds=RUN)
     if problem:
         _error("run", f"--out: {problem}")
@@ -206,25 +325,40 @@ def _run_locked(args, loaded, out: Path) -> int:
 
         try:
             live = LiveView(case)
-        except RuntimeError as exc:
-            _error("run", f"{case.name}: {exc}" + ("" if args.no_recording else f"; the recording is still written to {out / 'run.rrd'}"))
-            status = EXIT_RUN_FAILED
+        except RuntimeError as exc:  # no viewer here (no display): a warning, not a failed run; every file is still written
+            _error("run", f"warning: {case.name}: {exc}" + ("" if args.no_recording else f"; the recording is still written to {out / 'run.rrd'}"))
+
+    bars = {}
+    terminal = sys.stderr.isatty() and _verbosity > QUIET
 
     def progress(name, frame, timing, error):
         if frame is None and error is None:
-            print(f"{case.name}: {name} ... ", end="", flush=True)
-        elif error is not None:
-            print(f"FAILED: {printable(str(error))}")
+            if terminal:  # simulated seconds flown (JSBSim's come when its child ends)
+                bars[name] = Progress(len(case.output_times()), "row", desc=f"{case.name}: {name}")
+            else:
+                _say(f"{case.name}: {name} ... ", end="", flush=True)
+            return
+        if name in bars:
+            bars.pop(name).close()
+            _say(f"{case.name}: {name} ... ", end="")
+        if error is not None:
+            _say(f"FAILED: {printable(str(error))}")
         else:
             last = frame.iloc[-1]
-            print(
+            _say(
                 f"{timing.seconds:.2f} s, {timing.us_per_step:.1f} us/step; t = {last['time']:g} s: alt {last['altitudeMsl_ft']:.6f} ft, "
                 f"lat {last['latitude_deg']:.9f} deg, lon {last['longitude_deg']:.9f} deg"
             )
             if live is not None:
                 live.engine(name, frame)  # the rest of it, while the next engine flies
 
-    result = fly_loaded(case, vehicle, names, progress, on_rows=live.rows if live is not None else None)
+    def rows(name, first, batch):
+        if name in bars:
+            bars[name].update(first + len(batch))
+        if live is not None:
+            live.rows(name, first, batch)
+
+    result = fly_loaded(case, vehicle, names, progress, on_rows=rows if (live is not None or terminal) else None)
     if result.failures:
         status = EXIT_RUN_FAILED
     bad = identity.failures(result.identity) if result.identity is not None else []
@@ -232,8 +366,8 @@ def _run_locked(args, loaded, out: Path) -> int:
         status = EXIT_RUN_FAILED
     interrupts.check()  # an interrupt that an engine's compile swallowed: the earlier run stays as it was
     try:
-        files = write_outputs(result, out, recording=not args.no_recording)
-        write_manifest(out, result, files, {"engines": list(names), "recording": not args.no_recording, "command": "run"}, status)
+        files = write_outputs(result, out, recording=not args.no_recording, csv=args.csv)
+        write_manifest(out, result, files, {"engines": list(names), "recording": not args.no_recording, "csv": args.csv, "command": "run"}, status)
     except RuntimeError as exc:  # Rerun disabled
         _error("run", f"{case.name}: {exc}")
         return EXIT_RUN_FAILED
@@ -247,6 +381,10 @@ def _run_locked(args, loaded, out: Path) -> int:
             _error("run", f"{case.name}: {exc}")
             status = EXIT_RUN_FAILED
     print(f"{case.name}: wrote {', '.join(files)} and manifest.json in {out}")
+    if _verbosity == QUIET:
+        if bad:
+            _error("run", f"{case.name}: the t=0 identity check fails ({identity.describe(bad)}): AFRC and JSBSim do not start from the same state and vehicle")
+        return status
     band = (*case.band.members, case.band.name) if case.band is not None else ()
     shown = [p for p in result.differences if p.partition("-")[2] not in band]  # the band's own table below
     if shown:
@@ -310,11 +448,10 @@ def _bench(args) -> int:
     import time
 
     t_import = time.perf_counter()
-    from harness.pipeline import expand
 
     started = _started_s()
     imported = time.perf_counter() - (started if started is not None else t_import)
-    paths = expand([args.case])
+    paths = case_files([args.case])
     if not paths:
         _error("bench", f"{args.case}: no case files (*.toml) there")
         return EXIT_BAD_INPUT
@@ -438,28 +575,14 @@ def _bench_sweep(path: str, names, runs: int, workers: int | None, integration_s
             "steady_runs_per_s": steady, "ideal_runs_per_s": ideal, "fraction_of_ideal": steady / ideal}
 
 
-def _progress_bar(done: int, total: int, result, stream=sys.stderr) -> None:
-    """A bar on a terminal; nothing in a log (stderr holds errors only)."""
-    if not stream.isatty():
-        return
-    width = 30
-    filled = round(width * done / total)
-    verdict = "error" if (result.error or result.failures) else "flown"
-    stream.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} {result.name}: {verdict}\033[K")
-    if done == total:
-        stream.write("\n")
-    stream.flush()
-
-
 def _gate(args) -> int:
     import contextlib
 
-    from harness.pipeline import expand
     from harness.sinks.files import BASELINES, REPORT
     from harness.sweep import is_sweep
 
     swept = [p for p in args.cases if Path(p).is_dir() and is_sweep(p)]  # sweep folders: their runs' percentiles
-    paths = expand([p for p in args.cases if p not in swept])
+    paths = case_files([p for p in args.cases if p not in swept])
     if not paths and not swept:
         _error("gate", "no case files given")
         return EXIT_BAD_INPUT
@@ -473,7 +596,7 @@ def _gate(args) -> int:
                  if value and (p := output_problem(value, "folder", holds=holds))]
     for p in problems:
         _error("gate", f"{p}")
-    if problems or _missing("gate", args.cases):
+    if problems or _missing("gate", args.cases) or _duplicate_names("gate", paths) is None:
         return EXIT_BAD_INPUT
     with contextlib.ExitStack() as held:  # until their last file: two commands never mix one folder
         for flag, folder in (("--update-baseline", args.update_baseline), ("--report", args.report)):
@@ -536,7 +659,8 @@ def _gate_locked(args, paths, swept=()) -> int:
     then = None
     if args.report:
         from harness.sinks.report import section as then
-    results = fly_cases(paths, args.workers, _progress_bar, then=then, keep_frames=False) if paths else []
+    engines = [e.strip() for e in args.engines.split(",") if e.strip()] if args.engines is not None else None
+    results = fly_cases(paths, args.workers, _case_progress(), then=then, keep_frames=False, engines=engines) if paths else []
     bad = [r for r in results if r.error]
     for r in bad:
         _error("gate", f"{r.error}")
@@ -555,7 +679,11 @@ def _gate_locked(args, paths, swept=()) -> int:
         for c in checks[r.path]:
             failed |= not c.passed
             base = "" if c.baseline is None else f"{c.baseline:.3g}"
-            rows.append((c.case, c.name, c.pair, c.quantity, c.metric, f"{c.value:.3g}", f"{c.limit:.3g}", base, "ok" if c.passed else f"FAILED: {c.why}"))
+            verdict = f"skipped: {c.skipped}" if c.skipped else ("ok" if c.passed else f"FAILED: {c.why}")
+            rows.append((c.case, c.name, c.pair, c.quantity, c.metric, "" if c.skipped else f"{c.value:.3g}", f"{c.limit:.3g}", base, verdict))
+        if all(c.skipped for c in checks[r.path]):  # a gate that judged nothing must not pass silently
+            failed = True
+            rows.append((r.name, "tolerances", "", "", "", "", "", "", f"FAILED: {gate.UNJUDGED}"))
         if args.update_baseline:
             saved.append(gate.save_baseline(Path(args.update_baseline), r))
     if args.update_baseline:
@@ -576,14 +704,17 @@ def _gate_locked(args, paths, swept=()) -> int:
         print(f"wrote {html_path} and {md_path}")
     n_checks = sum(len(c) for c in checks.values()) + sweep_checks
     n_failed = sum(not c.passed for cs in checks.values() for c in cs) + sweep_failed
-    print(f"{len(results)} cases{f', {len(swept)} sweeps' if swept else ''}, {n_checks} checks, {n_failed} failed, {sum(1 for r in results if r.failure)} cases in error; {time.perf_counter() - t0:.1f} s")
+    n_skipped = sum(bool(c.skipped) for cs in checks.values() for c in cs)
+    unjudged = sum(all(c.skipped for c in cs) for cs in checks.values())
+    print(f"{len(results)} cases{f', {len(swept)} sweeps' if swept else ''}, {n_checks} checks, {n_failed} failed"
+          + (f", {n_skipped} skipped" if n_skipped else "") + (f", {unjudged} cases with nothing judged" if unjudged else "")
+          + f", {sum(1 for r in results if r.failure)} cases in error; {time.perf_counter() - t0:.1f} s")
     if bad:
         return EXIT_BAD_INPUT
     return EXIT_RUN_FAILED if failed else EXIT_OK
 
 
 def _report(args) -> int:
-    from harness.pipeline import expand
     from harness.sinks.files import REPORT
     from harness.sweep import is_sweep
 
@@ -591,14 +722,14 @@ def _report(args) -> int:
     if swept and (len(swept) > 1 or len(args.cases) > 1):
         _error("report", f"a sweep's report is of that sweep alone: give {swept[0]} by itself")
         return EXIT_BAD_INPUT
-    paths = expand(args.cases)
+    paths = case_files(args.cases)
     if not paths and not swept:
         _error("report", "no case files given")
         return EXIT_BAD_INPUT
     problem = output_problem(args.out, "folder", holds=REPORT)
     if problem:
         _error("report", f"--out: {problem}")
-    if problem or _missing("report", args.cases):  # before the earlier report is replaced
+    if problem or _missing("report", args.cases) or _duplicate_names("report", paths) is None:  # before the earlier report is replaced
         return EXIT_BAD_INPUT
     lock = _lock("report", "--out", args.out)
     if lock is None:
@@ -626,7 +757,7 @@ def _report_locked(args, paths) -> int:
     from harness.sinks import report
 
     t0 = time.perf_counter()
-    results = fly_cases(paths, args.workers, _progress_bar, then=report.section, keep_frames=False)
+    results = fly_cases(paths, args.workers, _case_progress(), then=report.section, keep_frames=False)
     sections = report.sections(results)
     if args.explain:
         from harness.explain import ExplainError, explain
@@ -635,7 +766,7 @@ def _report_locked(args, paths) -> int:
             if r.error or r.failures or not {"afrc", "jsbsim"} <= set(r.engines):
                 continue
             try:
-                section["explain"] = explain(r.path, cache=Path(args.out) / "explain-cache", workers=args.workers, progress=_progress_line)
+                section["explain"] = explain(r.path, cache=Path(args.out) / "explain-cache", workers=args.workers, progress=_Counted("flight"))
             except ExplainError as exc:
                 section["error"] = f"explain: {exc}"
     bad = [r for r in sections if r["bad_input"]]
@@ -728,7 +859,7 @@ def _sweep_locked(args, out: Path) -> int:
         _error("sweep", f"... and {s['failed'] - 10} more failed runs ({out / sweeps.RUNS_FILE}: status, error)")
     if args.worst and any(s["worst"].values()):
         try:
-            reflown = sweep_sink.reflow_worst(out, recording=not args.no_recording, progress=lambda i, n, name: _progress_line(i, n, name))
+            reflown = sweep_sink.reflow_worst(out, recording=not args.no_recording, progress=_Counted("worst run"))
         except sweeps.SweepError as exc:
             _error("sweep", f"the worst runs: {exc}")
             return EXIT_RUN_FAILED
@@ -743,21 +874,17 @@ def _sweep_locked(args, out: Path) -> int:
 
 
 class _SweepBar:
-    """A sweep's progress bar on a terminal (tqdm: runs done, failed, runs
-    per second, ETA); nothing in a log."""
+    """A sweep's progress (runs done, failed, runs per second, ETA) as a
+    Progress."""
 
     def __init__(self):
         self.bar = None
 
     def __call__(self, done: int, total: int, failed: int) -> None:
-        if not sys.stderr.isatty():
-            return
         if self.bar is None:
-            from tqdm import tqdm
-
-            self.bar = tqdm(total=total, unit="run", dynamic_ncols=True, file=sys.stderr)
-        self.bar.update(done - self.bar.n)
-        self.bar.set_postfix(failed=failed, refresh=False)
+            self.bar = Progress(total, "run")
+        step = max(1, total // 20)  # a log with -v: a line every 5 % of the runs, not one a run
+        self.bar.update(done, f"{failed} failed" if done % step == 0 or done == total else "", failed=failed)
 
     def close(self) -> None:
         if self.bar is not None:
@@ -792,7 +919,7 @@ def _explain_locked(args, pair, cache: Path) -> int:
     from harness.sinks import explanation
 
     try:
-        result = explain(args.case, pair, cache=cache, workers=args.workers, progress=_progress_line)
+        result = explain(args.case, pair, cache=cache, workers=args.workers, progress=_Counted("flight"))
     except BadInput as exc:
         _error("explain", f"{exc}")
         return EXIT_BAD_INPUT
@@ -808,14 +935,6 @@ def _explain_locked(args, pair, cache: Path) -> int:
         return EXIT_RUN_FAILED
     print(f"wrote {', '.join(files)} in {out}")
     return EXIT_OK
-
-
-def _progress_line(done: int, total: int, label: str, stream=sys.stderr) -> None:
-    """k/N on one line that rewrites itself on a terminal; nothing in a log."""
-    if not stream.isatty():
-        return
-    stream.write(f"\r\033[K[{done}/{total}] {label}" + ("\n" if done == total else ""))
-    stream.flush()
 
 
 def _view(args) -> int:
@@ -863,24 +982,71 @@ WORKERS = _count(1, 256, "processes; never more start than there are cases or fl
 REPEAT = _count(1, 1000, "runs per engine")
 
 
+# Each command's exit statuses, in its --help.
+EXIT_CODES = {
+    "check": "0 every case is valid and JSBSim and the harness load its vehicle; 2 a case is not (one line each)",
+    "run": "0 flown and written; 1 an engine failed or the t = 0 identity check fails (the other engines still fly, every file is written); 2 unusable input",
+    "bench": "0 measured; 1 an engine failed; 2 unusable input",
+    "gate": "0 every check passes; 1 a check fails, a case has no tolerances, or a flight failed; 2 unusable input",
+    "report": "0 written and every case passes; 1 written and a case fails or not flown; 2 unusable input (the other cases are still reported)",
+    "explain": "0 explained; 1 a flight failed; 2 unusable input",
+    "sweep": "0 every run flown and every tolerance holds; 1 a run or a check failed; 2 unusable input",
+    "view": "0 the viewer opened; 1 it cannot start here (no display); 2 not a recording",
+}
+CASE_HELP = "a case file (cases/*.toml; docs/cases.md)"
+CASES_HELP = "case files, or folders: each *.toml in them"
+
+
+def _version() -> str:
+    from importlib import metadata
+
+    def version(package):
+        try:
+            return metadata.version(package)
+        except metadata.PackageNotFoundError:
+            return "not installed"
+
+    return f"harness {version('harness')} (JSBSim {version('jsbsim')}, Rerun {version('rerun-sdk')}, Python {sys.version.split()[0]})"
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="harness", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True)
-    check = sub.add_parser("check", help="validate case files and print them fully resolved")
-    check.add_argument("cases", nargs="+", metavar="CASE", help="case file (cases/*.toml)")
+    from harness.engines.registry import ENGINES
+
+    engines_help = f"comma-separated engines, of {', '.join(ENGINES)} (default: the case's)"
+    parser = _Parser(prog="harness", description="Prove that two 6-DOF flight simulations agree (afrc, the TP's equations; reference, the ECI truth; "
+                                                 "jsbsim; flightpath, the point mass), and find out why they don't.",
+                     epilog="harness COMMAND --help: a command's options and exit statuses.  Interrupted (Ctrl-C, SIGTERM): one line, exit 130.")  # fmt: skip
+    parser.add_argument("--version", action="version", version=_version())
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    verbosity = argparse.ArgumentParser(add_help=False)
+    group = verbosity.add_mutually_exclusive_group()
+    group.add_argument("-q", "--quiet", action="store_const", dest="verbosity", const=QUIET, default=NORMAL,
+                       help="errors and the closing line only: no progress, tables or resolved cases")
+    group.add_argument("-v", "--verbose", action="store_const", dest="verbosity", const=VERBOSE,
+                       help="where stderr is a log, not a terminal, a progress line per case, flight or run")
+    verbosity.add_argument("--root", metavar="DIR", help="the project folder holding aircraft/ (default: the nearest above each case file; "
+                                                         "'jsbsim': the aircraft installed with JSBSim); also $HARNESS_ROOT")
+
+    def command(name, help):
+        return sub.add_parser(name, help=help, description=help[0].upper() + help[1:] + ".", parents=[verbosity],
+                              epilog=f"exit status: {EXIT_CODES[name]}; 130 interrupted.")
+
+    check = command("check", "validate case files and print them fully resolved")
+    check.add_argument("cases", nargs="+", metavar="CASE", help=CASES_HELP)
     check.set_defaults(run=_check)
-    run = sub.add_parser("run", help="fly a case with its engines and write DIR/<engine>.parquet")
-    run.add_argument("case", metavar="CASE")
-    run.add_argument("--engines", help="comma-separated engines (default: the case's)")
+    run = command("run", "fly a case with its engines and write DIR/<engine>.parquet, the differences, metrics.json and run.rrd")
+    run.add_argument("case", metavar="CASE", help=CASE_HELP + ", or a folder: each case in it, into DIR/<case name>")
+    run.add_argument("--engines", help=engines_help)
     run.add_argument("--out", metavar="DIR", help="output folder (default: out/<case name>)")
-    run.add_argument("--spawn", action="store_true", help="also stream the run to a Rerun viewer as it goes")
+    run.add_argument("--spawn", action="store_true", help="also stream the run to a Rerun viewer as it goes (a warning where none can start)")
     run.add_argument("--no-recording", action="store_true", help="skip the Rerun recording (run.rrd)")
+    run.add_argument("--csv", action="store_true", help="also write each trajectory as DIR/<engine>.csv (JSBSim's CSV output's users)")
     run.add_argument("--recorded", action="append", metavar="NAME=PATH",
                      help="also compare a recorded trajectory (CSV or parquet, S-119 column names, time in 'time'); repeatable")
     run.set_defaults(run=_run)
-    bench = sub.add_parser("bench", help="microseconds per integration step of each engine, and a run's time by phase, on each case")
+    bench = command("bench", "microseconds per integration step of each engine, and a run's time by phase, on each case")
     bench.add_argument("case", metavar="CASE", help="a case file, or a folder: each *.toml in it")
-    bench.add_argument("--engines", help="comma-separated engines (default: the case's)")
+    bench.add_argument("--engines", help=engines_help)
     bench.add_argument("--repeat", type=REPEAT, default=3, help="runs per engine, 1-1000; the best counts (default 3)")
     bench.add_argument("--json", action="store_true", help="print one JSON object a case, a line each")
     bench.add_argument("--no-recording", action="store_true", help="leave the Rerun recording out of the overhead")
@@ -888,33 +1054,34 @@ def build_parser() -> argparse.ArgumentParser:
                        help="also fly a sweep of N runs of a case with [[dispersions]] on a LocalCluster: runs per second against the ideal")
     bench.add_argument("--workers", type=WORKERS, help="the sweep's worker processes, 1-256 (default: one per core)")
     bench.set_defaults(run=_bench)
-    gate_p = sub.add_parser("gate", help="check cases against their tolerances and a baseline (exit 0 pass, 1 fail, 2 bad input)")
-    gate_p.add_argument("cases", nargs="+", metavar="CASE", help="case files or folders of them")
+    gate_p = command("gate", "check cases against their tolerances and a baseline, or a sweep folder against its percentiles")
+    gate_p.add_argument("cases", nargs="+", metavar="CASE", help=CASES_HELP + ", or sweep folders (harness sweep --out)")
+    gate_p.add_argument("--engines", help=engines_help + "; a tolerance on an engine left out is skipped, and says so")
     gate_p.add_argument("--baseline", metavar="DIR", help="compare with the metrics stored here")
     gate_p.add_argument("--update-baseline", metavar="DIR", help="store this run's metrics here")
-    gate_p.add_argument("--junit", metavar="FILE", help="write JUnit XML")
+    gate_p.add_argument("--junit", metavar="FILE", help="write JUnit XML (a suite a case, a test case a tolerance, with its value and time)")
     gate_p.add_argument("--workers", type=WORKERS, help="parallel processes, 1-256 (default: one per core, at most one per case)")
     gate_p.add_argument("--report", metavar="DIR", help="also write the report of the same flights (DIR/report.html, report.md): each case flies once")
     gate_p.set_defaults(run=_gate)
-    report_p = sub.add_parser("report", help="fly cases and write DIR/report.html (self-contained) and DIR/report.md")
-    report_p.add_argument("cases", nargs="+", metavar="CASE", help="case files or folders of them")
+    report_p = command("report", "fly cases and write DIR/report.html (self-contained) and DIR/report.md")
+    report_p.add_argument("cases", nargs="+", metavar="CASE", help=CASES_HELP + ", or one sweep folder")
     report_p.add_argument("--out", metavar="DIR", required=True, help="output folder (report.html, report.md, plots/)")
     report_p.add_argument("--workers", type=WORKERS, help="parallel processes, 1-256 (default: one per core, at most one per case)")
     report_p.add_argument("--explain", action="store_true", help="also explain each afrc-jsbsim gap (harness explain: about a minute a case)")
     report_p.set_defaults(run=_report)
-    explain_p = sub.add_parser("explain", help="attribute a pair's disagreement to its causes: convergence in dt and one model switch at a time")
-    explain_p.add_argument("case", metavar="CASE", help="case file (cases/*.toml)")
+    explain_p = command("explain", "attribute a pair's disagreement to its causes: convergence in dt and one model switch at a time")
+    explain_p.add_argument("case", metavar="CASE", help=CASE_HELP)
     explain_p.add_argument("--pair", default="afrc-jsbsim", help="the two engines (default afrc-jsbsim)")
     explain_p.add_argument("--out", metavar="DIR", help="output folder (default out/<case name>/explain)")
     explain_p.add_argument("--cache", metavar="DIR", help="where each flight is kept by its content hash (default DIR/cache, or out/explain-cache)")
     explain_p.add_argument("--workers", type=WORKERS, help="parallel processes, 1-256 (default: one per core, at most one per case)")
     explain_p.add_argument("--no-recording", action="store_true", help="skip explain.rrd")
     explain_p.set_defaults(run=_explain)
-    sweep_p = sub.add_parser("sweep", help="fly the dispersed runs of a case on Dask and write the distribution of every pair's differences")
+    sweep_p = command("sweep", "fly the dispersed runs of a case on Dask and write the distribution of every pair's differences")
     sweep_p.add_argument("case", metavar="CASE", help="a case file with [[dispersions]] (cases/sweeps/*.toml)")
     sweep_p.add_argument("--runs", type=_count(1, 10_000_000, "runs"), help="number of runs (default: the case's [sweep] runs)")
     sweep_p.add_argument("--seed", type=_count(0, 2**63 - 1, "a seed"), help="seed of the draws (default: the case's [sweep] seed)")
-    sweep_p.add_argument("--engines", help="comma-separated engines (default: the case's)")
+    sweep_p.add_argument("--engines", help=engines_help)
     sweep_p.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler, as tcp://host:8786 (default: a LocalCluster here)")
     sweep_p.add_argument("--workers", type=WORKERS, help="LocalCluster worker processes, 1-256 (default: one per core)")
     sweep_p.add_argument("--out", metavar="DIR", help="output folder (default: out/<case name>-sweep)")
@@ -925,8 +1092,8 @@ def build_parser() -> argparse.ArgumentParser:
     sweep_p.add_argument("--print-run", type=_count(0, 10_000_000, "a run's index"), metavar="K",
                          help="print run K as its own case file (fly it with harness run) and fly nothing")
     sweep_p.set_defaults(run=_sweep)
-    view = sub.add_parser("view", help="open a recording (DIR/run.rrd) in the Rerun viewer")
-    view.add_argument("recording", metavar="RRD")
+    view = command("view", "open a recording (DIR/run.rrd) in the Rerun viewer")
+    view.add_argument("recording", metavar="RRD", help="a recording: harness run's DIR/run.rrd, or harness explain's explain.rrd")
     view.set_defaults(run=_view)
     return parser
 
@@ -934,11 +1101,24 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     from harness import interrupts
 
+    global _verbosity
+    parser = build_parser()
     try:
-        args = build_parser().parse_args(argv)
+        args = parser.parse_args(argv)
     except SystemExit as exc:  # --help (0), or a bad argument, said in one line (2)
         return exc.code
-    command = args.run.__name__.lstrip("_")
+    if args.command is None:  # bare `harness`: what it can do
+        parser.print_help()
+        return EXIT_OK
+    _verbosity = args.verbosity
+    command = args.command
+    if getattr(args, "root", None) is not None:  # through the environment: the workers of gate, report, explain and sweep see it too
+        from harness.case import ROOT_VARIABLE
+
+        if not args.root.strip():
+            _error(command, "--root: an empty path")
+            return EXIT_BAD_INPUT
+        os.environ[ROOT_VARIABLE] = args.root
     for option in ("out", "cache", "junit", "report", "baseline", "update_baseline"):
         if getattr(args, option, None) == "":  # Path("") is ".": the outputs would land in the current folder
             _error(command, f"--{option.replace('_', '-')}: an empty path")

@@ -47,6 +47,16 @@ class BadInput(ValueError):
     naming the file and the field."""
 
 
+# What each metric of metrics.json is (harness.compare.differences.metrics), written into the file.
+METRIC_DEFINITIONS = {
+    "max": "the largest |value| over the output times (a magnitude: the sign is in final)",
+    "t_max": "the time of max, s",
+    "final": "the value at the last output time, signed",
+    "rms": "the root mean square over the output times",
+    "band_width, floor, band_ratio": "against a band of recorded engines (harness.compare.band): its spread, its resolution floor, and max / max(spread, floor)",
+}
+
+
 @dataclass
 class Result:
     """Everything one case gives.  `error` is set (and nothing flown) when
@@ -100,7 +110,7 @@ class Result:
     def metrics_json(self) -> dict:
         """metrics.json: each engine's status, the pairs' and the model
         differences' metrics and the identity rows."""
-        out = {"case": self.name, "engines": self.engine_status(), "pairs": {}, "model": {}}
+        out = {"case": self.name, "engines": self.engine_status(), "metric_definitions": METRIC_DEFINITIONS, "pairs": {}, "model": {}}
         if self.model is not None:
             out.update(model_engine=self.model_engine, model=self.model_metrics, pairs=self.metrics)
         if self.recordings:
@@ -110,6 +120,7 @@ class Result:
             out["band"] = {"name": self.case.band.name, "label": self.case.band.label, "members": list(self.case.band.members)}
         if self.identity is not None:
             out["identity"] = self.identity
+        out["provenance"] = self.provenance
         return out
 
 
@@ -206,7 +217,7 @@ def compare_flown(result: Result, vehicle: Vehicle) -> Result:
     if a in frames and j in frames:
         result.identity = identity.check(case, vehicle, frames[a], frames[j])
     try:
-        result.checks = tolerances.judge(case, result.metrics)
+        result.checks = tolerances.judge(case, result.metrics, flown=result.engines)
     except KeyError as exc:  # a tolerance on a pair that did not fly
         result.checks, result.checks_error = [], f"a tolerance names pair or quantity {exc} that this run has not got"
     return result
@@ -259,15 +270,6 @@ def provenance(case: Case) -> dict[str, str]:
 
 # --------------------------------------------------------------------------
 # Many cases
-
-
-def expand(paths) -> list[str]:
-    """Case files and folders (every *.toml inside) in order."""
-    out = []
-    for p in paths:
-        p = Path(p)
-        out += [str(f) for f in sorted(p.glob("*.toml"))] if p.is_dir() else [str(p)]
-    return out
 
 
 class WallTimeExceeded(BaseException):

@@ -30,6 +30,7 @@ class Check:
     baseline: float | None = None
     passed: bool = True
     why: str = ""
+    skipped: str = ""  # why it was not judged (an engine of its pair left out of this run); passed stays True
 
 
 def check_quantities(case) -> None:
@@ -50,12 +51,19 @@ def metric_value(metrics: dict, pair: str, quantity: str, metric: str) -> float:
     return abs(m["final"]) if metric == "final" else m[metric]
 
 
-def judge(case, metrics: dict, baseline: dict | None = None) -> list[Check]:
+def judge(case, metrics: dict, baseline: dict | None = None, flown=None) -> list[Check]:
     """The checks of one flown case (KeyError: a tolerance names a pair or
-    quantity the metrics have not got)."""
+    quantity the metrics have not got).  `flown`: the engines this run was
+    asked to fly, when fewer than the case's (`--engines`); a tolerance on
+    a pair with an engine of the case left out is skipped, saying so."""
     checks = []
     for t in case.tolerances:
         pair = "-".join(t.pair)
+        left_out = [e for e in t.pair if flown is not None and e in case.engines and e not in flown]
+        if left_out:
+            checks.append(Check(case.name, t.name, pair, t.quantity, t.metric, math.nan, t.limit, t.reason,
+                                skipped=f"{' and '.join(left_out)} not flown in this run"))
+            continue
         value = metric_value(metrics, pair, t.quantity, t.metric)
         check = Check(case.name, t.name, pair, t.quantity, t.metric, value, t.limit, t.reason)
         if not math.isfinite(value):  # NaN > limit is false: it passed every limit

@@ -28,7 +28,7 @@ from harness.engines import ENGINES
 # Every file a run may write into its folder (and RECORDED_FILES).
 MANIFEST = "manifest.json"
 LOCK = ".harness.lock"
-OUTPUT_FILES = (*(f"{e}.parquet" for e in ENGINES), "band.parquet", "diff.parquet", "model_diff.parquet", "metrics.json", "run.rrd", MANIFEST)
+OUTPUT_FILES = (*(f"{e}.parquet" for e in ENGINES), *(f"{e}.csv" for e in ENGINES), "band.parquet", "diff.parquet", "model_diff.parquet", "metrics.json", "run.rrd", MANIFEST)
 RECORDED_FILES = "recorded_*.parquet"
 
 
@@ -111,9 +111,13 @@ class lock_folder:
         os.close(self._fd)  # releases the lock; the file stays (removing it would race a waiting opener)
 
 
-def write_outputs(result, out: Path, recording: bool = True) -> list[str]:
+def write_outputs(result, out: Path, recording: bool = True, csv: bool = False) -> list[str]:
     """A result's trajectories, diff.parquet, model_diff.parquet,
-    metrics.json and run.rrd into `out`; the names written, in order.  A
+    metrics.json and run.rrd into `out` (with `csv`, each flown engine's
+    trajectory also as <engine>.csv, the parquet's columns and numbers to
+    17 significant digits: every double read back as written); the names
+    written, in order.  Every parquet file carries the run's provenance in
+    its schema metadata (key "harness", JSON: `read_provenance`).  A
     file an earlier run left there that this one does not write (an engine
     not flown now, run.rrd with recording off) is removed, so the folder
     never mixes two runs."""
@@ -130,16 +134,19 @@ def write_outputs(result, out: Path, recording: bool = True) -> list[str]:
         files.append(name)
         return out / name
 
+    provenance = result.provenance
     for name, frame in result.frames.items():
-        write_parquet(frame, written(f"{name}.parquet"))
+        write_parquet(frame, written(f"{name}.parquet"), provenance)
+        if csv:
+            atomic_write(written(f"{name}.csv"), lambda tmp, frame=frame: frame.to_csv(tmp, index=False, float_format="%.17g"))
     for name, frame in result.recorded.items():
-        write_parquet(frame, written(f"recorded_{name}.parquet"))
+        write_parquet(frame, written(f"recorded_{name}.parquet"), provenance)
     if result.band is not None:
-        write_parquet(result.band, written("band.parquet"))
+        write_parquet(result.band, written("band.parquet"), provenance)
     if result.differences:
-        write_parquet(compare.wide(result.differences), written("diff.parquet"))
+        write_parquet(compare.wide(result.differences), written("diff.parquet"), provenance)
     if result.model is not None:
-        write_parquet(result.model, written("model_diff.parquet"))
+        write_parquet(result.model, written("model_diff.parquet"), provenance)
     write_json(result.metrics_json(), written("metrics.json"))
     if recording and result.frames:
         from harness.sinks.recording import write_recording  # rerun is imported only when a recording is asked
@@ -220,6 +227,27 @@ def write_json(data, path: Path) -> None:
     atomic_write(path, lambda tmp: Path(tmp).write_text(json.dumps(data, indent=1, allow_nan=True) + "\n"))
 
 
-def write_parquet(frame, path: Path) -> None:
-    """A DataFrame as parquet, atomically."""
-    atomic_write(path, lambda tmp: frame.to_parquet(tmp, index=False))
+PROVENANCE_KEY = b"harness"
+
+
+def write_parquet(frame, path: Path, provenance: dict | None = None) -> None:
+    """A DataFrame as parquet, atomically; `provenance` (file hashes,
+    versions, git revision: harness.pipeline.provenance) in the schema
+    metadata beside pandas' own, so a file carries where it came from."""
+    if provenance is None:
+        atomic_write(path, lambda tmp: frame.to_parquet(tmp, index=False))
+        return
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    table = pa.Table.from_pandas(frame, preserve_index=False)
+    table = table.replace_schema_metadata({**(table.schema.metadata or {}), PROVENANCE_KEY: json.dumps(provenance, sort_keys=True).encode()})
+    atomic_write(path, lambda tmp: pq.write_table(table, tmp))
+
+
+def read_provenance(path) -> dict:
+    """The provenance a parquet file of a run carries ({} if none)."""
+    import pyarrow.parquet as pq
+
+    raw = (pq.read_schema(path).metadata or {}).get(PROVENANCE_KEY)
+    return json.loads(raw) if raw else {}

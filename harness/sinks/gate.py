@@ -19,7 +19,7 @@ def judge(result, baseline: dict | None) -> list[Check]:
     """The checks of one flown case, with the baseline's regression check."""
     if baseline is None:
         return result.checks
-    return tolerances.judge(result.case, result.metrics, baseline)
+    return tolerances.judge(result.case, result.metrics, baseline, flown=result.engines)
 
 
 class BaselineError(ValueError):
@@ -103,10 +103,26 @@ def finish_baseline(folder: Path, files) -> None:
     write_folder_manifest(folder, sorted(set(files)), what=BASELINES)
 
 
-def _testcase(c: Check) -> list[str]:
-    lines = [f'    <testcase name={quoteattr(c.name)} classname={quoteattr(c.case)}>']
-    if not c.passed:
+UNJUDGED = "nothing judged: the case has no tolerances, or every one names an engine left out (docs/cases.md, [tolerances.NAME])"
+
+
+def _testcase(c: Check, seconds: float = 0.0) -> list[str]:
+    """A tolerance's test case: its value, limit and baseline as
+    properties (passed or not), a <failure> or <skipped> with the reason;
+    `seconds`: the case's flight, on its first test case (a tolerance is
+    judged in no time: the flight is what it costs)."""
+    lines = [f'    <testcase name={quoteattr(c.name)} classname={quoteattr(c.case)} time="{seconds:.3f}">', "      <properties>"]
+    props = {"pair": c.pair, "quantity": c.quantity, "metric": c.metric, **({} if c.skipped else {"value": repr(c.value)}), "limit": repr(c.limit)}
+    if c.baseline is not None:
+        props["baseline"] = repr(c.baseline)
+    lines += [f"        <property name={quoteattr(k)} value={quoteattr(v)}/>" for k, v in props.items()]
+    lines.append("      </properties>")
+    if c.skipped:
+        lines.append(f"      <skipped message={quoteattr(c.skipped)}/>")
+    elif not c.passed:
         lines.append(f"      <failure message={quoteattr(c.why)}>{escape(c.pair)} {escape(c.quantity)} {c.metric} = {c.value!r}, limit {c.limit!r}: {escape(c.reason)}</failure>")
+    else:
+        lines.append(f"      <system-out>{escape(c.pair)} {escape(c.quantity)} {c.metric} = {c.value!r} &lt;= {c.limit!r}</system-out>")
     return lines + ["    </testcase>"]
 
 
@@ -129,10 +145,15 @@ def junit(results, checks: dict[str, list[Check]], sweeps=()) -> str:
         failed = sum(not c.passed for c in cs)
         error = r.failure
         name = r.name if r.case is not None else r.path
-        lines.append(f'  <testsuite name={quoteattr(name)} tests="{max(len(cs), 1)}" failures="{failed}" errors="{1 if error else 0}" time="{r.seconds:.3f}">')
+        skipped = sum(bool(c.skipped) for c in cs)
+        unjudged = not error and len(cs) == skipped  # no tolerances, or every one skipped: the gate fails it
+        lines.append(f'  <testsuite name={quoteattr(name)} tests="{max(len(cs), 1)}" failures="{failed + unjudged}" errors="{1 if error else 0}" '
+                     f'skipped="{skipped}" time="{r.seconds:.3f}">')
         if error:
-            lines.append(f'    <testcase name="flight" classname={quoteattr(name)}><error message={quoteattr(error)}/></testcase>')
-        lines += [line for c in cs for line in _testcase(c)]
+            lines.append(f'    <testcase name="flight" classname={quoteattr(name)} time="{r.seconds:.3f}"><error message={quoteattr(error)}/></testcase>')
+        elif unjudged:
+            lines.append(f'    <testcase name="tolerances" classname={quoteattr(name)} time="{r.seconds:.3f}"><failure message={quoteattr(UNJUDGED)}/></testcase>')
+        lines += [line for k, c in enumerate(cs) for line in _testcase(c, r.seconds if k == 0 and not error else 0.0)]
         lines.append("  </testsuite>")
     lines.append("</testsuites>")
     return "\n".join(lines) + "\n"

@@ -175,9 +175,12 @@ def gate_verdict(r) -> tuple[bool | None, str]:
     if not checks:
         return None, "no tolerances"
     failed = [c.name for c in checks if not c.passed]
+    skipped = sum(bool(c.skipped) for c in checks)
     if failed:
         return False, f"{len(failed)} of {len(checks)} fail: {', '.join(failed)}"
-    return True, f"all {len(checks)} tolerances pass"
+    if skipped == len(checks):
+        return None, f"all {skipped} tolerances skipped (their engines not flown)"
+    return True, f"all {len(checks) - skipped} tolerances pass" + (f" ({skipped} skipped: their engines not flown)" if skipped else "")
 
 
 def identity_verdict(r) -> tuple[bool | None, str]:
