@@ -209,6 +209,8 @@ def page(report):
 def test_the_report_renders_in_a_browser_without_errors(page):
     tab, errors, out = page
     assert errors == []
+    tab.evaluate("window.scrollTo(0, 0)")  # the page is shared: another test may have scrolled it
+    tab.wait_for_function("window.scrollY === 0")
     shot = out / "screenshot.png"
     tab.screenshot(path=str(shot))
     import matplotlib.image
