@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import re
 import sys
+import time
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -33,9 +34,10 @@ from harness.vehicle import load_vehicle  # noqa: E402
 pytestmark = pytest.mark.jsbsim  # these run JSBSim
 
 
-def _result(case, frames, differences, model, provenance):
+def _result(case, frames, differences, model, provenance, **more):
     """What the recording reads of a harness.pipeline.Result."""
-    return SimpleNamespace(case=case, frames=frames, differences=differences, model=model, provenance=provenance, recorded={}, band=None)
+    judged = dict(identity=None, checks=[], failures={}, metrics={})
+    return SimpleNamespace(case=case, frames=frames, differences=differences, model=model, provenance=provenance, recorded={}, band=None, **{**judged, **more})
 
 
 def write_recording(path, case, frames, differences, model, provenance):
@@ -144,7 +146,10 @@ class Recording:
                 self.static.setdefault(chunk.entity_path, {}).update(row)
             else:
                 self.temporal.setdefault(chunk.entity_path, []).append(batch)
-        self.blueprint_rows = [row for chunk in reader.stream(store=self.blueprints[0]) for row in chunk.to_record_batch().to_pylist()] if self.blueprints else []
+        # each row of the blueprint with the entity it belongs to ("view/<id>", "view/<id>/ScalarAxis", "container/<id>", ...)
+        self.blueprint_entities = [(chunk.entity_path.strip("/"), row) for chunk in reader.stream(store=self.blueprints[0])
+                                   for row in chunk.to_record_batch().to_pylist()] if self.blueprints else []
+        self.blueprint_rows = [row for _, row in self.blueprint_entities]
 
     @property
     def entities(self) -> set[str]:
@@ -276,7 +281,10 @@ def test_blueprint_saved(recording):
     origins = {row["ViewBlueprint:space_origin"][0] for row in recording.blueprint_rows if row.get("ViewBlueprint:space_origin")}
     assert {"/ned", "/ecef", "/diff/afrc-reference/position_ecef_ft", "/model/gravity/J8_ecef_ftps2"} <= origins
     names = {row["ViewBlueprint:display_name"][0] for row in recording.blueprint_rows if row.get("ViewBlueprint:display_name")}
-    assert {"gePosition_ft", "eulerAngle_deg", "bodyAngularRateWrtEi_deg_s", "gravityEcef_ft_s2", "mach"} <= names
+    assert {"eulerAngle (deg)", "gravityEcef (ft/s^2)", "mach", "position error (ft)", "gravity J8-J2 (ft/s^2)"} <= names
+    assert "bodyAngularRateWrtEi (deg/s): flat, range 0" in names  # the sphere does not turn
+    # whole names with units, not column names cut to the view's width; no absolute ECEF position overlaid
+    assert not [n for n in names if "_" in n] and not [n for n in names if n.startswith(("gePosition", "eiPosition"))], names
     tabs = {row["ContainerBlueprint:display_name"][0] for row in recording.blueprint_rows if row.get("ContainerBlueprint:display_name")}
     assert {"position", "attitude", "rates", "gravity", "air data", "model", "afrc-reference", "3D"} <= tabs
     assert any(row.get("TimePanelBlueprint:timeline") == ["sim_time"] for row in recording.blueprint_rows)
@@ -412,3 +420,124 @@ def test_live_view_streams_rows_while_an_engine_flies(tmp_path, case, trajectori
     assert np.array_equal(np.concatenate([v_early, v_late])[:, 0], frame["altitudeMsl_ft"].to_numpy())
     assert f"/{name}/entry/loadFactor_total" not in early.entities
     assert late.scalars(f"/{name}/entry/loadFactor_total")[1].shape[0] == len(frame)
+
+
+def _names(recording) -> dict[str, str]:
+    """Display name of each blueprint container and view, by entity path."""
+    out = {}
+    for path, row in recording.blueprint_entities:
+        name = (row.get("ContainerBlueprint:display_name") or row.get("ViewBlueprint:display_name") or [None])[0]
+        if name is not None:
+            out[path] = name
+    return out
+
+
+def _containers(recording) -> dict[str, list[str]]:
+    """The blueprint's containers by display name: the display names of
+    what each holds, in order (a name that recurs: its last)."""
+    names = _names(recording)
+    return {names[path]: [names.get(c.strip("/"), c) for c in row["ContainerBlueprint:contents"]]
+            for path, row in recording.blueprint_entities if row.get("ContainerBlueprint:contents") and path in names}
+
+
+def test_the_first_tab_is_the_summary_of_the_differences_in_log10(recording, differences):
+    tabs = _containers(recording)
+    assert tabs["quantities"][0] == "summary"
+    assert tabs["summary"] == ["log10 position difference (ft)", "log10 altitude difference (ft)", "log10 attitude difference (rad)", "events"]
+    for pair, frame in differences.items():
+        for column in ("position_error_ft", "altitude_ft", "attitude_error_rad"):
+            t_ns, values = recording.scalars(f"/summary/{pair}/{column}")
+            assert np.array_equal(t_ns, _ns(frame["time"]))
+            v = np.abs(frame[column].to_numpy())
+            expected = np.full(v.shape, np.nan)
+            expected[v > 0] = np.log10(v[v > 0])  # numpy's log10, independent of the module's masking
+            assert np.array_equal(values[:, 0], expected, equal_nan=True), (pair, column)
+
+
+def test_a_flat_quantity_gets_a_fixed_axis_and_its_range_in_the_name(recording, trajectories):
+    # case 6 drops straight down at the equator: latitude 0 +- round-off
+    lat = np.concatenate([f["latitude_deg"].to_numpy() for f in trajectories.values()])
+    spread = lat.max() - lat.min()
+    assert spread < 1e-9
+    views = {name: path for path, name in _names(recording).items() if path.startswith("view/")}
+    axes = {path.rsplit("/", 1)[0]: row["ScalarAxis:range"][0] for path, row in recording.blueprint_entities if row.get("ScalarAxis:range")}
+    latitude = [name for name in views if name.startswith("latitude (deg)")]
+    assert latitude == [f"latitude (deg): flat, range {spread:.2g}"]
+    # centred on the value, a thousandth of a degree either side: the noise is not magnified
+    assert np.allclose(axes[views[latitude[0]]], [lat.mean() - 1e-3, lat.mean() + 1e-3], rtol=0, atol=1e-12)
+    # a quantity that moves keeps Rerun's own axis: the altitude (30,000 ft, falling) has none fixed
+    assert views["altitudeMsl (ft)"] not in axes
+
+
+def test_the_events_of_a_case_are_on_the_timeline(tmp_path, trajectories, differences, model_differences):
+    from harness.compare.tolerances import Check
+    from harness.sinks.recording import case_events
+
+    hl10 = dataclasses.replace(load_case(ROOT / "cases" / "hl10_boost.toml"), duration_s=DURATION_S)
+    passed = Check("hl10_boost", "close", "afrc-reference", "position_error_ft", "max", 1e-9, 1e-8, "why")
+    failed = Check("hl10_boost", "tight", "afrc-reference", "attitude_error_rad", "final", 2e-9, 1e-9, "why", passed=False, why="2e-09 exceeds the limit 1e-09")
+    skipped = Check("hl10_boost", "other", "afrc-jsbsim", "position_error_ft", "max", float("nan"), 1.0, "why", skipped="jsbsim not flown")
+    result = _result(hl10, trajectories, differences, model_differences, PROPERTIES, checks=[passed, failed, skipped], failures={"jsbsim": "its child aborted"},
+                     metrics={"afrc-reference": {"position_error_ft": {"t_max": 0.4}}})
+    events = case_events(hl10, result)
+    # within the run (DURATION_S = 2 s): the thrust lit and the elevator's first ramp; the aileron doublet (10-13 s) is after it
+    assert events == [
+        (0.0, "INFO", "input fcs/thrust-lbs steps to 20000"),
+        (0.0, "INFO", "input fcs/elevator-pos-rad reaches 0"),
+        (0.0, "ERROR", "jsbsim failed: its child aborted"),
+        (0.4, "INFO", "tolerance close: afrc-reference position_error_ft max 1e-09 <= 1e-08: pass"),
+        (2.0, "WARN", "tolerance tight: afrc-reference attitude_error_rad final 2e-09 <= 1e-09: FAIL: 2e-09 exceeds the limit 1e-09"),
+    ]
+    path = tmp_path / "events.rrd"
+    _write_result(path, result)
+    back = Recording(path)
+    assert back.column("/events", "TextLog:text") == [[text] for _, _, text in events]
+    assert back.column("/events", "TextLog:level") == [[level] for _, level, _ in events]
+    t_ns = pa.Table.from_batches(back.temporal["/events"]).sort_by("sim_time").column("sim_time").combine_chunks().cast(pa.int64()).to_numpy()
+    assert np.array_equal(t_ns, _ns([t for t, _, _ in events]))
+
+
+def _renders() -> str | None:
+    """Why Rerun's viewer cannot render here (None: it can): it needs a
+    Vulkan driver, Mesa's software one is enough (.ci/run installs
+    mesa-vulkan-drivers)."""
+    if not list(Path("/usr/share/vulkan/icd.d").glob("*.json")):
+        return "no Vulkan driver (Debian: apt-get install mesa-vulkan-drivers)"
+    if not (Path(sys.executable).parent / "rerun").is_file():
+        return "no rerun viewer beside this Python"
+    return None
+
+
+@pytest.mark.skipif(_renders() is not None, reason=str(_renders()))
+def test_the_viewer_opens_on_the_summary_and_draws_it(rrd, tmp_path):
+    """The recording in a real, headless Rerun viewer (Mesa's software
+    Vulkan): every view of the summary tab is shown, no view reports a
+    visualizer error, and a screenshot is drawn."""
+    import socket
+
+    from rerun.experimental import ViewerClient
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    client = ViewerClient.spawn(headless=True, port=port, hide_welcome_screen=True, executable_path=str(Path(sys.executable).parent / "rerun"))
+    try:
+        client.open(str(rrd))
+        state = client.get_state()
+        for _ in range(50):
+            if not state.loading:
+                break
+            time.sleep(0.2)
+            state = client.get_state()
+        views = {v.name: v for v in state.views}
+        for name in ("log10 position difference (ft)", "log10 altitude difference (ft)", "log10 attitude difference (rad)", "events"):
+            assert name in views and views[name].visible, sorted(views)
+        assert not {v.name: v.reports for v in state.views if v.reports}
+        shot = tmp_path / "viewer.png"
+        client.save_screenshot(str(shot))
+    finally:
+        client.quit()
+    import matplotlib.image
+
+    pixels = matplotlib.image.imread(shot)
+    assert pixels.shape[0] >= 1000 and pixels.shape[1] >= 1900 and float(pixels[..., :3].std()) > 0.02

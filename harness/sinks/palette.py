@@ -11,14 +11,17 @@ from __future__ import annotations
 
 import hashlib
 
+import numpy as np
+
 from harness.engines import ENGINES, pairs
 
 ENGINE_COLORS = {name: engine.color_rgb for name, engine in ENGINES.items()}
 
 # Every pair harness.engines.pairs can make of the engines, in its order, a
-# colour of a palette apart from the engines' (black first: the identity
-# pair, afrc - jsbsim, the one the harness exists for).
-PAIR_PALETTE = ((20, 20, 20), (23, 190, 207), (140, 86, 75), (188, 189, 34), (227, 119, 194), (127, 127, 127))
+# colour of a palette apart from the engines' and seen on the report's white
+# and the viewer's black alike (magenta first: the identity pair,
+# afrc - jsbsim, the one the harness exists for).
+PAIR_PALETTE = ((199, 21, 133), (23, 190, 207), (140, 86, 75), (188, 189, 34), (255, 152, 150), (127, 127, 127))
 PAIR_COLORS = {f"{a}-{b}": rgb for (a, b), rgb in zip(pairs(ENGINES), PAIR_PALETTE)}
 
 # Any other name (a recorded engine, a pair with one): a colour of these,
@@ -31,6 +34,36 @@ MODEL_COLOR = (148, 103, 189)
 # on top of it leaves it showing at both edges.  A recorded engine: dotted.
 ENGINE_LINES = {name: engine.line for name, engine in ENGINES.items()}
 RECORDED_LINE = (":", 1.0)
+
+
+# The differences that tell whether two engines agree, (column, title,
+# unit): the report's first plot of a case, the recording's summary tab.
+HEADLINE_DIFFERENCES = (
+    ("position_error_ft", "position difference", "ft"),
+    ("altitude_ft", "altitude difference", "ft"),
+    ("attitude_error_rad", "attitude difference", "rad"),
+)
+
+# A quantity whose spread over a run is below FLAT_RELATIVE of its size (or
+# of 1 unit) is round-off, not motion (doubles resolve 1e-16 of a value):
+# drawn flat, centred on its value, its range stated, never magnified.
+FLAT_RELATIVE = 1e-9
+FLAT_HALF_RANGE = 1e-3  # of the size: the half-height of a flat quantity's axis
+
+
+def flat_range(values) -> tuple[float, float, float] | None:
+    """(low, high, spread) of the axis to draw `values` (arrays) flat on,
+    or None where they move (or have no finite value)."""
+    finite = np.concatenate([np.asarray(v, dtype=float).ravel() for v in values] or [np.empty(0)])
+    finite = finite[np.isfinite(finite)]
+    if finite.size == 0:
+        return None
+    lo, hi = float(finite.min()), float(finite.max())
+    size = max(abs(lo), abs(hi), 1.0)
+    if hi - lo > FLAT_RELATIVE * size:
+        return None
+    centre = 0.5 * (lo + hi)
+    return centre - FLAT_HALF_RANGE * size, centre + FLAT_HALF_RANGE * size, hi - lo
 
 
 def _hashed(name: str) -> tuple[int, int, int]:

@@ -5,9 +5,9 @@ One look throughout (harness.sinks.palette): engines in their fixed colours
 and line styles, drawn widest first so coinciding lines stay visible; pairs
 in theirs; legends outside the axes.  Two rules keep a plot from showing
 round-off as if it were physics:
-- a quantity whose spread over the run is below FLAT_RELATIVE of its size is
-  drawn flat, centred on its value, with its range stated on the plot
-  (`_linear`): a latitude of 0 deg with 1e-18 deg of noise is a flat line
+- a quantity whose spread over the run is below palette.FLAT_RELATIVE of its
+  size is drawn flat, centred on its value, with its range stated on the
+  plot (`_linear`): a latitude of 0 deg with 1e-18 deg of noise is a flat line
   at 0 labelled "flat: range 1e-18 deg", not a comb of diverging lines;
 - a difference drawn on a log scale shows LOG_DECADES decades below its
   largest value and no further (`_log`): what lies below is round-off of
@@ -21,11 +21,10 @@ import io
 
 import numpy as np
 
-from harness.sinks.palette import drawing_order, engine_color, engine_line, hex_color, pair_color
+from harness.sinks.palette import HEADLINE_DIFFERENCES, drawing_order, engine_color, engine_line, flat_range, hex_color, pair_color
 
 DPI = 100
 PANEL = (4.4, 3.0)  # inches per panel: 440 x 300 px
-FLAT_RELATIVE = 1e-9  # a spread below 1e-9 of the value (or of 1 unit) is round-off, not motion: doubles resolve 1e-16
 LOG_DECADES = 10.0
 MAX_INTERACTIVE_POINTS = 4000  # per trace of the HTML's plotly figures: every k-th row beyond this
 
@@ -71,16 +70,11 @@ def _legend(ax):
 def _linear(ax, values, unit: str) -> None:
     """A linear axis without matplotlib's offset label; flat (see the module)
     where the values' spread is round-off."""
-    finite = np.concatenate([np.asarray(v, dtype=float)[np.isfinite(v)] for v in values] or [np.empty(0)])
     ax.ticklabel_format(axis="y", useOffset=False)
-    if finite.size == 0:
-        return
-    lo, hi = float(finite.min()), float(finite.max())
-    centre, size = 0.5 * (lo + hi), max(abs(lo), abs(hi), 1.0)
-    if hi - lo <= FLAT_RELATIVE * size:
-        half = 1e-3 * size
-        ax.set_ylim(centre - half, centre + half)
-        ax.text(0.02, 0.06, f"flat: range {hi - lo:.2g} {unit}", transform=ax.transAxes, fontsize=8, color="0.3")
+    flat = flat_range(values)
+    if flat is not None:
+        ax.set_ylim(flat[0], flat[1])
+        ax.text(0.02, 0.06, f"flat: range {flat[2]:.2g} {unit}", transform=ax.transAxes, fontsize=8, color="0.3")
 
 
 def _positive(v):
@@ -117,12 +111,7 @@ def overlay(ax, frames, column: str, unit: str, x: str = "time") -> None:
 # --------------------------------------------------------------------------
 # The figures of a case
 
-# The differences that tell whether two engines agree: (column, title, unit).
-DIFFERENCES = (
-    ("position_error_ft", "|position difference|", "ft"),
-    ("altitude_ft", "|altitude difference|", "ft"),
-    ("attitude_error_rad", "attitude difference (rotation angle)", "rad"),
-)
+DIFFERENCES = tuple((column, f"|{title}|", unit) for column, title, unit in HEADLINE_DIFFERENCES)
 
 # The flight, engines overlaid: (column, title, unit).
 FLIGHT = (

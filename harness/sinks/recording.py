@@ -20,6 +20,14 @@ id), one timeline `sim_time` in exact integer nanoseconds
                                  beside each engine's distance from the median
                                  (/diff/<engine>-<name>/<quantity>)
   /model/<group>/<quantity>      same-point model differences
+  /summary/<pair>/<quantity>     log10 |difference| of the headline differences
+                                 (position, altitude, attitude) of each pair of
+                                 flown engines: Rerun 0.41's plots have no log
+                                 axis, and these span decades (NaN where 0)
+  /events                        TextLog at the case's events: each input
+                                 schedule's breakpoints (a step, burnout), the
+                                 t = 0 identity verdict, an engine's failure,
+                                 each tolerance at the time of its max
   /ecef                          the ellipsoid and each engine's ECEF path
   /ned                           local geodetic NED scene at the first
                                  output position of the first engine: paths
@@ -40,8 +48,15 @@ component; each engine has one fixed hue and each pair another (harness.sinks.pa
 report's), components of
 a vector are shades of it.  The recording carries the case and the caller's
 provenance (file hashes, versions, revision) as recording properties, and a
-default blueprint: per quantity group the engines overlaid beside the
-differences of each pair, the 3D scenes, a time panel.
+default blueprint that leads with the differences: a summary tab first (the
+headline differences of every pair, one view each, and the events), then
+per quantity group the engines overlaid beside the differences of each pair,
+the 3D scenes, a time panel.  Views are named for the quantity and its unit
+("position error (ft)"); a quantity that is flat to round-off
+(harness.sinks.palette.flat_range) gets a fixed axis about its value and
+its range in the name, instead of an axis magnified onto its noise; the
+engines' absolute ECEF and ECI positions (2e7 ft, coinciding) are left to
+the ECEF scene and the entity tree.
 
 `write_recording` writes the .rrd of a finished run; `LiveView` streams a
 run to a viewer while it goes (`harness run --spawn`).
@@ -66,7 +81,7 @@ import pandas as pd
 
 from harness.compare import band as bands
 from harness.models import rotations
-from harness.sinks.palette import MODEL_COLOR, engine_color, pair_color, shades
+from harness.sinks.palette import HEADLINE_DIFFERENCES, MODEL_COLOR, engine_color, flat_range, pair_color, shades
 from harness.models.units import RAD_PER_DEG
 
 APPLICATION_ID = "harness"
@@ -221,6 +236,7 @@ class _Plan:
     recorded: dict = None  # recorded engine -> [(group, Quantity)]
     band: list = None  # [Quantity] of the band about its median
     band_name: str = ""
+    summary: list = None  # the pairs of flown engines, for the summary tab
 
 
 def _plan(trajectories, differences, model_differences, result=None) -> _Plan:
@@ -258,7 +274,8 @@ def _plan(trajectories, differences, model_differences, result=None) -> _Plan:
                 full = Quantity(q.name, tuple(prefix + c for c in q.columns), q.labels)
                 if cols.has(full):
                     model.append((group, full))
-    return _Plan(engines, diffs, model, columns, recorded, band, band_name)
+    summary = [p for p in diffs if all(e in engines for e in p.split("-"))]
+    return _Plan(engines, diffs, model, columns, recorded, band, band_name, summary)
 
 
 def _panel_of_diff(name: str) -> str:
@@ -269,35 +286,87 @@ def _panel_of_diff(name: str) -> str:
     return "other"
 
 
+# Engine columns left out of the default views (still logged, one click away
+# in the entity tree; drawn in the ECEF scene): absolute positions of 2e7 ft
+# on one axis, where every engine's line is the same line.
+_NOT_OVERLAID = ("gePosition_ft", "eiPosition_ft")
+
+# Unit suffixes of column names and how a view's title spells them, longest first.
+_UNITS = (("_BTU_ft2_s", "BTU/(ft^2 s)"), ("_slug_ft3", "slug/ft^3"), ("_lbf_ft2", "lbf/ft^2"), ("_ftps2", "ft/s^2"), ("_ft_s2", "ft/s^2"),
+          ("_deg_s", "deg/s"), ("_rad_s", "rad/s"), ("_ftlbf", "ft lbf"), ("_ft_s", "ft/s"), ("_fps", "ft/s"), ("_psf", "lbf/ft^2"), ("_lbf", "lbf"),
+          ("_dgR", "deg R"), ("_rad", "rad"), ("_deg", "deg"), ("_ft", "ft"))  # fmt: skip
+
+
+def view_title(name: str) -> str:
+    """A view's whole, short name: the quantity and its unit, as
+    "position error (ft)" for position_error_ft."""
+    for suffix, unit in _UNITS:
+        if name.endswith(suffix) and len(name) > len(suffix):
+            return f"{name[: -len(suffix)].replace('_', ' ')} ({unit})"
+    return name.replace("_", " ")
+
+
+def _overlay_view(name: str, paths, values):
+    """Engines overlaid on one quantity; flat to round-off: a fixed axis
+    about its value, the range in the name."""
+    import rerun.blueprint as rrb
+
+    title, flat = view_title(name), flat_range(values)
+    if flat is None:
+        return rrb.TimeSeriesView(name=title, contents=paths)
+    return rrb.TimeSeriesView(name=f"{title}: flat, range {flat[2]:.2g}", contents=paths, axis_y=rrb.ScalarAxis(range=(flat[0], flat[1])))
+
+
+def _summary_tab(plan: _Plan):
+    """Per headline difference one view, every pair of flown engines in it
+    in its colour, as log10 |value|; then the events."""
+    import rerun.blueprint as rrb
+
+    views = []
+    for column, title, unit in HEADLINE_DIFFERENCES:
+        paths = [entity_path("summary", pair, column) for pair in plan.summary if any(q.name == column for q in plan.diffs[pair])]
+        if paths:
+            views.append(rrb.TimeSeriesView(name=f"log10 {title} ({unit})", contents=paths))
+    if not views:
+        return None
+    return rrb.Vertical(*views, rrb.TextLogView(name="events", origin="/events"), name="summary")
+
+
 def blueprint(plan: _Plan, scene: "_Scene | None" = None):
-    """The default layout: one tab per quantity group (engines overlaid on
-    the left, the differences of each pair on the right), a model tab, the
-    local NED and ECEF scenes on the right, the time panel expanded."""
+    """The default layout: the summary tab (see the module), then one tab
+    per quantity group (engines overlaid on the left, the differences of
+    each pair on the right), a model tab, the local NED and ECEF scenes on
+    the right, the time panel expanded."""
     import rerun.blueprint as rrb
 
     tabs = []
+    summary = _summary_tab(plan) if plan.summary else None
+    if summary is not None:
+        tabs.append(summary)
     for panel, groups, _keywords in PANELS:
         overlays: dict[tuple[str, str], list[str]] = {}
+        values: dict[tuple[str, str], list] = {}
         for engine, quantities in plan.engines.items():
             for group, q in quantities:
-                if group in groups:
+                if group in groups and q.name not in _NOT_OVERLAID:
                     overlays.setdefault((group, q.name), []).append(entity_path(engine, group, q.name))
+                    values.setdefault((group, q.name), []).append(plan.columns[("engine", engine)].values(q))
         for name, quantities in (plan.recorded or {}).items():  # the recorded engines overlaid on the flown
             for group, q in quantities:
                 if group in groups and (group, q.name) in overlays:
                     overlays[(group, q.name)].append(entity_path("recorded", name, group, q.name))
-        engine_views = [rrb.TimeSeriesView(name=name, contents=paths) for (_g, name), paths in overlays.items()]
+        engine_views = [_overlay_view(name, paths, values.get((g, name), [])) for (g, name), paths in overlays.items()]
         pair_grids = []
         for pair, quantities in plan.diffs.items():
             views = [
-                rrb.TimeSeriesView(name=q.name, origin=entity_path("diff", pair, q.name))
+                rrb.TimeSeriesView(name=view_title(q.name), origin=entity_path("diff", pair, q.name))
                 for q in quantities
                 if _panel_of_diff(q.name) == panel
             ]
             if views:
                 pair_grids.append(rrb.Grid(*views, name=pair))
         band_views = [
-            rrb.TimeSeriesView(name=f"{q.name} from the {plan.band_name} median", contents=[
+            rrb.TimeSeriesView(name=f"{view_title(q.name)} from the {plan.band_name} median", contents=[
                 entity_path("band", plan.band_name, q.name),
                 *(entity_path("diff", pair, q.name) for pair in plan.diffs if pair.partition("-")[2] == plan.band_name),
             ])
@@ -315,7 +384,7 @@ def blueprint(plan: _Plan, scene: "_Scene | None" = None):
             tabs.append(rrb.Horizontal(*parts, name=panel))
     if plan.model:
         views = [
-            rrb.TimeSeriesView(name="/".join((*group, q.name)), origin=entity_path("model", *group, q.name))
+            rrb.TimeSeriesView(name=view_title("_".join((*group, q.name))), origin=entity_path("model", *group, q.name))
             for group, q in plan.model
         ]
         tabs.append(rrb.Grid(*views, name="model"))
@@ -642,6 +711,41 @@ def _log_band(rec, result, plan: _Plan) -> None:
         rec.log(path, rr.SeriesLines(names=names, colors=[rgb] * len(names)), static=True)
 
 
+def case_events(case, result) -> list[tuple[float, str, str]]:
+    """(time s, level, text) of a flown case's events, in time order: each
+    input schedule's breakpoints within the run, the t = 0 identity verdict,
+    each engine's failure, each tolerance judged at the time of its max
+    (its value at the end for the other metrics)."""
+    from harness.compare import identity
+
+    events = []
+    for s in case.inputs:
+        kind = "steps to" if s.interpolation == "step" else "reaches"
+        events += [(float(t), "INFO", f"input {s.property} {kind} {v:g}") for t, v in zip(s.time_s, s.value) if 0.0 <= t <= case.duration_s]
+    if result.identity is not None:
+        bad = identity.failures(result.identity)
+        events.append((0.0, "ERROR" if bad else "INFO", f"t = 0 identity fails: {identity.describe(bad)}" if bad else "t = 0 identity holds"))
+    events += [(0.0, "ERROR", f"{name} failed: {why}") for name, why in result.failures.items()]
+    for c in result.checks:
+        if c.skipped:
+            continue
+        m = result.metrics.get(c.pair, {}).get(c.quantity, {})
+        t = m.get("t_max", case.duration_s) if c.metric == "max" else case.duration_s
+        verdict = "pass" if c.passed else f"FAIL: {c.why}"
+        events.append((float(t), "INFO" if c.passed else "WARN", f"tolerance {c.name}: {c.pair} {c.quantity} {c.metric} {c.value:.3g} <= {c.limit:.3g}: {verdict}"))
+    return sorted(events, key=lambda e: e[0])
+
+
+def _log_events(rec, case, result) -> None:
+    import rerun as rr
+
+    events = case_events(case, result)
+    if events:
+        t_ns = time_ns(np.array([t for t, _, _ in events]))
+        rec.send_columns("/events", indexes=[rr.TimeColumn(TIMELINE, duration=t_ns.astype("timedelta64[ns]"))],
+                         columns=rr.TextLog.columns(text=[text for _, _, text in events], level=[level for _, level, _ in events]))
+
+
 def _log_results(rec, case, result, plan: _Plan, scene: _Scene) -> None:
     """Everything but the engines' own columns."""
     import rerun as rr
@@ -658,6 +762,17 @@ def _log_results(rec, case, result, plan: _Plan, scene: _Scene) -> None:
         index = time_column(frame)
         for q in quantities:
             _send_scalars(rec, entity_path("diff", pair, q.name), index, plan.columns[("diff", pair)], q, pair, pair_color(pair))
+    for pair in plan.summary or ():
+        frame = differences[pair]
+        index = time_column(frame)
+        for column, title, _unit in HEADLINE_DIFFERENCES:
+            if column in frame.columns and len(frame):
+                magnitude = np.abs(frame[column].to_numpy(dtype=float))
+                with np.errstate(divide="ignore"):
+                    log10 = np.where(magnitude > 0.0, np.log10(np.where(magnitude > 0.0, magnitude, 1.0)), np.nan)
+                rec.send_columns(entity_path("summary", pair, column), indexes=[index], columns=rr.Scalars.columns(scalars=log10))
+                rec.log(entity_path("summary", pair, column), rr.SeriesLines(names=[pair], colors=[pair_color(pair)]), static=True)
+    _log_events(rec, case, result)
     if plan.model and len(model_differences):
         index = time_column(model_differences)
         for group, q in plan.model:
