@@ -28,6 +28,9 @@ PAIR_COLORS = {f"{a}-{b}": rgb for (a, b), rgb in zip(pairs(ENGINES), PAIR_PALET
 # chosen by a hash of the name, so it is stable across runs and processes.
 _EXTRA_COLORS = ((214, 39, 40), (140, 86, 75), (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207))
 MODEL_COLOR = (148, 103, 189)
+# Series of models (gravity models, geodesy methods) in the report, a third
+# palette (viridis' steps), so no colour there reads as an engine or a pair.
+MODEL_PALETTE = ((68, 1, 84), (59, 82, 139), (33, 145, 140), (94, 201, 98), (190, 170, 20))
 
 # (matplotlib line style, width in points) per engine (the registry's), in
 # drawing order: the first drawn is the widest and solid, so a later line

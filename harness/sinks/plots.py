@@ -216,25 +216,25 @@ def entry_png(frames, heat_rate: str) -> bytes | None:
 def gravity_png(model) -> bytes:
     """Same-point gravitation: model against model, and the engine's own
     against each model (which one it flies shows as the one at zero)."""
-    from harness.sinks.palette import MODEL_COLOR, shades
+    from harness.sinks.palette import MODEL_PALETTE
 
     fig, axes = _figure(2, rows=2, legend_in=3.0)
     for ax, title, keep in ((axes[0], "model against model", lambda name: not name.startswith("engine-")),
                             (axes[1], "the engine's gravitation against each model", lambda name: name.startswith("engine-"))):
         names = [c[len("gravity/"):-len("_ftps2")] for c in model.columns
                  if c.startswith("gravity/") and c.endswith("_ftps2") and "_ecef_" not in c and keep(c[len("gravity/"):-len("_ftps2")])]
-        colours = shades(MODEL_COLOR, len(names)) if len(names) < 4 else [(31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189), (140, 86, 75)]
-        _log(ax, [(n, model["time"], model[f"gravity/{n}_ftps2"], colours[i % len(colours)], 1.4) for i, n in enumerate(names)])
+        _log(ax, [(n, model["time"], model[f"gravity/{n}_ftps2"], MODEL_PALETTE[i % len(MODEL_PALETTE)], 1.4) for i, n in enumerate(names)])
         _style(ax, title, ylabel="|difference|, ft/s^2")
     return png(fig)
 
 
 def geodesy_png(model) -> bytes:
     fig, axes = _figure(2, legend_in=2.4)
-    colours = {"tp": (31, 119, 180), "fukushima": (255, 127, 14), "series": (44, 160, 44)}
+    from harness.sinks.palette import MODEL_PALETTE
+
     for ax, suffix, title, unit in ((axes[0], "_lat_error_rad", "geodetic latitude error", "rad"), (axes[1], "_alt_error_ft", "altitude error", "ft")):
         methods = [c[len("geodesy/"):-len(suffix)] for c in model.columns if c.startswith("geodesy/") and c.endswith(suffix)]
-        _log(ax, [(m, model["time"], model[f"geodesy/{m}{suffix}"], colours.get(m, (127, 127, 127)), 1.4) for m in methods])
+        _log(ax, [(m, model["time"], model[f"geodesy/{m}{suffix}"], MODEL_PALETTE[i % len(MODEL_PALETTE)], 1.4) for i, m in enumerate(methods)])
         _style(ax, f"{title} against the bisection oracle", ylabel=unit)
     return png(fig)
 
