@@ -338,6 +338,8 @@ def explain(path, pair=("afrc", "jsbsim"), cache: Path | None = None, workers: i
     ladders, truth_error = convergence(case, frames)
     return {
         "case": case.name,
+        # which case file it explains: a run's recording shows it only beside that file's run (harness.sinks.files)
+        "case_sha256": hashlib.sha256(Path(case.path).read_bytes()).hexdigest(),
         "dt_s": case.dt_s,
         "truth_error": truth_error,
         "convergence": ladders,

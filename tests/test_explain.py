@@ -5,6 +5,7 @@ ECI states reproduce JSBSim, and the attribution leaves a stated residual."""
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import json
 import math
 import subprocess
@@ -143,9 +144,21 @@ def test_explain_attributes_the_wind_of_case_8_and_caches_its_flights(tmp_path):
     # explain.rrd: the gap after every switch, three quantities, both orders
     from test_recording import Recording
 
-    entities = {e for e in Recording(out / "explain.rrd").entities if e.startswith("/explain/")}
+    explained = Recording(out / "explain.rrd")
+    entities = {e for e in explained.entities if e.startswith("/explain/") and e != "/explain/summary"}
     assert len(entities) == 2 * 4 * 3, sorted(entities)
     result = json.loads((out / "explain.json").read_text())
+    assert result["case_sha256"] == hashlib.sha256(path.read_bytes()).hexdigest()
+    # the explanation is its own tab, in explain.rrd and in the recording of a run of the same case file beside it
+    from harness.sinks.explanation import markdown
+
+    assert explained.static["/explain/summary"]["TextDocument:text"] == [markdown(result, {})]
+    flown = subprocess.run([sys.executable, "-m", "harness", "run", str(path), "--out", str(tmp_path), "--engines", "afrc,jsbsim", "-q"],
+                           capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert flown.returncode == 0, flown.stderr
+    run = Recording(tmp_path / "run.rrd")
+    assert run.static["/explain/summary"]["TextDocument:text"] == [markdown(result, {})]
+    assert any(row.get("ViewBlueprint:display_name") == ["explain"] for row in run.blueprint_rows)
     a = result["attribution"]
     forward = {r["cause"]: r for r in a["forward"]}
     assert a["gap"]["position_error_ft"]["max"] > 1e-5

@@ -541,3 +541,46 @@ def test_the_viewer_opens_on_the_summary_and_draws_it(rrd, tmp_path):
 
     pixels = matplotlib.image.imread(shot)
     assert pixels.shape[0] >= 1000 and pixels.shape[1] >= 1900 and float(pixels[..., :3].std()) > 0.02
+
+
+def _explanation(case_sha256: str) -> dict:
+    """A small explanation of harness explain's shape (harness.explain)."""
+    from harness.sinks.explanation import UNITS
+
+    gap = {q: {"max": 1e-3, "final": 1e-3} for q in UNITS}
+    rung = {"cause": "wind sampling", "why": "the wind one step late", "gap_after": {q: {"max": 1e-5, "final": 1e-5} for q in UNITS},
+            "moves": {q: {"max": 9.9e-4, "final": 9.9e-4} for q in UNITS}}
+    return {"case": "nesc_atmos_06", "case_sha256": case_sha256, "dt_s": 0.001, "truth_error": {q: 1e-12 for q in UNITS}, "convergence": [],
+            "attribution": {"pair": "afrc-jsbsim", "gap": gap, "same": ["gravity J2"], "forward": [rung], "reverse": [rung],
+                            "residual": rung["gap_after"], "residual_fraction": {q: 0.01 for q in UNITS}}}
+
+
+def test_an_explanation_of_the_same_case_file_is_its_own_tab(tmp_path, case, trajectories, differences, model_differences):
+    import hashlib
+    import json
+
+    from harness.sinks.explanation import markdown
+    from harness.sinks.files import explanation_of
+
+    digest = hashlib.sha256(Path(case.path).read_bytes()).hexdigest()
+    result = _result(case, trajectories, differences, model_differences, {**PROPERTIES, "case_file_sha256": digest})
+    (tmp_path / "explain").mkdir()
+    saved = tmp_path / "explain" / "explain.json"
+    assert explanation_of(result, tmp_path) is None  # none there
+    for stale in (_explanation("0" * 64), {"case_sha256": digest}, "not an explanation"):  # another version of the case; not one at all
+        saved.write_text(json.dumps(stale))
+        assert explanation_of(result, tmp_path) is None
+    saved.write_text("{not json")
+    assert explanation_of(result, tmp_path) is None
+    saved.write_text(json.dumps(_explanation(digest)))
+    explanation = explanation_of(result, tmp_path)
+    assert explanation == _explanation(digest)
+    path = tmp_path / "explained.rrd"
+    _write_result(path, result, explanation)
+    back = Recording(path)
+    assert back.static["/explain/summary"]["TextDocument:text"] == [markdown(explanation, {})]
+    assert _containers(back)["quantities"][-1] == "explain"
+    # and without one, no such tab
+    plain = tmp_path / "plain.rrd"
+    _write_result(plain, result)
+    assert "explain" not in _containers(Recording(plain))["quantities"]

@@ -147,6 +147,40 @@ def convergence_png(explanation: dict) -> bytes:
     return buf.getvalue()
 
 
+DOCUMENT = "/explain/summary"  # the explanation as a markdown TextDocument, in explain.rrd and beside a run of its case in run.rrd
+
+
+def log_document(rec, explanation: dict) -> None:
+    """The explanation (explain.md without its images) at DOCUMENT."""
+    import rerun as rr
+
+    rec.log(DOCUMENT, rr.TextDocument(markdown(explanation, {}), media_type=rr.MediaType.MARKDOWN), static=True)
+
+
+def document_tab():
+    """The "explain" tab of a blueprint: the explanation's document."""
+    import rerun.blueprint as rrb
+
+    return rrb.TextDocumentView(name="explain", origin=DOCUMENT)
+
+
+def recording_blueprint(explanation: dict):
+    """explain.rrd's layout: the explanation, then per order the gap after
+    each switch, one view a quantity."""
+    import rerun.blueprint as rrb
+
+    from harness.sinks.recording import entity_path, view_title
+
+    rungs = list(explanation["attribution"]["gap_series"])
+    tabs = [document_tab()]
+    for order in ("forward", "reverse"):
+        views = [rrb.TimeSeriesView(name=f"{view_title(q)} after each switch",
+                                    contents=[entity_path("explain", *name.split("/", 1), q) for name in rungs if name.startswith(order + "/")])
+                 for q in UNITS]
+        tabs.append(rrb.Vertical(*views, name=f"{order} order"))
+    return rrb.Blueprint(rrb.Tabs(*tabs), rrb.TimePanel(state="collapsed"))
+
+
 def recording(path: Path, explanation: dict) -> None:
     """explain.rrd: the gap after each switch over time."""
     import os
@@ -162,7 +196,8 @@ def recording(path: Path, explanation: dict) -> None:
     tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex}.tmp")
     try:
         with rec:
-            rec.save(tmp)
+            rec.save(tmp, default_blueprint=recording_blueprint(explanation))
+            log_document(rec, explanation)
             for name, frame in explanation["attribution"]["gap_series"].items():
                 order, rung = name.split("/", 1)
                 for q in UNITS:

@@ -151,8 +151,34 @@ def write_outputs(result, out: Path, recording: bool = True, csv: bool = False) 
     if recording and result.frames:
         from harness.sinks.recording import write_recording  # rerun is imported only when a recording is asked
 
-        write_recording(written("run.rrd"), result)
+        write_recording(written("run.rrd"), result, explanation_of(result, out))
     return files
+
+
+EXPLAIN_FOLDER = "explain"  # harness explain's default output inside a run's folder (out/<case>/explain)
+
+
+def explanation_of(result, out: Path) -> dict | None:
+    """The explanation `harness explain` left in out/explain/ for this very
+    case file (its sha256 matches the run's), for the recording's "explain"
+    tab; None where there is none, or it explains another version of the
+    case, or it cannot be read."""
+    path = Path(out) / EXPLAIN_FOLDER / "explain.json"
+    if not path.is_file():
+        return None
+    try:
+        explanation = read_small_json(path)
+    except (OSError, ValueError):
+        return None
+    if not isinstance(explanation, dict) or explanation.get("case_sha256") != result.provenance.get("case_file_sha256"):
+        return None
+    from harness.sinks.explanation import markdown
+
+    try:
+        markdown(explanation, {})  # what the tab shows: a file that cannot make it is no explanation
+    except (KeyError, TypeError, ValueError, AttributeError, IndexError):
+        return None
+    return explanation
 
 
 def write_manifest(out: Path, result, files, asked: dict, exit_status: int) -> None:

@@ -24,6 +24,9 @@ id), one timeline `sim_time` in exact integer nanoseconds
                                  (position, altitude, attitude) of each pair of
                                  flown engines: Rerun 0.41's plots have no log
                                  axis, and these span decades (NaN where 0)
+  /explain/summary               harness explain's explanation of the case (a
+                                 markdown TextDocument, its own tab), when the
+                                 run's folder holds one of the same case file
   /events                        TextLog at the case's events: each input
                                  schedule's breakpoints (a step, burnout), the
                                  t = 0 identity verdict, an engine's failure,
@@ -332,11 +335,12 @@ def _summary_tab(plan: _Plan):
     return rrb.Vertical(*views, rrb.TextLogView(name="events", origin="/events"), name="summary")
 
 
-def blueprint(plan: _Plan, scene: "_Scene | None" = None):
+def blueprint(plan: _Plan, scene: "_Scene | None" = None, explained: bool = False):
     """The default layout: the summary tab (see the module), then one tab
     per quantity group (engines overlaid on the left, the differences of
-    each pair on the right), a model tab, the local NED and ECEF scenes on
-    the right, the time panel expanded."""
+    each pair on the right), a model tab, with `explained` the explanation's
+    tab (harness.sinks.explanation), the local NED and ECEF scenes on the
+    right, the time panel expanded."""
     import rerun.blueprint as rrb
 
     tabs = []
@@ -388,6 +392,10 @@ def blueprint(plan: _Plan, scene: "_Scene | None" = None):
             for group, q in plan.model
         ]
         tabs.append(rrb.Grid(*views, name="model"))
+    if explained:
+        from harness.sinks.explanation import document_tab
+
+        tabs.append(document_tab())
     ned_eye, ecef_eye = scene.eyes() if scene is not None else (None, None)
     scenes = rrb.Vertical(
         rrb.Spatial3DView(name="local NED (ft)", origin="/ned", eye_controls=ned_eye),
@@ -601,10 +609,11 @@ def view(path, wait: bool = True) -> None:
 # The recording
 
 
-def write_recording(path: Path, result) -> None:
+def write_recording(path: Path, result, explanation: dict | None = None) -> None:
     """Write the recording of one flown case (a harness.pipeline.Result) to
-    `path` (.rrd), with its default blueprint.  RuntimeError when Rerun
-    logging is disabled."""
+    `path` (.rrd), with its default blueprint; with `explanation` (harness
+    explain's, of the same case file) its own "explain" tab.  RuntimeError
+    when Rerun logging is disabled."""
     case, trajectories = result.case, result.frames
     plan = _plan(trajectories, result.differences, result.model, result)
     scene = _Scene(trajectories)
@@ -615,10 +624,14 @@ def write_recording(path: Path, result) -> None:
     tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex}.tmp")
     try:
         with rec:
-            rec.save(tmp, default_blueprint=blueprint(plan, scene))
+            rec.save(tmp, default_blueprint=blueprint(plan, scene, explained=explanation is not None))
             for engine, frame in trajectories.items():
                 _log_quantities(rec, engine, frame, plan.engines[engine], plan.columns[("engine", engine)])
             _log_results(rec, case, result, plan, scene)
+            if explanation is not None:
+                from harness.sinks.explanation import log_document
+
+                log_document(rec, explanation)
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
