@@ -902,7 +902,7 @@ def find_root(case_path: Path) -> Path:
     if forced:
         root = Path(jsbsim_root() if forced == "jsbsim" else forced)
         if not (root / "aircraft").is_dir():
-            raise CaseError(case_path, "case.vehicle", f"--root {forced}: {root} has no aircraft/ folder")
+            raise CaseError(case_path, "case.vehicle", f"--root (${ROOT_VARIABLE}) {forced}: {root} has no aircraft/ folder")
         return root.resolve()
     for folder in case_path.resolve().parents:
         if (folder / "aircraft").is_dir():

@@ -225,7 +225,7 @@ def _load_or_complain(command: str, args, path=None):
     from harness.case import with_recorded
     from harness.pipeline import BadInput, load
 
-    engines = [e.strip() for e in args.engines.split(",") if e.strip()] if args.engines is not None else None
+    engines = _engine_names(args)
     try:
         case = load_case(Path(args.case if path is None else path))
         for spec in getattr(args, "recorded", None) or ():
@@ -273,18 +273,28 @@ def _run(args) -> int:
     return max(statuses)  # 2 unusable input over 1 a failed run over 0
 
 
+def _engine_names(args) -> list[str] | None:
+    """--engines as a list (checked in main), or None for each case's own."""
+    return [e.strip() for e in args.engines.split(",")] if getattr(args, "engines", None) is not None else None
+
+
 def _duplicate_names(command: str, paths) -> list[str] | None:
     """Each case file's `name` (its stem where it cannot be read: the
-    flight says why), or None after one line per name two files share:
-    outputs, baselines and report sections are keyed by it."""
-    names = []
+    flight says why, and it is no case to clash with), or None after one
+    line per name two readable files share: outputs, baselines and report
+    sections are keyed by it."""
+    names, readable = [], []
     for path in paths:
         try:
             names.append(load_case(Path(path)).name)
+            readable.append(True)
         except CaseError:
             names.append(Path(path).stem)
+            readable.append(False)
     seen, clash = {}, False
-    for path, name in zip(paths, names):
+    for path, name, ok in zip(paths, names, readable):
+        if not ok:
+            continue
         if name in seen:
             _error(command, f"{path}: case name {name!r} is also the name of {seen[name]}: outputs, baselines and reports are keyed by it")
             clash = True
@@ -659,7 +669,7 @@ def _gate_locked(args, paths, swept=()) -> int:
     then = None
     if args.report:
         from harness.sinks.report import section as then
-    engines = [e.strip() for e in args.engines.split(",") if e.strip()] if args.engines is not None else None
+    engines = _engine_names(args)
     results = fly_cases(paths, args.workers, _case_progress(), then=then, keep_frames=False, engines=engines) if paths else []
     bad = [r for r in results if r.error]
     for r in bad:
@@ -689,8 +699,10 @@ def _gate_locked(args, paths, swept=()) -> int:
     if args.update_baseline:
         gate.finish_baseline(Path(args.update_baseline), saved)
     header = ("case", "check", "pair", "quantity", "metric", "value", "limit", "baseline", "verdict")
+    if _verbosity == QUIET:  # what failed, and the closing line
+        rows = [row for row in rows if str(row[-1]).startswith("FAILED")]
     widths = [max(len(str(row[k])) for row in rows + [header]) for k in range(len(header) - 1)]
-    for row in [header] + rows:
+    for row in ([header] if rows or _verbosity > QUIET else []) + rows:
         print("  ".join(f"{str(v):<{w}}" for v, w in zip(row, widths)) + "  " + str(row[-1]))
     if args.junit:
         from harness.sinks.files import atomic_write
@@ -826,7 +838,7 @@ def _sweep_locked(args, out: Path) -> int:
     from harness.sinks import sweep as sweep_sink
     from harness.sinks.files import MANIFEST, SWEEP, write_folder_manifest
 
-    engines = [e.strip() for e in args.engines.split(",") if e.strip()] if args.engines is not None else None
+    engines = _engine_names(args)
     bar = _SweepBar()
 
     def prepare():  # once the sweep is known to be usable: what this command wrote there before goes
@@ -988,7 +1000,8 @@ EXIT_CODES = {
     "run": "0 flown and written; 1 an engine failed or the t = 0 identity check fails (the other engines still fly, every file is written); 2 unusable input",
     "bench": "0 measured; 1 an engine failed; 2 unusable input",
     "gate": "0 every check passes; 1 a check fails, a case has no tolerances, or a flight failed; 2 unusable input",
-    "report": "0 written and every case passes; 1 written and a case fails or not flown; 2 unusable input (the other cases are still reported)",
+    "report": "0 written and no case fails (one with no tolerances is not judged: the gate fails it); 1 written and a case fails or was not flown; "
+              "2 unusable input (the other cases are still reported)",
     "explain": "0 explained; 1 a flight failed; 2 unusable input",
     "sweep": "0 every run flown and every tolerance holds; 1 a run or a check failed; 2 unusable input",
     "view": "0 the viewer opened; 1 it cannot start here (no display); 2 not a recording",
@@ -1112,6 +1125,18 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_OK
     _verbosity = args.verbosity
     command = args.command
+    given = [v for v in (getattr(args, "case", None), getattr(args, "recording", None), *(getattr(args, "cases", None) or ())) if v is not None]
+    if any(not v.strip() for v in given):  # an unset $CASE: not "every case in this folder" by a slip
+        _error(command, "an empty path where a case, folder or recording is asked for")
+        return EXIT_BAD_INPUT
+    if getattr(args, "engines", None) is not None:
+        from harness.engines.registry import check_engines
+
+        try:
+            check_engines(_engine_names(args))
+        except ValueError as exc:
+            _error(command, str(exc))
+            return EXIT_BAD_INPUT
     if getattr(args, "root", None) is not None:  # through the environment: the workers of gate, report, explain and sweep see it too
         from harness.case import ROOT_VARIABLE
 

@@ -35,6 +35,7 @@ from harness.childio import die_with_parent
 from harness.compare import band as bands, identity, tolerances
 from harness.compare.trajectory import with_entry_columns
 from harness.engines import ENGINES, IDENTITY_PAIR, POINT_MASS_ENGINES, model_engine, pairs
+from harness.engines.registry import check_engines
 from harness.engines import recorded as recorded_engines
 from harness.engines.recorded import play_recorded
 from harness.engines.common import Timing
@@ -66,6 +67,7 @@ class Result:
     path: str
     case: Case | None = None
     engines: tuple[str, ...] = ()  # asked for, in order
+    case_name: str = ""  # the case's name where `case` is not kept (one past its wall-time limit)
     frames: dict[str, pd.DataFrame] = field(default_factory=dict)  # engine -> trajectory
     recorded: dict[str, pd.DataFrame] = field(default_factory=dict)  # recorded engine -> its trajectory at the output times
     recordings: dict = field(default_factory=dict)  # recorded engine -> harness.engines.recorded.Recording (as read)
@@ -87,7 +89,7 @@ class Result:
 
     @property
     def name(self) -> str:
-        return self.case.name if self.case is not None else Path(self.path).stem
+        return self.case.name if self.case is not None else (self.case_name or Path(self.path).stem)
 
     @property
     def flown(self) -> bool:
@@ -137,14 +139,10 @@ def load(path, engines=None) -> tuple[Case, Vehicle, list[str]]:
     if engines is None:
         return case, vehicle, list(case.engines)
     names = list(engines)
-    if not names:
-        raise BadInput(f"--engines: no engine named (available: {', '.join(ENGINES)})")
-    twice = sorted({e for e in names if names.count(e) > 1})
-    if twice:
-        raise BadInput(f"--engines: {', '.join(twice)} named twice")
-    unknown = [e for e in names if e not in ENGINES]
-    if unknown:
-        raise BadInput(f"--engines: {', '.join(unknown)} not available (available: {', '.join(ENGINES)})")
+    try:
+        check_engines(names)
+    except ValueError as exc:
+        raise BadInput(str(exc)) from None
     attitude = [e for e in names if e not in POINT_MASS_ENGINES]
     if case.point_mass is not None and attitude:
         raise BadInput(f"--engines: {case.path} prescribes the attitude of a point mass ([point_mass]), which only "
@@ -253,7 +251,7 @@ def provenance(case: Case) -> dict[str, str]:
     for label, path in (("case_file", case.path), ("aircraft_file", case.vehicle_xml)):
         # a case made in memory (a sweep's run, harness.dispersion) has no file until it is written
         props[f"{label}_sha256"] = hashlib.sha256(Path(path).read_bytes()).hexdigest() if Path(path).is_file() else "no file"
-        props[label] = str(path)
+        props[label] = str(Path(path).resolve())  # the same provenance from any working folder
     for package in ("harness", "jsbsim", "numpy", "pandas", "scipy", "rerun-sdk"):
         try:
             props[f"version_{package}"] = metadata.version(package)
@@ -286,16 +284,17 @@ def _over_time(signum, frame):
 
 def _fly_in_worker(path: str, then=None, keep_frames: bool = True, engines=None) -> Result:
     try:
-        limit_s = load_case(Path(path)).wall_time_limit_s
+        loaded = load_case(Path(path))
+        limit_s, name = loaded.wall_time_limit_s, loaded.name
     except CaseError:
-        limit_s = None  # fly_case reports it
+        limit_s, name = None, ""  # fly_case reports it
     if limit_s is not None:
         previous = signal.signal(signal.SIGALRM, _over_time)
         signal.setitimer(signal.ITIMER_REAL, limit_s)
     try:
         result = fly_case(path, engines)
     except WallTimeExceeded:
-        return Result(path, failures={"case": f"exceeded its wall-time limit of {limit_s:g} s (wall_time_limit_s)"}, seconds=limit_s)
+        return Result(path, case_name=name, failures={"case": f"exceeded its wall-time limit of {limit_s:g} s (wall_time_limit_s)"}, seconds=limit_s)
     finally:
         if limit_s is not None:
             signal.setitimer(signal.ITIMER_REAL, 0.0)

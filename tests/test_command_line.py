@@ -102,8 +102,11 @@ def test_gate_engines_skips_the_tolerances_of_engines_left_out_and_says_so(proje
     suites = ET.parse(junit).getroot().findall("testsuite")
     assert [s.get("skipped") for s in suites] == ["2", "3"]
     for suite in suites:
-        cases = suite.findall("testcase")
-        assert float(cases[0].get("time")) == float(suite.get("time")) > 0.0  # the flight's time, on its first test case
+        flight, *cases = suite.findall("testcase")
+        assert int(suite.get("tests")) == 1 + len(cases)
+        # the flight is a test case of its own, with the case's time; a tolerance is judged in none
+        assert flight.get("name") == "flight" and float(flight.get("time")) == float(suite.get("time")) > 0.0
+        assert all(float(case.get("time")) == 0.0 for case in cases)
         for case in cases:
             props = {p.get("name"): p.get("value") for p in case.find("properties")}
             if case.find("skipped") is not None:
@@ -123,6 +126,12 @@ def test_gate_fails_a_case_with_nothing_to_judge(project, capsys):
     assert "FAILED: nothing judged: the case has no tolerances" in out and "1 cases with nothing judged" in out
     suite = ET.parse(junit).getroot().find("testsuite")
     assert suite.get("failures") == "1" and suite.find("testcase/failure").get("message").startswith("nothing judged")
+    assert int(suite.get("tests")) == len(suite.findall("testcase")) == 2  # the flight, and the verdict that nothing was judged
+    capsys.readouterr()
+    # quiet: what failed and the closing line, not the table of every check
+    assert main(["gate", str(path), "--engines", "afrc", "-q"]) == 1
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 3 and lines[0].startswith("case ") and "FAILED: nothing judged" in lines[1] and lines[2].startswith("1 cases, 0 checks")
 
 
 @pytest.mark.jsbsim
@@ -189,3 +198,25 @@ def test_root_names_the_project_of_a_case_that_lives_elsewhere(project, tmp_path
     elsewhere.write_text(elsewhere.read_text().replace('vehicle = "nesc_sphere_cd0"', 'vehicle = "ball"'))
     assert main(["check", str(elsewhere), "--root", "jsbsim"]) == 2
     assert "aircraft/ball/ball.xml:" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("args", (["check", ""], ["run", ""], ["gate", "", "x.toml"], ["report", "", "--out", "r"], ["view", " "]))
+def test_an_empty_path_is_refused_not_taken_for_this_folder(args, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(args) == 2
+    assert "an empty path" in capsys.readouterr().err and not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("engines, words", (("afrc,,jsbsim", "an empty engine name"), ("jsbsim,bogus", "bogus not available"), ("afrc,afrc", "afrc named twice")))
+def test_engines_are_checked_once_before_any_case_is_read(project, engines, words, capsys):
+    assert main(["gate", str(project / "cases"), "--engines", engines]) == 2
+    captured = capsys.readouterr()
+    assert captured.err.count("\n") == 1 and words in captured.err and captured.out == ""
+
+
+def test_an_unreadable_file_is_no_duplicate_of_the_case_whose_name_its_stem_is(project, capsys, tmp_path_factory):
+    other = tmp_path_factory.mktemp("other") / "nesc_atmos_01.toml"
+    other.write_text("x = 1\n")
+    assert main(["check", str(project / "cases" / "nesc_atmos_01.toml"), str(other)]) == 2
+    err = capsys.readouterr().err
+    assert "is also the name of" not in err and err.count("\n") == 1 and str(other) in err

@@ -42,7 +42,8 @@ def test_gate_passes_and_writes_junit_and_the_report_of_the_same_flights(project
     assert "2 cases, 13 checks, 0 failed" in proc.stdout
     suites = ET.parse(junit).getroot().findall("testsuite")
     assert [s.get("name") for s in suites] == ["nesc_atmos_01", "nesc_atmos_09"]
-    assert all(s.get("failures") == "0" for s in suites) and sum(len(s.findall("testcase")) for s in suites) == 13
+    assert all(s.get("failures") == "0" for s in suites) and sum(len(s.findall("testcase")) for s in suites) == 13 + 2  # and a flight each
+    assert all(int(s.get("tests")) == len(s.findall("testcase")) for s in suites)
     md = (out / "report.md").read_text()
     checks = re.findall(r"^nesc_atmos_\d\d\s+(\S+)\s+.*\sok$", proc.stdout, flags=re.M)
     assert len(checks) == 13, proc.stdout

@@ -120,7 +120,7 @@ def test_defect_11_a_vehicle_that_is_no_rigid_body(project, capsys, old, new, wo
     _one_line(capsys, "sphere.xml", "<mass_balance>", *words)
 
 
-@pytest.mark.parametrize("engines, words", [(",", ["no engine named"]), ("afrc,afrc", ["afrc named twice"])])
+@pytest.mark.parametrize("engines, words", [(",", ["an empty engine name"]), ("afrc,afrc", ["afrc named twice"])])
 def test_defect_12_engines_that_name_nothing_or_twice(project, capsys, engines, words):
     out = project / "out"
     out.mkdir()

@@ -584,3 +584,16 @@ def test_an_explanation_of_the_same_case_file_is_its_own_tab(tmp_path, case, tra
     plain = tmp_path / "plain.rrd"
     _write_result(plain, result)
     assert "explain" not in _containers(Recording(plain))["quantities"]
+
+
+def test_one_engine_flown_still_leads_with_its_events(tmp_path, case, trajectories):
+    from harness.compare.tolerances import Check
+
+    check = Check(case.name, "flat", "afrc-nesc", "altitude_ft", "band_ratio", 0.5, 1.0, "why")
+    result = _result(case, {"afrc": trajectories["afrc"]}, {}, None, PROPERTIES, checks=[check])
+    path = tmp_path / "one.rrd"
+    _write_result(path, result)
+    back = Recording(path)
+    tabs = _containers(back)
+    assert tabs["quantities"][0] == "summary" and tabs["summary"] == ["events"]
+    assert back.column("/events", "TextLog:text") == [["tolerance flat: afrc-nesc altitude_ft band_ratio 0.5 <= 1: pass"]]

@@ -257,3 +257,24 @@ def test_a_summary_link_scrolls_to_its_case_and_a_drag_zooms_its_differences(pag
     # the box dragged over 20-50 % of the axis is what the axis now spans
     span = before[1] - before[0]
     assert after[0] == pytest.approx(before[0] + 0.2 * span, abs=0.03 * span) and after[1] == pytest.approx(before[0] + 0.5 * span, abs=0.03 * span)
+
+
+
+def test_names_that_differ_only_in_punctuation_get_their_own_anchors():
+    from harness.sinks.report import _anchor
+
+    names = ["h.a", "h-a", "h_a", "h~2e~a", "hé", "h e"]
+    anchors = [_anchor(n) for n in names]
+    assert len(set(anchors)) == len(names) and anchors[1] == "case-h-a" and all(" " not in a for a in anchors)
+
+
+def test_text_from_a_case_file_cannot_make_markdown_of_its_own():
+    from harness.sinks.report import render
+
+    hostile = "T </script><script>alert(1)</script> | [x](javascript:alert(2)) <img src=x onerror=alert(3)>\n# heading *b* `c`"
+    md = render("sweep.md.j2", True, title="t", items=[("h3", hostile), ("p", hostile), ("table", ("", ["a"], [[(hostile, False)]])),
+                                                      ("links", [(hostile, [(hostile, "x.html")])])])
+    assert "<script" not in md and "<img" not in md and "\n# heading" not in md
+    assert not re.search(r"(?<!\\)\]\(javascript", md)  # the bracket escaped: no link
+    # each of the five: shown, escaped (h3, p, the table cell, the link's text and its label)
+    assert md.count("&lt;script>") == md.count("&lt;img") == md.count("\\[x\\]") == 5 and md.count("&lt;/script>") == 10

@@ -68,6 +68,20 @@ ENGINES: dict[str, Engine] = {
 POINT_MASS_ENGINES = tuple(n for n, e in ENGINES.items() if e.point_mass)
 
 
+def check_engines(names) -> None:
+    """ValueError naming what is wrong with a list of engine names (an
+    empty one, a name twice, an unknown name)."""
+    names = list(names)
+    if not names or any(not n for n in names):
+        raise ValueError(f"--engines: an empty engine name (available: {', '.join(ENGINES)})")
+    twice = sorted({e for e in names if names.count(e) > 1})
+    if twice:
+        raise ValueError(f"--engines: {', '.join(twice)} named twice")
+    unknown = [e for e in names if e not in ENGINES]
+    if unknown:
+        raise ValueError(f"--engines: {', '.join(unknown)} not available (available: {', '.join(ENGINES)})")
+
+
 def pairs(flown) -> list[tuple[str, str]]:
     """The comparisons of a run, each (a, judge) with both flown: by the
     judge's rank (afrc - jsbsim first, then every engine against the

@@ -176,7 +176,7 @@ def explanation_of(result, out: Path) -> dict | None:
 
     try:
         markdown(explanation, {})  # what the tab shows: a file that cannot make it is no explanation
-    except (KeyError, TypeError, ValueError, AttributeError, IndexError):
+    except (KeyError, TypeError, ValueError, AttributeError, IndexError, ArithmeticError):  # ArithmeticError: a 400-digit number
         return None
     return explanation
 
@@ -276,4 +276,8 @@ def read_provenance(path) -> dict:
     import pyarrow.parquet as pq
 
     raw = (pq.read_schema(path).metadata or {}).get(PROVENANCE_KEY)
-    return json.loads(raw) if raw else {}
+    try:
+        provenance = json.loads(raw) if raw else {}
+    except ValueError:  # not JSON, not UTF-8: no provenance the harness wrote
+        return {}
+    return provenance if isinstance(provenance, dict) else {}

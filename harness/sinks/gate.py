@@ -106,12 +106,11 @@ def finish_baseline(folder: Path, files) -> None:
 UNJUDGED = "nothing judged: the case has no tolerances, or every one names an engine left out (docs/cases.md, [tolerances.NAME])"
 
 
-def _testcase(c: Check, seconds: float = 0.0) -> list[str]:
+def _testcase(c: Check) -> list[str]:
     """A tolerance's test case: its value, limit and baseline as
     properties (passed or not), a <failure> or <skipped> with the reason;
-    `seconds`: the case's flight, on its first test case (a tolerance is
-    judged in no time: the flight is what it costs)."""
-    lines = [f'    <testcase name={quoteattr(c.name)} classname={quoteattr(c.case)} time="{seconds:.3f}">', "      <properties>"]
+    judged in no time (the case's "flight" test case has the time)."""
+    lines = [f'    <testcase name={quoteattr(c.name)} classname={quoteattr(c.case)} time="0.000">', "      <properties>"]
     props = {"pair": c.pair, "quantity": c.quantity, "metric": c.metric, **({} if c.skipped else {"value": repr(c.value)}), "limit": repr(c.limit)}
     if c.baseline is not None:
         props["baseline"] = repr(c.baseline)
@@ -147,13 +146,14 @@ def junit(results, checks: dict[str, list[Check]], sweeps=()) -> str:
         name = r.name if r.case is not None else r.path
         skipped = sum(bool(c.skipped) for c in cs)
         unjudged = not error and len(cs) == skipped  # no tolerances, or every one skipped: the gate fails it
-        lines.append(f'  <testsuite name={quoteattr(name)} tests="{max(len(cs), 1)}" failures="{failed + unjudged}" errors="{1 if error else 0}" '
+        # the flight is a test case of its own, with the case's time: the tolerances are judged in none
+        lines.append(f'  <testsuite name={quoteattr(name)} tests="{len(cs) + 1 + unjudged}" failures="{failed + unjudged}" errors="{1 if error else 0}" '
                      f'skipped="{skipped}" time="{r.seconds:.3f}">')
-        if error:
-            lines.append(f'    <testcase name="flight" classname={quoteattr(name)} time="{r.seconds:.3f}"><error message={quoteattr(error)}/></testcase>')
-        elif unjudged:
-            lines.append(f'    <testcase name="tolerances" classname={quoteattr(name)} time="{r.seconds:.3f}"><failure message={quoteattr(UNJUDGED)}/></testcase>')
-        lines += [line for k, c in enumerate(cs) for line in _testcase(c, r.seconds if k == 0 and not error else 0.0)]
+        flight_error = f"<error message={quoteattr(error)}/>" if error else ""
+        lines.append(f'    <testcase name="flight" classname={quoteattr(name)} time="{r.seconds:.3f}">{flight_error}</testcase>')
+        if unjudged:
+            lines.append(f'    <testcase name="tolerances" classname={quoteattr(name)} time="0.000"><failure message={quoteattr(UNJUDGED)}/></testcase>')
+        lines += [line for c in cs for line in _testcase(c)]
         lines.append("  </testsuite>")
     lines.append("</testsuites>")
     return "\n".join(lines) + "\n"

@@ -327,11 +327,10 @@ def _summary_tab(plan: _Plan):
 
     views = []
     for column, title, unit in HEADLINE_DIFFERENCES:
-        paths = [entity_path("summary", pair, column) for pair in plan.summary if any(q.name == column for q in plan.diffs[pair])]
+        paths = [entity_path("summary", pair, column) for pair in plan.summary or () if any(q.name == column for q in plan.diffs[pair])]
         if paths:
             views.append(rrb.TimeSeriesView(name=f"log10 {title} ({unit})", contents=paths))
-    if not views:
-        return None
+    # one engine flown: no pair to summarise, the events still lead
     return rrb.Vertical(*views, rrb.TextLogView(name="events", origin="/events"), name="summary")
 
 
@@ -343,10 +342,7 @@ def blueprint(plan: _Plan, scene: "_Scene | None" = None, explained: bool = Fals
     right, the time panel expanded."""
     import rerun.blueprint as rrb
 
-    tabs = []
-    summary = _summary_tab(plan) if plan.summary else None
-    if summary is not None:
-        tabs.append(summary)
+    tabs = [_summary_tab(plan)]
     for panel, groups, _keywords in PANELS:
         overlays: dict[tuple[str, str], list[str]] = {}
         values: dict[tuple[str, str], list] = {}

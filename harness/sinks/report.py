@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import base64
 import math
+import re
 import time
 from datetime import datetime, timezone
 from pathlib import Path
@@ -235,7 +236,7 @@ def case_verdict(r) -> tuple[bool | None, str]:
     if why:
         return False, "; ".join(why)
     if g[0] is None:
-        return None, f"not judged: {g[1]}"
+        return None, g[1]
     return True, g[1] + ("" if i[0] is None else "; t = 0 identity holds")
 
 
@@ -245,7 +246,10 @@ def case_verdict(r) -> tuple[bool | None, str]:
 
 
 def _anchor(name):
-    return "case-" + "".join(c if c.isalnum() or c in "-_" else "-" for c in name)
+    """A case's element id: its name, every character but ASCII letters,
+    digits, '-' and '_' written as ~<hex>~, so two names never share one
+    ("h.a" -> case-h~2e~a, "h-a" -> case-h-a)."""
+    return "case-" + "".join(c if (c.isascii() and c.isalnum()) or c in "-_" else f"~{ord(c):x}~" for c in name)
 
 
 def _banner(results) -> dict:
@@ -267,7 +271,7 @@ def _summary(results):
         v = case_verdict(r)
         verdict = ("pass" if v[0] else "FAIL" if v[0] is False else "not judged", v[0])
         if r.get("bad_input") or "settings" not in r:
-            rows.append([(r["name"], None, link), (v[1], False), *[("", None)] * 7])
+            rows.append([(r["name"], None, link), ("FAIL", False), (v[1], None), *[("", None)] * 6])
             continue
         g, i, n = gate_verdict(r), identity_verdict(r), band_verdict(r)
         rows.append([(r["name"], None, link), verdict, (r.get("title", ""), None), (", ".join(r.get("engines", [])), None), (g[1], g[0]), (i[1], i[0]),
@@ -462,13 +466,24 @@ def _environment(markdown: bool):
     env = jinja2.Environment(loader=jinja2.PackageLoader("harness.sinks", "templates"), autoescape=not markdown,
                              trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True, undefined=jinja2.StrictUndefined)
     env.filters["mdcell"] = _md_cell
+    env.filters["md"] = _md_text
     env.filters["css_class"] = lambda caption: "".join(c for c in (caption.split() or [""])[0] if c.isalnum() or c in "-_")
     env.filters["verdict_class"] = lambda ok: {True: "pass", False: "fail", "warn": "warn"}.get(ok, "")
     return env
 
 
+def _md_text(text):
+    """Text from a case file (names, titles, reasons, errors) as markdown
+    that shows it and nothing else: on one line (a newline could start a
+    heading), no raw HTML (a '<' that could open a tag), no link or
+    emphasis syntax."""
+    text = " ".join(str(text).splitlines())
+    text = re.sub(r"<(?=[A-Za-z/!?])", "&lt;", text)
+    return re.sub(r"([\\`*\[\]|])", r"\\\1", text)
+
+
 def _md_cell(text):
-    return str(text).replace("|", "\\|").replace("\n", " ")
+    return _md_text(text)
 
 
 def with_sources(blocks, src):
