@@ -30,12 +30,20 @@ MAX_INTERACTIVE_POINTS = 4000  # per trace of the HTML's plotly figures: every k
 
 
 def png(fig) -> bytes:
+    """The figure as PNG, in 256 colours (Pillow's fast octree; matplotlib
+    needs Pillow anyway): a line plot has few colours, and its file is a
+    third of the full-colour one (the 12 shipped cases' plots: 11 MB ->
+    about 3.5 MB), which the HTML report embeds."""
     import matplotlib.pyplot as plt
+    from PIL import Image
 
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=DPI)
     plt.close(fig)
-    return buf.getvalue()
+    buf.seek(0)
+    out = io.BytesIO()
+    Image.open(buf).convert("RGB").quantize(colors=256, method=Image.Quantize.FASTOCTREE).save(out, format="PNG")
+    return out.getvalue()
 
 
 def _figure(n: int, rows: int = 1, legend_in: float = 0.0):
