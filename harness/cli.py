@@ -682,7 +682,7 @@ def _gate_locked(args, paths, swept=()) -> int:
         if why:
             failed = True
             if not r.error:
-                rows.append((r.name if r.case is not None else printable(r.path), "flight", "", "", "", "", "", "", f"FAILED: {printable(why)}"))
+                rows.append((r.name if (r.case is not None or r.case_name) else printable(r.path), "flight", "", "", "", "", "", "", f"FAILED: {printable(why)}"))
             continue
         baseline = baselines.get(r.name) if args.baseline else None
         checks[r.path] = gate.judge(r, baseline)

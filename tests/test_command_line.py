@@ -149,6 +149,7 @@ def test_run_a_folder_quietly_with_csv_and_provenance_in_every_file(project, cap
         assert metrics["provenance"] == manifest["provenance"] and "largest |value|" in metrics["metric_definitions"]["max"]
         for parquet in folder.glob("*.parquet"):
             assert read_provenance(parquet) == manifest["provenance"], parquet
+        assert manifest["provenance"]["case_file"] == str((project / "cases" / f"{name}.toml").resolve())
         for engine in ("afrc", "jsbsim"):
             parquet, csv = pd.read_parquet(folder / f"{engine}.parquet"), pd.read_csv(folder / f"{engine}.csv")
             assert list(csv.columns) == list(parquet.columns)
@@ -220,3 +221,15 @@ def test_an_unreadable_file_is_no_duplicate_of_the_case_whose_name_its_stem_is(p
     assert main(["check", str(project / "cases" / "nesc_atmos_01.toml"), str(other)]) == 2
     err = capsys.readouterr().err
     assert "is also the name of" not in err and err.count("\n") == 1 and str(other) in err
+
+
+def test_provenance_that_is_not_the_harness_s_reads_as_none(tmp_path):
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    from harness.sinks.files import PROVENANCE_KEY, read_provenance
+
+    for raw in (b"[1, 2]", b"{bad", b"\xff\xfe", b"[" * 100_000, b"null"):
+        table = pa.table({"time": [0.0]}).replace_schema_metadata({PROVENANCE_KEY: raw})
+        pq.write_table(table, tmp_path / "x.parquet")
+        assert read_provenance(tmp_path / "x.parquet") == {}, raw[:10]

@@ -7,6 +7,7 @@ never a traceback."""
 from __future__ import annotations
 
 import contextlib
+import re
 from pathlib import Path
 
 import pytest
@@ -605,7 +606,7 @@ def _slow_gate_case(project, limit_s=None):
     text = text.replace("duration_s = 1.0", "duration_s = 30.0").replace("dt_s = 0.001 ", "dt_s = 0.000001 ")
     engines = 'engines = ["afrc", "jsbsim"]' + (f"\nwall_time_limit_s = {limit_s}" if limit_s else "")
     text = text.replace('engines = ["afrc", "reference", "jsbsim"]', engines)
-    path = project / "cases" / "slow.toml"
+    path = project / "cases" / "slow_file.toml"  # named "slow": a stem that is not its name
     path.write_text(text[: text.index("[tolerances.")])
     return path
 
@@ -738,6 +739,14 @@ def test_retest2_report_of_a_case_past_its_wall_time(project, capsys):
     out = project / "report"
     assert main(["report", str(path), "--out", str(out)]) == 1
     assert "fails: not flown: case: exceeded its wall-time limit of 1 s" in (out / "report.md").read_text()
+    assert '<h2 id="case-slow">slow</h2>' in (out / "report.html").read_text()  # by its name, not its file's stem
+    # and the gate's table and JUnit: its name, so CI's history of the case does not change when it times out
+    import xml.etree.ElementTree as ET
+
+    capsys.readouterr()
+    assert main(["gate", str(path), "--junit", str(project / "gate.xml")]) == 1
+    assert re.search(r"^slow\s+flight\s.*FAILED: case: exceeded its wall-time limit", capsys.readouterr().out, flags=re.M)
+    assert [s.get("name") for s in ET.parse(project / "gate.xml").getroot().findall("testsuite")] == ["slow"]
 
 
 def test_retest2_folders_keep_to_their_kind(project, capsys):

@@ -572,6 +572,9 @@ def test_an_explanation_of_the_same_case_file_is_its_own_tab(tmp_path, case, tra
         assert explanation_of(result, tmp_path) is None
     saved.write_text("{not json")
     assert explanation_of(result, tmp_path) is None
+    surrogate = {**_explanation(digest), "case": "\ud800"}  # JSON may hold a lone surrogate; Rerun cannot store it
+    saved.write_text(json.dumps(surrogate))
+    assert explanation_of(result, tmp_path) is None
     saved.write_text(json.dumps(_explanation(digest)))
     explanation = explanation_of(result, tmp_path)
     assert explanation == _explanation(digest)

@@ -261,11 +261,13 @@ def test_a_summary_link_scrolls_to_its_case_and_a_drag_zooms_its_differences(pag
 
 
 def test_names_that_differ_only_in_punctuation_get_their_own_anchors():
-    from harness.sinks.report import _anchor
+    from harness.sinks.report import _anchor, _anchors
 
     names = ["h.a", "h-a", "h_a", "h~2e~a", "hé", "h e"]
     anchors = [_anchor(n) for n in names]
     assert len(set(anchors)) == len(names) and anchors[1] == "case-h-a" and all(" " not in a for a in anchors)
+    # one name twice (two unreadable files of one stem): still one anchor each
+    assert _anchors([{"name": "x"}, {"name": "x"}, {"name": "x~2"}]) == ["case-x", "case-x~2", "case-x~7e~2"]
 
 
 def test_text_from_a_case_file_cannot_make_markdown_of_its_own():
@@ -276,5 +278,8 @@ def test_text_from_a_case_file_cannot_make_markdown_of_its_own():
                                                       ("links", [(hostile, [(hostile, "x.html")])])])
     assert "<script" not in md and "<img" not in md and "\n# heading" not in md
     assert not re.search(r"(?<!\\)\]\(javascript", md)  # the bracket escaped: no link
+    # a block's first character, emphasis, strike-through and entities: shown as typed
+    lead = render("sweep.md.j2", True, title="t", items=[("p", "# not a heading _u_ ~~s~~ &amp; x_y"), ("p", "1. not a list"), ("p", "> no quote")])
+    assert "\\# not a heading \\_u\\_ \\~\\~s\\~\\~ &amp;amp; x_y" in lead and "\n1\\. not a list" in lead and "\n\\> no quote" in lead
     # each of the five: shown, escaped (h3, p, the table cell, the link's text and its label)
     assert md.count("&lt;script>") == md.count("&lt;img") == md.count("\\[x\\]") == 5 and md.count("&lt;/script>") == 10

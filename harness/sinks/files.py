@@ -175,7 +175,7 @@ def explanation_of(result, out: Path) -> dict | None:
     from harness.sinks.explanation import markdown
 
     try:
-        markdown(explanation, {})  # what the tab shows: a file that cannot make it is no explanation
+        markdown(explanation, {}).encode("utf-8")  # what the tab shows (lone surrogates cannot be): a file that cannot make it is no explanation
     except (KeyError, TypeError, ValueError, AttributeError, IndexError, ArithmeticError):  # ArithmeticError: a 400-digit number
         return None
     return explanation
@@ -278,6 +278,6 @@ def read_provenance(path) -> dict:
     raw = (pq.read_schema(path).metadata or {}).get(PROVENANCE_KEY)
     try:
         provenance = json.loads(raw) if raw else {}
-    except ValueError:  # not JSON, not UTF-8: no provenance the harness wrote
+    except (ValueError, RecursionError):  # not JSON, not UTF-8, nested without end: no provenance the harness wrote
         return {}
     return provenance if isinstance(provenance, dict) else {}

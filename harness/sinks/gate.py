@@ -143,7 +143,7 @@ def junit(results, checks: dict[str, list[Check]], sweeps=()) -> str:
         cs = checks.get(r.path, [])
         failed = sum(not c.passed for c in cs)
         error = r.failure
-        name = r.name if r.case is not None else r.path
+        name = r.name if (r.case is not None or r.case_name) else r.path  # a case past its time limit keeps its name
         skipped = sum(bool(c.skipped) for c in cs)
         unjudged = not error and len(cs) == skipped  # no tolerances, or every one skipped: the gate fails it
         # the flight is a test case of its own, with the case's time: the tolerances are judged in none

@@ -252,22 +252,33 @@ def _anchor(name):
     return "case-" + "".join(c if (c.isascii() and c.isalnum()) or c in "-_" else f"~{ord(c):x}~" for c in name)
 
 
-def _banner(results) -> dict:
-    verdicts = [(r, case_verdict(r)) for r in results]
-    failed = [{"name": r["name"], "anchor": _anchor(r["name"]), "why": why} for r, (ok, why) in verdicts if ok is False]
-    unjudged = [{"name": r["name"], "anchor": _anchor(r["name"]), "why": why} for r, (ok, why) in verdicts if ok is None]
-    passed = sum(ok is True for _, (ok, _) in verdicts)
+def _anchors(results) -> list[str]:
+    """Each section's anchor, unique in the report: a name twice (two
+    unreadable files of one stem) gets ~2, ~3 ... (never an _anchor)."""
+    out, seen = [], {}
+    for r in results:
+        a = _anchor(r["name"])
+        seen[a] = seen.get(a, 0) + 1
+        out.append(a if seen[a] == 1 else f"{a}~{seen[a]}")
+    return out
+
+
+def _banner(results, anchors) -> dict:
+    verdicts = [(r, a, case_verdict(r)) for r, a in zip(results, anchors)]
+    failed = [{"name": r["name"], "anchor": a, "why": why} for r, a, (ok, why) in verdicts if ok is False]
+    unjudged = [{"name": r["name"], "anchor": a, "why": why} for r, a, (ok, why) in verdicts if ok is None]
+    passed = sum(ok is True for _, _, (ok, _) in verdicts)
     n = len(results)
     headline = (f"{passed} of {n} cases pass" + (f", {len(failed)} fail" if failed else "")
                 + (f", {len(unjudged)} not judged (no tolerances)" if unjudged else ""))
     return {"ok": False if failed else (True if passed == n else None), "headline": headline, "failed": failed, "unjudged": unjudged}
 
 
-def _summary(results):
+def _summary(results, anchors):
     header = ["case", "verdict", "title", "engines", "gate", "t=0 identity", "afrc-jsbsim max position, ft", "afrc-jsbsim max attitude, rad", "band"]
     rows = []
-    for r in results:
-        link = "#" + _anchor(r["name"])
+    for r, anchor in zip(results, anchors):
+        link = "#" + anchor
         v = case_verdict(r)
         verdict = ("pass" if v[0] else "FAIL" if v[0] is False else "not judged", v[0])
         if r.get("bad_input") or "settings" not in r:
@@ -290,7 +301,7 @@ def _groups(blocks) -> list[tuple[str, list]]:
     return out
 
 
-def _case_view(r) -> dict:
+def _case_view(r, anchor: str) -> dict:
     ok, why = case_verdict(r)
     intro, story = [], []
     if "settings" in r:
@@ -301,7 +312,7 @@ def _case_view(r) -> dict:
     details = _groups(_detail_blocks(r))
     if r.get("explain"):
         story += explain_blocks(r["explain"])
-    return {"name": r["name"], "anchor": _anchor(r["name"]), "verdict": (ok, why), "intro": intro, "story": story, "details": details,
+    return {"name": r["name"], "anchor": anchor, "verdict": (ok, why), "intro": intro, "story": story, "details": details,
             "interactive": r.get("interactive")}
 
 
@@ -465,25 +476,31 @@ def _environment(markdown: bool):
 
     env = jinja2.Environment(loader=jinja2.PackageLoader("harness.sinks", "templates"), autoescape=not markdown,
                              trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True, undefined=jinja2.StrictUndefined)
-    env.filters["mdcell"] = _md_cell
-    env.filters["md"] = _md_text
+    env.filters["mdcell"] = env.filters["mdinline"] = _md_inline
+    env.filters["md"] = _md_block
     env.filters["css_class"] = lambda caption: "".join(c for c in (caption.split() or [""])[0] if c.isalnum() or c in "-_")
     env.filters["verdict_class"] = lambda ok: {True: "pass", False: "fail", "warn": "warn"}.get(ok, "")
     return env
 
 
-def _md_text(text):
-    """Text from a case file (names, titles, reasons, errors) as markdown
-    that shows it and nothing else: on one line (a newline could start a
-    heading), no raw HTML (a '<' that could open a tag), no link or
-    emphasis syntax."""
-    text = " ".join(str(text).splitlines())
+def _md_inline(text):
+    """Text from a case file (names, titles, reasons, errors) as inline
+    markdown that shows it and nothing else: on one line, no raw HTML or
+    entity (a '<' that could open a tag, any '&'), no link, code, emphasis
+    or strike-through syntax (an underscore inside a word, as in
+    nesc_atmos_01, is none)."""
+    text = " ".join(str(text).splitlines()).strip()
+    text = text.replace("&", "&amp;")
     text = re.sub(r"<(?=[A-Za-z/!?])", "&lt;", text)
-    return re.sub(r"([\\`*\[\]|])", r"\\\1", text)
+    text = re.sub(r"([\\`*\[\]|~])", r"\\\1", text)
+    return re.sub(r"(?<![A-Za-z0-9])_|_(?![A-Za-z0-9])", r"\\_", text)
 
 
-def _md_cell(text):
-    return _md_text(text)
+def _md_block(text):
+    """The same, at the start of a block: a leading '#', '>', '-', '+', '=',
+    '1.' would make it a heading, quote or list."""
+    text = re.sub(r"^(\d+)([.)])", r"\1\\\2", _md_inline(text))  # "1." -> "1\.": a digit is no escapable character
+    return re.sub(r"^([#>+=-])", r"\\\1", text)
 
 
 def with_sources(blocks, src):
@@ -508,14 +525,15 @@ def render(template: str, markdown: bool, **view) -> str:
 
 
 def _view(results, src) -> dict:
-    header, rows = _summary(results)
+    anchors = _anchors(results)
+    header, rows = _summary(results, anchors)
     cases = []
-    for r in results:
-        c = _case_view(r)
+    for r, anchor in zip(results, anchors):
+        c = _case_view(r, anchor)
         c["story"] = with_sources(c["story"], lambda key, png, n=r["name"]: src(f"{n}_{key}", png))
         c["details"] = [(title, with_sources(b, lambda key, png, n=r["name"]: src(f"{n}_{key}", png))) for title, b in c["details"]]
         cases.append(c)
-    return {"title": "harness report", "generated": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC"), "banner": _banner(results),
+    return {"title": "harness report", "generated": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC"), "banner": _banner(results, anchors),
             "summary": {"header": header, "rows": rows}, "cases": cases, "provenance": _provenance(results),
             "plotly": any(c["interactive"] for c in cases)}
 
