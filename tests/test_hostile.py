@@ -7,7 +7,9 @@ never a traceback."""
 from __future__ import annotations
 
 import contextlib
+import os
 import re
+import signal
 from pathlib import Path
 
 import pytest
@@ -413,13 +415,16 @@ def test_defect_14_the_viewer_listens_on_this_machine_only(tmp_path, monkeypatch
     rrd.write_bytes(b"RRF2")
     log = tmp_path / "viewer.log"
     with open(log, "wb") as f:
-        proc = subprocess.Popen([*recording.viewer_command(exe, str(rrd)), "--headless"], stdout=f, stderr=subprocess.STDOUT, env=recording._viewer_environment())
+        # its own process group: the `rerun` script runs the viewer binary as a child, which a kill of
+        # the script alone leaves running (where Vulkan lets a headless viewer start, it never ends)
+        proc = subprocess.Popen([*recording.viewer_command(exe, str(rrd)), "--headless"], stdout=f, stderr=subprocess.STDOUT,
+                                env=recording._viewer_environment(), start_new_session=True)
     try:
         deadline = time.monotonic() + 30.0
         while "Listening for gRPC connections on" not in log.read_text(errors="replace") and time.monotonic() < deadline and proc.poll() is None:
             time.sleep(0.05)
     finally:
-        proc.kill()
+        os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
     text = log.read_text(errors="replace")
     assert f"Listening for gRPC connections on 127.0.0.1:{port}." in text, text[-2000:]
