@@ -155,6 +155,7 @@ def fly(case: Case, planet_xml: str, w_eb_rad_s) -> tuple[list[dict], dict]:
     # sheared one follows the height before every step
     _set_wind(fdm, case)
     sheared = any(case.wind.shear_fps_per_ft)
+    scheduled = bool(case.inputs)  # most cases have none: 30,000 empty calls cost 4 ms of a 70 ms flight (a sweep's profile)
     for k in range(len(times) - 1):
         if not _finite(readings[-1]):
             break
@@ -165,7 +166,8 @@ def fly(case: Case, planet_xml: str, w_eb_rad_s) -> tuple[list[dict], dict]:
             # run() advances the clock and propagates first, then computes the
             # forces at the new state and time (FGFDMExec::Run): the inputs set
             # now act at the end of this step, as FGScript's would
-            _set_inputs(fdm, case, (k * every + j + 1) * case.dt_s)
+            if scheduled:
+                _set_inputs(fdm, case, (k * every + j + 1) * case.dt_s)
             fdm.run()
         seconds += time.perf_counter() - t0
         readings.append(_reading(fdm))
