@@ -560,28 +560,28 @@ def test_an_explanation_of_the_same_case_file_is_its_own_tab(tmp_path, case, tra
     import json
 
     from harness.sinks.explanation import markdown
-    from harness.sinks.files import explanation_of
+    from harness.sinks.files import explanation_document
 
     digest = hashlib.sha256(Path(case.path).read_bytes()).hexdigest()
     result = _result(case, trajectories, differences, model_differences, {**PROPERTIES, "case_file_sha256": digest})
     (tmp_path / "explain").mkdir()
     saved = tmp_path / "explain" / "explain.json"
-    assert explanation_of(result, tmp_path) is None  # none there
+    assert explanation_document(result, tmp_path) is None  # none there
     for stale in (_explanation("0" * 64), {"case_sha256": digest}, "not an explanation"):  # another version of the case; not one at all
         saved.write_text(json.dumps(stale))
-        assert explanation_of(result, tmp_path) is None
+        assert explanation_document(result, tmp_path) is None
     saved.write_text("{not json")
-    assert explanation_of(result, tmp_path) is None
+    assert explanation_document(result, tmp_path) is None
     surrogate = {**_explanation(digest), "case": "\ud800"}  # JSON may hold a lone surrogate; Rerun cannot store it
     saved.write_text(json.dumps(surrogate))
-    assert explanation_of(result, tmp_path) is None
+    assert explanation_document(result, tmp_path) is None
     saved.write_text(json.dumps(_explanation(digest)))
-    explanation = explanation_of(result, tmp_path)
-    assert explanation == _explanation(digest)
+    document = explanation_document(result, tmp_path)
+    assert document == markdown(_explanation(digest), {})
     path = tmp_path / "explained.rrd"
-    _write_result(path, result, explanation)
+    _write_result(path, result, document)
     back = Recording(path)
-    assert back.static["/explain/summary"]["TextDocument:text"] == [markdown(explanation, {})]
+    assert back.static["/explain/summary"]["TextDocument:text"] == [markdown(_explanation(digest), {})]
     assert _containers(back)["quantities"][-1] == "explain"
     # and without one, no such tab
     plain = tmp_path / "plain.rrd"

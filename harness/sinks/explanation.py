@@ -150,11 +150,12 @@ def convergence_png(explanation: dict) -> bytes:
 DOCUMENT = "/explain/summary"  # the explanation as a markdown TextDocument, in explain.rrd and beside a run of its case in run.rrd
 
 
-def log_document(rec, explanation: dict) -> None:
-    """The explanation (explain.md without its images) at DOCUMENT."""
+def log_document(rec, document: str) -> None:
+    """An explanation's document (`markdown(explanation, {})`: explain.md
+    without its images) at DOCUMENT."""
     import rerun as rr
 
-    rec.log(DOCUMENT, rr.TextDocument(markdown(explanation, {}), media_type=rr.MediaType.MARKDOWN), static=True)
+    rec.log(DOCUMENT, rr.TextDocument(document, media_type=rr.MediaType.MARKDOWN), static=True)
 
 
 def document_tab():
@@ -197,7 +198,7 @@ def recording(path: Path, explanation: dict) -> None:
     try:
         with rec:
             rec.save(tmp, default_blueprint=recording_blueprint(explanation))
-            log_document(rec, explanation)
+            log_document(rec, markdown(explanation, {}))
             for name, frame in explanation["attribution"]["gap_series"].items():
                 order, rung = name.split("/", 1)
                 for q in UNITS:

@@ -151,18 +151,19 @@ def write_outputs(result, out: Path, recording: bool = True, csv: bool = False) 
     if recording and result.frames:
         from harness.sinks.recording import write_recording  # rerun is imported only when a recording is asked
 
-        write_recording(written("run.rrd"), result, explanation_of(result, out))
+        write_recording(written("run.rrd"), result, explanation_document(result, out))
     return files
 
 
 EXPLAIN_FOLDER = "explain"  # harness explain's default output inside a run's folder (out/<case>/explain)
 
 
-def explanation_of(result, out: Path) -> dict | None:
-    """The explanation `harness explain` left in out/explain/ for this very
-    case file (its sha256 matches the run's), for the recording's "explain"
-    tab; None where there is none, or it explains another version of the
-    case, or it cannot be read."""
+def explanation_document(result, out: Path) -> str | None:
+    """The document (markdown, harness.sinks.explanation.markdown) of the
+    explanation `harness explain` left in out/explain/ for this very case
+    file (its sha256 matches the run's), for the recording's "explain" tab;
+    None where there is none, or it explains another version of the case,
+    or it cannot be read or make its document."""
     path = Path(out) / EXPLAIN_FOLDER / "explain.json"
     if not path.is_file():
         return None
@@ -175,10 +176,11 @@ def explanation_of(result, out: Path) -> dict | None:
     from harness.sinks.explanation import markdown
 
     try:
-        markdown(explanation, {}).encode("utf-8")  # what the tab shows (lone surrogates cannot be): a file that cannot make it is no explanation
+        document = markdown(explanation, {})
+        document.encode("utf-8")  # lone surrogates: JSON holds them, Rerun cannot store them
     except (KeyError, TypeError, ValueError, AttributeError, IndexError, ArithmeticError):  # ArithmeticError: a 400-digit number
         return None
-    return explanation
+    return document
 
 
 def write_manifest(out: Path, result, files, asked: dict, exit_status: int) -> None:

@@ -76,7 +76,7 @@ import subprocess
 import sys
 import tempfile
 import uuid
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -239,7 +239,7 @@ class _Plan:
     recorded: dict = None  # recorded engine -> [(group, Quantity)]
     band: list = None  # [Quantity] of the band about its median
     band_name: str = ""
-    summary: list = None  # the pairs of flown engines, for the summary tab
+    summary: list = field(default_factory=list)  # the pairs of flown engines, for the summary tab
 
 
 def _plan(trajectories, differences, model_differences, result=None) -> _Plan:
@@ -327,7 +327,7 @@ def _summary_tab(plan: _Plan):
 
     views = []
     for column, title, unit in HEADLINE_DIFFERENCES:
-        paths = [entity_path("summary", pair, column) for pair in plan.summary or () if any(q.name == column for q in plan.diffs[pair])]
+        paths = [entity_path("summary", pair, column) for pair in plan.summary if any(q.name == column for q in plan.diffs[pair])]
         if paths:
             views.append(rrb.TimeSeriesView(name=f"log10 {title} ({unit})", contents=paths))
     # one engine flown: no pair to summarise, the events still lead
@@ -605,11 +605,12 @@ def view(path, wait: bool = True) -> None:
 # The recording
 
 
-def write_recording(path: Path, result, explanation: dict | None = None) -> None:
+def write_recording(path: Path, result, explanation: str | None = None) -> None:
     """Write the recording of one flown case (a harness.pipeline.Result) to
-    `path` (.rrd), with its default blueprint; with `explanation` (harness
-    explain's, of the same case file) its own "explain" tab.  RuntimeError
-    when Rerun logging is disabled."""
+    `path` (.rrd), with its default blueprint; with `explanation` (the
+    document of harness explain's explanation of the same case file,
+    harness.sinks.files.explanation_document) its own "explain" tab.
+    RuntimeError when Rerun logging is disabled."""
     case, trajectories = result.case, result.frames
     plan = _plan(trajectories, result.differences, result.model, result)
     scene = _Scene(trajectories)
@@ -771,16 +772,14 @@ def _log_results(rec, case, result, plan: _Plan, scene: _Scene) -> None:
         index = time_column(frame)
         for q in quantities:
             _send_scalars(rec, entity_path("diff", pair, q.name), index, plan.columns[("diff", pair)], q, pair, pair_color(pair))
-    for pair in plan.summary or ():
-        frame = differences[pair]
-        index = time_column(frame)
-        for column, title, _unit in HEADLINE_DIFFERENCES:
-            if column in frame.columns and len(frame):
-                magnitude = np.abs(frame[column].to_numpy(dtype=float))
-                with np.errstate(divide="ignore"):
-                    log10 = np.where(magnitude > 0.0, np.log10(np.where(magnitude > 0.0, magnitude, 1.0)), np.nan)
-                rec.send_columns(entity_path("summary", pair, column), indexes=[index], columns=rr.Scalars.columns(scalars=log10))
-                rec.log(entity_path("summary", pair, column), rr.SeriesLines(names=[pair], colors=[pair_color(pair)]), static=True)
+        if pair not in plan.summary:
+            continue
+        for column in (c for c, _title, _unit in HEADLINE_DIFFERENCES if c in frame.columns):
+            magnitude = np.abs(frame[column].to_numpy(dtype=float))
+            log10 = np.full_like(magnitude, np.nan)  # NaN where 0: no log10
+            np.log10(magnitude, out=log10, where=magnitude > 0.0)
+            rec.send_columns(entity_path("summary", pair, column), indexes=[index], columns=rr.Scalars.columns(scalars=log10))
+            rec.log(entity_path("summary", pair, column), rr.SeriesLines(names=[pair], colors=[pair_color(pair)]), static=True)
     _log_events(rec, case, result)
     if plan.model and len(model_differences):
         index = time_column(model_differences)
