@@ -69,19 +69,6 @@ class Progress:
             self.bar = None
 
 
-def _case_progress(total_hint: str = "case"):
-    """fly_cases' progress callback (done, total, result) as a Progress."""
-    state = {}
-
-    def progress(done: int, total: int, result) -> None:
-        bar = state.get("bar") or state.setdefault("bar", Progress(total, total_hint))
-        bar.update(done, f"{result.name}: {'error' if (result.error or result.failures) else 'flown'}")
-        if done == total:
-            bar.close()
-
-    return progress
-
-
 class _Counted:
     """A progress callback (done, total, label) as a Progress, made on the
     first call (when the total is known) and closed at the last."""
@@ -96,6 +83,12 @@ class _Counted:
         if done == total:
             self.bar.close()
             self.bar = None
+
+
+def _case_progress():
+    """fly_cases' progress callback (done, total, result) as a Progress."""
+    counted = _Counted("case")
+    return lambda done, total, result: counted(done, total, f"{result.name}: {'error' if (result.error or result.failures) else 'flown'}")
 
 
 def _error(command: str, message: str) -> None:
@@ -395,8 +388,7 @@ def _run_locked(args, loaded, out: Path) -> int:
         if bad:
             _error("run", f"{case.name}: the t=0 identity check fails ({identity.describe(bad)}): AFRC and JSBSim do not start from the same state and vehicle")
         return status
-    band = (*case.band.members, case.band.name) if case.band is not None else ()
-    shown = [p for p in result.differences if p.partition("-")[2] not in band]  # the band's own table below
+    shown = list(result.pair_differences())  # the band's own table below
     if shown:
         print(f"  {'difference':<26}" + "".join(f" {pair + ' max':>22}" for pair in shown))
         for q in _SUMMARY:
@@ -691,7 +683,7 @@ def _gate_locked(args, paths, swept=()) -> int:
             base = "" if c.baseline is None else f"{c.baseline:.3g}"
             verdict = f"skipped: {c.skipped}" if c.skipped else ("ok" if c.passed else f"FAILED: {c.why}")
             rows.append((c.case, c.name, c.pair, c.quantity, c.metric, "" if c.skipped else f"{c.value:.3g}", f"{c.limit:.3g}", base, verdict))
-        if all(c.skipped for c in checks[r.path]):  # a gate that judged nothing must not pass silently
+        if gate.nothing_judged(checks[r.path]):  # a gate that judged nothing must not pass silently
             failed = True
             rows.append((r.name, "tolerances", "", "", "", "", "", "", f"FAILED: {gate.UNJUDGED}"))
         if args.update_baseline:
@@ -717,7 +709,7 @@ def _gate_locked(args, paths, swept=()) -> int:
     n_checks = sum(len(c) for c in checks.values()) + sweep_checks
     n_failed = sum(not c.passed for cs in checks.values() for c in cs) + sweep_failed
     n_skipped = sum(bool(c.skipped) for cs in checks.values() for c in cs)
-    unjudged = sum(all(c.skipped for c in cs) for cs in checks.values())
+    unjudged = sum(gate.nothing_judged(cs) for cs in checks.values())
     print(f"{len(results)} cases{f', {len(swept)} sweeps' if swept else ''}, {n_checks} checks, {n_failed} failed"
           + (f", {n_skipped} skipped" if n_skipped else "") + (f", {unjudged} cases with nothing judged" if unjudged else "")
           + f", {sum(1 for r in results if r.failure)} cases in error; {time.perf_counter() - t0:.1f} s")

@@ -105,6 +105,13 @@ class Result:
             return "; ".join(f"{n}: {e}" for n, e in self.failures.items())
         return None
 
+    def pair_differences(self) -> dict[str, pd.DataFrame]:
+        """The differences of the engine pairs, without those against the
+        case's band or its members (the band's own tables and plots show
+        them): what a run prints, the report plots and the summary names."""
+        band = (*self.case.band.members, self.case.band.name) if self.case is not None and self.case.band is not None else ()
+        return {p: d for p, d in self.differences.items() if p.partition("-")[2] not in band}
+
     def engine_status(self) -> dict[str, dict]:
         """Each engine asked for: {"status": "ok"} or {"status": "failed", "error": ...}."""
         return {e: {"status": "failed", "error": self.failures[e]} if e in self.failures else {"status": "ok"} for e in self.engines}

@@ -106,6 +106,11 @@ def finish_baseline(folder: Path, files) -> None:
 UNJUDGED = "nothing judged: the case has no tolerances, or every one names an engine left out (docs/cases.md, [tolerances.NAME])"
 
 
+def nothing_judged(checks) -> bool:
+    """A flown case's checks judge nothing (none, or every one skipped): the gate fails it."""
+    return all(c.skipped for c in checks)
+
+
 def _testcase(c: Check) -> list[str]:
     """A tolerance's test case: its value, limit and baseline as
     properties (passed or not), a <failure> or <skipped> with the reason;
@@ -145,7 +150,7 @@ def junit(results, checks: dict[str, list[Check]], sweeps=()) -> str:
         error = r.failure
         name = r.name if (r.case is not None or r.case_name) else r.path  # a case past its time limit keeps its name
         skipped = sum(bool(c.skipped) for c in cs)
-        unjudged = not error and len(cs) == skipped  # no tolerances, or every one skipped: the gate fails it
+        unjudged = not error and nothing_judged(cs)
         # the flight is a test case of its own, with the case's time: the tolerances are judged in none
         lines.append(f'  <testsuite name={quoteattr(name)} tests="{len(cs) + 1 + unjudged}" failures="{failed + unjudged}" errors="{1 if error else 0}" '
                      f'skipped="{skipped}" time="{r.seconds:.3f}">')

@@ -36,7 +36,7 @@ MODEL_PALETTE = ((68, 1, 84), (59, 82, 139), (33, 145, 140), (94, 201, 98), (190
 # drawing order: the first drawn is the widest and solid, so a later line
 # on top of it leaves it showing at both edges.  A recorded engine: dotted.
 ENGINE_LINES = {name: engine.line for name, engine in ENGINES.items()}
-RECORDED_LINE = (":", 1.0)
+RECORDED_LINE = (":", 1.2)
 
 
 # The differences that tell whether two engines agree, (column, title,

@@ -21,7 +21,7 @@ import io
 
 import numpy as np
 
-from harness.sinks.palette import HEADLINE_DIFFERENCES, drawing_order, engine_color, engine_line, flat_range, hex_color, pair_color
+from harness.sinks.palette import HEADLINE_DIFFERENCES, MODEL_PALETTE, drawing_order, engine_color, engine_line, flat_range, hex_color, pair_color
 
 DPI = 100
 PANEL = (4.4, 3.0)  # inches per panel: 440 x 300 px
@@ -135,8 +135,13 @@ def _pair_width(i: int) -> float:
     return max(2.6 - 0.6 * i, 1.0)
 
 
+def _present(differences) -> list[tuple[str, str, str]]:
+    """The DIFFERENCES some pair has."""
+    return [q for q in DIFFERENCES if any(q[0] in d.columns for d in differences.values())]
+
+
 def differences_png(differences) -> bytes | None:
-    present = [q for q in DIFFERENCES if any(q[0] in d.columns for d in differences.values())]
+    present = _present(differences)
     if not present:
         return None
     fig, axes = _figure(len(present), rows=len(present), legend_in=4.6)
@@ -149,7 +154,7 @@ def differences_png(differences) -> bytes | None:
 def differences_plotly(differences) -> dict | None:
     """The same differences as a plotly.js figure ({"data", "layout"}):
     one panel per quantity sharing the time axis, log scales, zoomable."""
-    present = [q for q in DIFFERENCES if any(q[0] in d.columns for d in differences.values())]
+    present = _present(differences)
     if not present:
         return None
     data, layout = [], {"height": 260 * len(present) + 60, "margin": {"l": 70, "r": 20, "t": 30, "b": 50},
@@ -224,8 +229,6 @@ def entry_png(frames, heat_rate: str) -> bytes | None:
 def gravity_png(model) -> bytes:
     """Same-point gravitation: model against model, and the engine's own
     against each model (which one it flies shows as the one at zero)."""
-    from harness.sinks.palette import MODEL_PALETTE
-
     fig, axes = _figure(2, rows=2, legend_in=3.0)
     for ax, title, keep in ((axes[0], "model against model", lambda name: not name.startswith("engine-")),
                             (axes[1], "the engine's gravitation against each model", lambda name: name.startswith("engine-"))):
@@ -238,8 +241,6 @@ def gravity_png(model) -> bytes:
 
 def geodesy_png(model) -> bytes:
     fig, axes = _figure(2, legend_in=2.4)
-    from harness.sinks.palette import MODEL_PALETTE
-
     for ax, suffix, title, unit in ((axes[0], "_lat_error_rad", "geodetic latitude error", "rad"), (axes[1], "_alt_error_ft", "altitude error", "ft")):
         methods = [c[len("geodesy/"):-len(suffix)] for c in model.columns if c.startswith("geodesy/") and c.endswith(suffix)]
         _log(ax, [(m, model["time"], model[f"geodesy/{m}{suffix}"], MODEL_PALETTE[i % len(MODEL_PALETTE)], 1.4) for i, m in enumerate(methods)])
@@ -282,9 +283,9 @@ def band_pngs(result) -> list[tuple[str, str, bytes]]:
             bottom.fill_between(t, lower[q], upper[q], color="0.85", label=f"band {name}")
             recorded = {m: result.recorded[m] for m in members if column in result.recorded[m].columns}
             for m, frame in recorded.items():
-                colour = hex_color(engine_color(m))
-                top.plot(t, frame[column], ls=":", lw=1.2, color=colour, label=m)
-                bottom.plot(t, bands.from_median(frame[column], result.band, column), ls=":", lw=1.2, color=colour, label=m)
+                colour, (style, width) = hex_color(engine_color(m)), engine_line(m)
+                top.plot(t, frame[column], ls=style, lw=width, color=colour, label=m)
+                bottom.plot(t, bands.from_median(frame[column], result.band, column), ls=style, lw=width, color=colour, label=m)
             overlay(top, result.frames, column, "")
             for e in result.frames:
                 d = result.differences.get(f"{e}-{name}", {})

@@ -111,9 +111,9 @@ def _entry_rows(frames) -> list[dict]:
         })
     return rows
 
-def _plots(result) -> list[tuple[str, str, bytes]]:
-    band = (*result.case.band.members, result.case.band.name) if result.case.band is not None else ()
-    differences = {p: d for p, d in result.differences.items() if p.partition("-")[2] not in band}
+
+def _plots(result, differences) -> list[tuple[str, str, bytes]]:
+    """The figures of a case; `differences`: its pairs' (Result.pair_differences)."""
     frames = result.frames
     drawn = [
         ("differences", "How far apart each pair is: position, altitude and attitude differences", figures.differences_png(differences) if differences else None),
@@ -149,9 +149,9 @@ def section(result) -> dict:
                       "ignored": list(rec.ignored), "resolution": rec.resolution} for n, rec in result.recordings.items()]
     r["band"] = _band_section(result)
     r["entry"] = _entry_rows(frames)
-    r["plots"] = _plots(result)
-    band = (*case.band.members, case.band.name) if case.band is not None else ()
-    r["interactive"] = figures.differences_plotly({p: d for p, d in result.differences.items() if p.partition("-")[2] not in band})
+    differences = result.pair_differences()
+    r["plots"] = _plots(result, differences)
+    r["interactive"] = figures.differences_plotly(differences)
     r["provenance"] = dict(result.provenance)
     r["seconds"] = result.seconds + time.perf_counter() - t0
     return r
