@@ -254,7 +254,8 @@ def test_a_summary_link_scrolls_to_its_case_and_a_drag_zooms_its_differences(pag
     tab.mouse.up()
     tab.wait_for_function(f"document.querySelector('{div}')._fullLayout.xaxis.range[1] < {before[1]} * 0.9")
     after = tab.evaluate(f"document.querySelector('{div}')._fullLayout.xaxis.range")
-    # the box dragged over 20-50 % of the axis is what the axis now spans
+    # the box dragged over 20-50 % of the axis is what the axis now spans, within 3 % of the span: the drag is in
+    # whole pixels of a ~1000 px plot area (0.1 % of it); the test holds the zoom, not plotly's pixel arithmetic
     span = before[1] - before[0]
     assert after[0] == pytest.approx(before[0] + 0.2 * span, abs=0.03 * span) and after[1] == pytest.approx(before[0] + 0.5 * span, abs=0.03 * span)
 
