@@ -20,8 +20,20 @@ made anew once more when the output columns came to be computed for all
 output times at once (harness.compare.trajectory.rows): one value of the
 whole file moved, hl10_boost rk2's Euler pitch at one time, by 1 ulp
 (1.8e-15 deg; numpy's arctan2 and power over an array against their scalar
-path); the states and every other value came back bit for bit.  Every run
-must now come back bit for bit.
+path); the states and every other value came back bit for bit.
+
+On 2026-12-22 a machine of another kind (AMD EPYC, OpenBLAS's Haswell
+kernel) flew every run a few ulp away from the file, whose machine this
+is not: numpy's `@` in the initialization (harness.afrc.conversions)
+goes to the BLAS kernel OpenBLAS picks for the processor, which sums in
+its own order, and numpy's array sin, arctan2 and power take SIMD paths
+by processor too.  The 3-s runs came back within 2 ulp of each column's
+largest value (the integrated states bit for bit); hl10_boost's 20-s
+closed loop grows its few-ulp start to 1.2x what a 1-ulp nudge of every
+initial condition grows to (3.4e-13 deg of lv roll at 20 s).  So each
+column is held to 8x that nudge's spread plus 4 ulp of its largest value:
+what the arithmetic of another machine can move, while any change of an
+equation or a constant moves a trajectory by orders of magnitude more.
 """
 
 from __future__ import annotations
@@ -52,13 +64,29 @@ def fly(name: str, method: str, rows: int):
     return frame, timing, case
 
 
+def nudged(case):
+    """`case` with every nonzero initial condition one ulp larger."""
+    ini = case.initial
+
+    def up(v):
+        return tuple(up(e) for e in v) if isinstance(v, tuple) else float(np.nextafter(v, np.inf)) if v else v
+
+    numeric = [f.name for f in dataclasses.fields(ini) if not isinstance(getattr(ini, f.name), str)]
+    return dataclasses.replace(case, initial=dataclasses.replace(ini, **{n: up(getattr(ini, n)) for n in numeric}))
+
+
 @pytest.mark.parametrize("name,method", RUNS, ids=[f"{n}-{m}" for n, m in RUNS])
 def test_regression_pin_the_trajectories_equal_their_stored_ones(name, method):
     columns = list(STORED[f"{name}/{method}/columns"])
     want = STORED[f"{name}/{method}/values"]
     frame, timing, case = fly(name, method, len(want))
     got = frame[columns].to_numpy()
-    assert np.array_equal(got, want, equal_nan=True), [c for c, g, w in zip(columns, got.T, want.T) if not np.array_equal(g, w, equal_nan=True)]
+    other = nudged(case)
+    spread = np.abs(engines.ENGINES["afrc"](other, load_vehicle(other.root, other.vehicle, [s.property for s in other.inputs]))[columns].to_numpy() - got)
+    limit = 8.0 * np.nanmax(spread, axis=0) + 4.0 * np.spacing(np.nanmax(np.abs(want), axis=0))
+    error = np.abs(got - want)
+    assert np.array_equal(np.isnan(got), np.isnan(want))
+    assert np.all(np.nan_to_num(error) <= limit), {c: (e, l) for c, e, l in zip(columns, np.nanmax(error, axis=0), limit) if e > l}
     steps = round(case.duration_s / case.dt_s)
     per_step = {"tp_rk2": 1, "rk2": 2, "rk4": 4}[method]
     assert timing.steps == steps and timing.evaluations == per_step * steps + (method == "tp_rk2")
