@@ -53,7 +53,7 @@ from harness.compare import trajectory
 from harness.case import Case
 from harness.childio import child_environment, last_words
 from harness.engines.common import initial_physical, require_finite
-from harness.engines.jsbsim_child import HEADER, JSBSimError, write_frame
+from harness.engines.jsbsim_child import HEADER, READ_COLUMNS, JSBSimError, write_frame
 
 __all__ = ["JSBSimError", "planet_xml", "run_jsbsim", "trajectory_rows"]
 
@@ -76,9 +76,12 @@ def planet_xml(case: Case) -> str:
     )
 
 
-def _stack(readings: list[dict], names) -> np.ndarray:
+_COLUMN = {name: k for k, name in enumerate(READ_COLUMNS)}
+
+
+def _stack(readings: np.ndarray, names) -> np.ndarray:
     """(n, len(names)) of the readings' properties."""
-    return np.array([[r[name] for name in names] for r in readings], dtype=float)
+    return readings[:, [_COLUMN[name] for name in names]]
 
 
 def _xyz(pattern: str) -> tuple[str, ...]:
@@ -102,14 +105,14 @@ class Info(dict):
         return self
 
 
-def trajectory_rows(readings: list[dict], case: Case) -> dict:
+def trajectory_rows(readings: np.ndarray, case: Case) -> dict:
     """The trajectory columns (harness.compare.trajectory.rows) of the
     child's readings (jsbsim_child.PROPERTIES), at the case's nominal
     output times.  NonFiniteState at the first reading that is not finite
     (the child stops there)."""
     t = _stack(readings, ("simulation/sim-time-sec",))[:, 0]
     r_ecef, v_eci = _stack(readings, _xyz("position/ecef-{}-ft")), _stack(readings, _xyz("velocities/eci-{}-fps"))
-    T_ecef2b = np.array([r["Tec2b"] for r in readings], dtype=float).reshape(len(readings), 3, 3)
+    T_ecef2b = _stack(readings, READ_COLUMNS[-9:]).reshape(len(readings), 3, 3)
     own = _stack(readings, ("position/lat-geod-deg", "position/geod-alt-ft", "attitude/phi-deg", "attitude/theta-deg", "attitude/psi-deg"))
     bad = ~(np.isfinite(r_ecef).all(1) & np.isfinite(v_eci).all(1) & np.isfinite(T_ecef2b).all((1, 2)) & np.isfinite(own).all(1))
     if bad.any():  # the first such reading's first such quantity, named

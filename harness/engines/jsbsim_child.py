@@ -4,8 +4,9 @@ that flies cases in JSBSim and reads its properties, nothing more.
 Run as `python -m harness.engines.jsbsim_child`, it serves flights one
 after another until its stdin closes: each request is the pickled (case,
 planet file text, initial body rates relative to ECEF), each reply the
-pickled ("ok", readings at every output time, info dict: timing, mass
-properties) or ("error", message), both framed by `write_frame`.  One
+pickled ("ok", readings at every output time (an array: a row a time,
+READ_COLUMNS), info dict: timing, mass properties) or ("error",
+message), both framed by `write_frame`.  One
 child serves a whole run, or a gate worker's many cases: starting one
 costs 0.3 s (a Python, numpy, jsbsim).  It imports numpy, jsbsim and
 harness.case alone: the trajectory columns, the geodesy and the checks
@@ -49,23 +50,25 @@ PROPERTIES = tuple(_XYZ + [
     "moments/l-external-lbsft", "moments/m-external-lbsft", "moments/n-external-lbsft",
     "position/lat-geod-deg", "position/geod-alt-ft", "attitude/phi-deg", "attitude/theta-deg", "attitude/psi-deg",
 ])
+# A reading: PROPERTIES, then JSBSim's ECEF->body matrix row by row.  An
+# array, not a dict a time: 301 dicts of a flight cost the child 7 ms to
+# build and the parent 7 ms to stack again, their finite check 14 ms.
+READ_COLUMNS = PROPERTIES + tuple(f"Tec2b-{i}{j}" for i in range(3) for j in range(3))
+_TEC2B = slice(len(PROPERTIES), len(READ_COLUMNS))
+_MUST_BE_FINITE = np.r_[0:6, _TEC2B]  # position, inertial velocity, attitude
 
 
 class JSBSimError(RuntimeError):
     pass
 
 
-def _reading(fdm) -> dict:
-    """The properties of PROPERTIES and JSBSim's ECEF->body matrix, now."""
-    out = {p: fdm[p] for p in PROPERTIES}
-    out["Tec2b"] = np.asarray(fdm.get_propagate().get_Tec2b())
-    return out
-
-
-def _finite(reading: dict) -> bool:
-    """Position, velocity and attitude finite: a flight stops at the first
-    reading that is not, which the parent names (harness.engines.jsbsim)."""
-    return bool(np.all(np.isfinite([reading[p] for p in _XYZ[:6]])) and np.all(np.isfinite(reading["Tec2b"])))
+def _read(fdm, row: np.ndarray) -> bool:
+    """Fill `row` with the reading now (READ_COLUMNS); whether its position,
+    velocity and attitude are finite: a flight stops at the first reading
+    that is not, which the parent names (harness.engines.jsbsim)."""
+    row[: len(PROPERTIES)] = [fdm[p] for p in PROPERTIES]
+    row[_TEC2B] = np.asarray(fdm.get_propagate().get_Tec2b()).ravel()
+    return bool(np.isfinite(row[_MUST_BE_FINITE]).all())
 
 
 def _set_wind(fdm, case: Case) -> None:
@@ -107,10 +110,11 @@ def aircraft_root(case: Case, tmp: Path) -> Path:
     return tmp
 
 
-def fly(case: Case, planet_xml: str, w_eb_rad_s) -> tuple[list[dict], dict]:
+def fly(case: Case, planet_xml: str, w_eb_rad_s) -> tuple[np.ndarray, dict]:
     """Fly the case in this process: (the readings at each output time up to
-    the first that is not finite, info dict).  `w_eb_rad_s`: the initial body
-    rates relative to ECEF (ic/p-rad_sec is Earth-relative)."""
+    the first that is not finite, a row each, info dict).  `w_eb_rad_s`:
+    the initial body rates relative to ECEF (ic/p-rad_sec is
+    Earth-relative)."""
     import jsbsim
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -147,9 +151,11 @@ def fly(case: Case, planet_xml: str, w_eb_rad_s) -> tuple[list[dict], dict]:
         "inertia_slug_ft2": np.asarray(fdm.get_mass_balance().get_J()).tolist(),
         "jsbsim_version": jsbsim.__version__,
     }
-    readings = [_reading(fdm)]
     every = case.steps_per_output
     times = case.output_times()
+    readings = np.empty((len(times), len(READ_COLUMNS)))
+    finite = _read(fdm, readings[0])
+    read = 1
     seconds = 0.0
     # run_ic clears the wind: set it again; a steady wind then stays, a
     # sheared one follows the height before every step
@@ -157,7 +163,7 @@ def fly(case: Case, planet_xml: str, w_eb_rad_s) -> tuple[list[dict], dict]:
     sheared = any(case.wind.shear_fps_per_ft)
     scheduled = bool(case.inputs)  # most cases have none: 30,000 empty calls cost 4 ms of a 70 ms flight (a sweep's profile)
     for k in range(len(times) - 1):
-        if not _finite(readings[-1]):
+        if not finite:
             break
         t0 = time.perf_counter()
         for j in range(every):
@@ -170,10 +176,11 @@ def fly(case: Case, planet_xml: str, w_eb_rad_s) -> tuple[list[dict], dict]:
                 _set_inputs(fdm, case, (k * every + j + 1) * case.dt_s)
             fdm.run()
         seconds += time.perf_counter() - t0
-        readings.append(_reading(fdm))
+        finite = _read(fdm, readings[read])
+        read += 1
     info["seconds"] = seconds
-    info["steps"] = every * (len(readings) - 1)
-    return readings, info
+    info["steps"] = every * (read - 1)
+    return readings[:read], info
 
 
 HEADER = struct.Struct("<Q")  # a frame: its length, then its bytes
