@@ -6,13 +6,17 @@ quantities the trajectories report."""
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from harness.models import geodesy, rotations
 from harness.afrc import state as S
-from harness.afrc.derivc import Params, derivc
+from harness.afrc.derivc import Constants, Params, airmass, h_dot, rates
+from harness.jit import njit
+from harness.models.air_data import AirData
 from harness.models.planet import Planet
+from harness.models.rotations import euler_from_quat_scalar, mat_t_vec
 
 
 def initial_state(
@@ -62,44 +66,76 @@ def initial_state(
 _NO_LOADS = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
-def physical_state(x: np.ndarray, p: Params, c=None) -> dict:
-    """The state in the common frames of harness.compare.trajectory.rows: ECEF
-    position, inertial velocity (ECI axes), Earth-relative velocity (ECEF
-    axes), ECEF->body matrix, inertial body rates, gravitation (ECEF), Earth
-    angle and air data (`c`: p.constants(), when the caller has them).  The
-    forces and moments are the trajectory's to evaluate (at the air data:
-    harness.engines.common.Outputs); none of these depends on them."""
-    out: dict = {}
-    derivc(x.tolist(), p, out, c, _NO_LOADS)
-    r_ft, lat_gc, lon = out["r_ft"], x[S.LAT], x[S.LON]
-    T_ecef2lv = rotations.T_ecef2lv(lat_gc, lon)
-    r_ecef = T_ecef2lv.T @ np.array([0.0, 0.0, -r_ft])  # eq. (114): R along -down
-    u_lv, v_lv, w_lv = out["v_lv_fps"]
-    earth_angle = p.omega_rad_s * x[S.T]  # the i-frame is the e-frame at t = 0
-    v_inertial_ecef = T_ecef2lv.T @ np.array([u_lv, v_lv, w_lv])
-    v_earth_ecef = T_ecef2lv.T @ np.array([u_lv, v_lv - r_ft * math.cos(lat_gc) * p.omega_rad_s, w_lv])  # eq. (14)
-    return {
-        "t_s": float(x[S.T]),
-        "r_ecef_ft": r_ecef,
-        "v_eci_fps": rotations.T_eci2ecef(earth_angle).T @ v_inertial_ecef,
-        "v_ecef_rel_fps": v_earth_ecef,
-        "T_ecef2b": rotations.dcm_from_quat(x[S.QUAT]) @ T_ecef2lv,
-        "w_ib_b_rad_s": x[S.RATES].copy(),
-        "g_ecef_ftps2": T_ecef2lv.T @ np.array(out["g_lv_ftps2"]),
-        "earth_angle_rad": earth_angle,
-        "air": out["air"],
-        "h_dot_fps": out["h_dot_fps"],
-        "euler_rates_lv_rad_s": euler_rates(x[S.QUAT], out["rates_lv_rad_s"]),
-    }
+class PhysicalStates(NamedTuple):
+    """`physical_states` of n TP states, each stacked along a first axis of n."""
+
+    r_ecef_ft: np.ndarray  # (n, 3)
+    v_eci_fps: np.ndarray  # (n, 3), inertial velocity in ECI axes
+    v_ecef_rel_fps: np.ndarray  # (n, 3), Earth-relative velocity in ECEF axes
+    T_ecef2b: np.ndarray  # (n, 3, 3)
+    g_ecef_ftps2: np.ndarray  # (n, 3), gravitation
+    earth_angle_rad: np.ndarray  # (n,)
+    air: np.ndarray  # (n, the fields of AirData)
+    h_dot_fps: np.ndarray  # (n,), eq. (182)
+    euler_rates_lv_rad_s: np.ndarray  # (n, 3): phi-dot, theta-dot, psi-dot relative to the lv-frame
 
 
-def euler_rates(q_lv2b, rates_lv_rad_s):
-    """(phi-dot, theta-dot, psi-dot) of the Euler angles relative to the lv-frame
-    from the body rates relative to it.  TP eqs. (179)-(181); singular at
-    theta = +-90 deg."""
-    phi, theta, _ = rotations.euler_from_quat(q_lv2b)
-    p_lv, q_lv, r_lv = rates_lv_rad_s
-    theta_dot = q_lv * math.cos(phi) - r_lv * math.sin(phi)  # eq. (179)
-    psi_dot = (r_lv * math.cos(phi) + q_lv * math.sin(phi)) / math.cos(theta)  # eq. (180)
-    phi_dot = p_lv + psi_dot * math.sin(theta)  # eq. (181)
-    return phi_dot, theta_dot, psi_dot
+def physical_states(X: np.ndarray, c: Constants) -> PhysicalStates:
+    """The TP states X (n, harness.afrc.state) in the common frames of
+    harness.compare.trajectory.rows (the body rates and time are X's own
+    columns).  The forces and moments are the trajectory's to evaluate at
+    the air data (harness.vehicle.tape.loads_at); none of these depends on
+    them.  Compiled (_physical_states) because a sweep's run spent 0.1 s
+    here in Python for NESC case 9's 301 states, more than its flight."""
+    r_ecef, v_eci, v_rel, T_lv2b, T_ecef2lv, g_ecef, earth_angle, air, hdot, euler_dot = _physical_states(np.asarray(X, dtype=float), c)
+    # [D] (lv -> body) times ECEF -> lv by numpy's matmul, as it always was,
+    # so that the trajectories stay bit for bit: the BLAS kernel rounds
+    # otherwise than three products summed in order (and by processor:
+    # tests/test_afrc_compiled.py's history)
+    return PhysicalStates(r_ecef, v_eci, v_rel, T_lv2b @ T_ecef2lv, g_ecef, earth_angle, air, hdot, euler_dot)
+
+
+@njit
+def _physical_states(X, c: Constants):
+    """`physical_states`, a row at a time, with T_ecef2b as its two factors."""
+    n = X.shape[0]
+    r_ecef, v_eci, v_rel, g_ecef = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
+    T_lv2b, T_ecef2lv, earth_angle, air, hdot, euler_dot = np.empty((n, 3, 3)), np.empty((n, 3, 3)), np.empty(n), np.empty((n, 14)), np.empty(n), np.empty((n, 3))
+    for i in range(n):
+        x = X[i]
+        a, geometry = airmass(x, c)
+        xdot, (g_north, g_down, _a_xh, _a_yh, _a_zh, p_lv, q_lv, r_lv) = rates(x, c, geometry, _NO_LOADS)
+        r_ft, u_lv, v_lv, w_lv, D = geometry[0], geometry[7], geometry[8], geometry[9], geometry[10]
+        lat_gc, lon = x[S.LAT], x[S.LON]
+        sl, cl, so, co = math.sin(lat_gc), math.cos(lat_gc), math.sin(lon), math.cos(lon)
+        L = ((-sl * co, -sl * so, cl), (-so, co, 0.0), (-cl * co, -cl * so, -sl))  # ECEF -> lv, eq. (103)
+        r = mat_t_vec(L, (0.0, 0.0, -r_ft))  # eq. (114): R along -down
+        v_inertial = mat_t_vec(L, (u_lv, v_lv, w_lv))
+        v_earth = mat_t_vec(L, (u_lv, v_lv - r_ft * cl * c.omega_rad_s, w_lv))  # eq. (14)
+        angle = c.omega_rad_s * x[S.T]  # the i-frame is the e-frame at t = 0
+        ca, sa = math.cos(angle), math.sin(angle)
+        v_i = mat_t_vec(((ca, sa, 0.0), (-sa, ca, 0.0), (0.0, 0.0, 1.0)), v_inertial)  # ECI <- ECEF, Rz(angle)^T
+        g = mat_t_vec(L, (g_north, 0.0, g_down))
+        for j in range(3):
+            r_ecef[i, j], v_eci[i, j], v_rel[i, j], g_ecef[i, j] = r[j], v_i[j], v_earth[j], g[j]
+            for k in range(3):
+                T_lv2b[i, j, k], T_ecef2lv[i, j, k] = D[j][k], L[j][k]
+        for k in range(14):
+            air[i, k] = a[k]
+        earth_angle[i] = angle
+        hdot[i] = h_dot(xdot[S.DR], geometry, c)
+        # TP eqs. (179)-(181): the Euler-angle rates relative to the lv-frame; singular at theta = +-90 deg
+        phi, theta, _psi = euler_from_quat_scalar(x[S.E0], x[S.E1], x[S.E2], x[S.E3])
+        theta_dot = q_lv * math.cos(phi) - r_lv * math.sin(phi)  # eq. (179)
+        psi_dot = (r_lv * math.cos(phi) + q_lv * math.sin(phi)) / math.cos(theta)  # eq. (180)
+        euler_dot[i, 0], euler_dot[i, 1], euler_dot[i, 2] = p_lv + psi_dot * math.sin(theta), theta_dot, psi_dot  # eq. (181)
+    return r_ecef, v_eci, v_rel, T_lv2b, T_ecef2lv, g_ecef, earth_angle, air, hdot, euler_dot
+
+
+def physical_state(x: np.ndarray, p: Params) -> dict:
+    """`physical_states` of one state, as a dict of its fields, with its
+    time, body rates and air data (an AirData) beside them."""
+    one = physical_states(np.asarray(x, dtype=float)[None, :], p.constants())
+    out = {name: value[0] for name, value in one._asdict().items()}
+    out.update(t_s=float(x[S.T]), w_ib_b_rad_s=np.array(x[S.RATES], dtype=float), air=AirData(*out["air"]))
+    return out

@@ -22,7 +22,6 @@ from typing import NamedTuple
 
 import numpy as np
 
-from harness.afrc.state import DR
 from harness.models.atmosphere import us1976
 from harness.models.geodesy import tp_geodetic_scalar
 from harness.models.gravity import gravity_lv_jsbsim, gravity_lv_kernel
@@ -193,35 +192,21 @@ def rates(x, c: Constants, geometry, loads):
     return xdot, (g_north, g_down, a_xh, a_yh, a_zh, p_lv, q_lv, r_lv)
 
 
-def derivc(x, p: Params, outputs: dict | None = None, c: Constants | None = None, loads=None) -> np.ndarray:
+@njit
+def h_dot(d_dr, geometry, c: Constants) -> float:
+    """dh/dt from dR/dt (xdot's DR) and the `airmass` geometry: eq. (182),
+    h-dot = R-dot - R_local-dot, with eq. (184) (eq. (183) simplified): the
+    local radius changes as the vehicle moves in latitude."""
+    r_ft, r_local, cos_lam, sin_lam, u_h, cos_psih = geometry[0], geometry[1], geometry[2], geometry[3], geometry[4], geometry[5]
+    e2 = 1.0 - (c.semiminor_ft / c.semimajor_ft) ** 2
+    r_local_dot = -(r_local * u_h * cos_psih * e2 * cos_lam * sin_lam) / (r_ft * (1.0 - e2 * cos_lam * cos_lam))
+    return d_dr - r_local_dot
+
+
+def derivc(x, p: Params) -> np.ndarray:
     """xdot = f(x) for the state of harness.afrc.state, with the force model
-    of `p` (`c`: p.constants(), when the caller has them).  If `outputs` is
-    a dict, the derived parameters of the evaluation are stored in it.
-    With `loads` given the force model is not called: the outputs but the
-    forces do not depend on them, nor does xdot's DR component."""
+    of `p`."""
     x = np.asarray(x, dtype=float)
-    c = p.constants() if c is None else c
+    c = p.constants()
     air, geometry = airmass(x, c)
-    air = AirData(*air)
-    loads = p.force_model(air) if loads is None else loads
-    xdot, (g_north, g_down, a_xh, a_yh, a_zh, p_lv, q_lv, r_lv) = rates(x, c, geometry, loads)
-    if outputs is not None:
-        r_ft, r_local, cos_lam, sin_lam, u_h, cos_psih, _sin_psih, u_lv, v_lv, w_lv, _D = geometry
-        e2 = 1.0 - (c.semiminor_ft / c.semimajor_ft) ** 2
-        # eq. (184) (eq. (183) simplified): the local radius changes as the
-        # vehicle moves in latitude; eq. (182): h-dot = R-dot - R_local-dot.
-        r_local_dot = -(r_local * u_h * cos_psih * e2 * cos_lam * sin_lam) / (r_ft * (1.0 - e2 * cos_lam * cos_lam))
-        outputs.update(
-            h_dot_fps=xdot[DR] - r_local_dot,
-            air=air,
-            r_ft=r_ft,
-            r_local_ft=r_local,
-            u_h_fps=u_h,
-            v_lv_fps=(u_lv, v_lv, w_lv),
-            g_lv_ftps2=(g_north, 0.0, g_down),
-            force_body_lbf=tuple(loads[:3]),
-            moment_body_ftlbf=tuple(loads[3:]),
-            rates_lv_rad_s=(p_lv, q_lv, r_lv),
-            accel_h_ftps2=(a_xh, a_yh, a_zh),
-        )
-    return xdot
+    return rates(x, c, geometry, p.force_model(AirData(*air)))[0]

@@ -12,11 +12,13 @@ import numpy as np
 import pandas as pd
 
 from harness.models import geodesy, gravity
+from harness.compare import trajectory
 from harness.vehicle import tape as vehicle_tape
 from harness.afrc import compiled, conversions, derivc, integrator, multistep
-from harness.afrc.state import DR, LAT, T
+from harness.afrc.state import DR, LAT, N_STATES, RATES, T
 from harness.case import Case
-from harness.engines.common import Outputs, Timing, reported_geodesy
+from harness.engines.common import RowStream, Timing, reported_geodesy, require_finite
+from harness.models.air_data import AirData
 from harness.vehicle import Vehicle
 from harness.vehicle.forces import ForceModel
 
@@ -44,10 +46,11 @@ def afrc_params(case: Case, vehicle: Vehicle, force_model) -> derivc.Params:
 
 def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows=None) -> pd.DataFrame:
     """The TP's equations flown compiled (harness.afrc.compiled, the vehicle
-    as harness.vehicle.tape compiles it); the outputs from the Python force
-    model, which gives the same forces and moments.  A case that asks for
-    JSBSim's integrator arrangement or a held wind ([models]) is stepped
-    from Python, one compiled step or derivative at a time."""
+    as harness.vehicle.tape compiles it), the states at the output times
+    kept and turned into the trajectory's columns at once, compiled too
+    (CompiledOutputs). A case that asks for JSBSim's integrator arrangement or a
+    held wind ([models]) is stepped from Python, one compiled step or
+    derivative at a time."""
     forces = ForceModel(case, vehicle)
     p = afrc_params(case, vehicle, forces)
     compiled_vehicle = vehicle_tape.compile_vehicle(case, vehicle)
@@ -59,16 +62,8 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows
         ini.rates_frame, ini.rates_rad_s, case.planet, p,
     )
     every = case.steps_per_output
-    outputs, states = Outputs(case, forces, on_rows=on_rows), []
-
-    constants = p.constants()
-
-    def record(x):
-        ps = conversions.physical_state(x, p, constants)
-        outputs.add(ps)
-        states.append([*x, ps["h_dot_fps"], *ps["euler_rates_lv_rad_s"]])
-
-    record(x)
+    outputs = CompiledOutputs(case, p.constants(), compiled_vehicle.tape, on_rows)
+    outputs.add(x)
     timing = timing or Timing()
     stepped = case.integrators.afrc_method == "jsbsim" or case.models.wind_sampling == "held"
     advance = _stepped(case, kernel, model) if stepped else _compiled(case, kernel, model, x)
@@ -81,14 +76,61 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows
             timing.evaluations += n
             if not math.isnan(beyond):
                 raise integrator.LatitudeLimitError(integrator.latitude_message(beyond))
-            record(x)
+            outputs.add(x)
+        frame, tp = outputs.frames()
     except vehicle_tape.MalformedConditional as exc:
         raise compiled_vehicle.error(exc) from None
-    frame = outputs.frame()
     frame["time"] = case.output_times()
     reported_geodesy(frame, case)
-    tp = pd.DataFrame(np.array(states), columns=list(TP_COLUMNS))
     return pd.concat([frame, tp], axis=1)
+
+
+class CompiledOutputs:
+    """The TP states at the output times, and the trajectory's columns of
+    them (harness.compare.trajectory.rows) at once: the physical states
+    (conversions.physical_states) and the vehicle's loads at their air data
+    (harness.vehicle.tape.loads_at), compiled.  `add` raises NonFiniteState
+    for a state whose position, velocity, attitude or body rates are not
+    finite, as harness.engines.common.Outputs does; `on_rows` receives the
+    rows while the engine flies (RowStream)."""
+
+    def __init__(self, case: Case, constants, tape, on_rows=None):
+        self.case, self.constants, self.tape = case, constants, tape
+        self.X = np.empty((len(case.output_times()), N_STATES))
+        self.n = 0
+        self.stream = RowStream(on_rows)
+
+    def add(self, x: np.ndarray) -> None:
+        self.X[self.n] = x
+        self.n += 1
+        if not np.isfinite(x).all():  # stop at the first state whose outputs are not finite
+            self._physical(self.n - 1, self.n)
+        self.stream.offer(self.n, lambda first: pd.DataFrame(self.columns(first, self.n)[0]).to_dict("records"))
+
+    def _physical(self, first: int, last: int) -> conversions.PhysicalStates:
+        X = self.X[first:last]
+        ps = conversions.physical_states(X, self.constants)
+        finite = np.isfinite(ps.r_ecef_ft).all(1) & np.isfinite(ps.v_eci_fps).all(1) & np.isfinite(ps.T_ecef2b).all((1, 2)) & np.isfinite(X[:, RATES]).all(1)
+        if not finite.all():
+            k = int(np.argmin(finite))
+            require_finite(X[k, T], position_ecef_ft=ps.r_ecef_ft[k], velocity_eci_fps=ps.v_eci_fps[k], attitude_T_ecef2b=ps.T_ecef2b[k],
+                           body_rates_rad_s=X[k, RATES])
+        return ps
+
+    def columns(self, first: int, last: int) -> tuple[dict, conversions.PhysicalStates]:
+        """The trajectory columns of states first..last-1, and their physical states."""
+        X, ps = self.X[first:last], self._physical(first, last)
+        loads = vehicle_tape.loads_at(ps.air, self.tape)
+        air = {name: ps.air[:, k] for k, name in enumerate(AirData._fields)}
+        columns = trajectory.rows(X[:, T], ps.r_ecef_ft, ps.v_eci_fps, ps.v_ecef_rel_fps, ps.T_ecef2b, X[:, RATES], ps.g_ecef_ftps2,
+                                  ps.earth_angle_rad, air, loads[:, 0:3], loads[:, 3:6], self.case.planet, loads[:, 6:9], loads[:, 9:12])
+        return columns, ps
+
+    def frames(self) -> tuple[pd.DataFrame, pd.DataFrame]:
+        """The trajectory and the TP's own columns (TP_COLUMNS)."""
+        columns, ps = self.columns(0, self.n)
+        tp = np.column_stack([self.X[: self.n], ps.h_dot_fps, ps.euler_rates_lv_rad_s])
+        return pd.DataFrame(columns), pd.DataFrame(tp, columns=list(TP_COLUMNS))
 
 
 def _compiled(case: Case, kernel, model, x):

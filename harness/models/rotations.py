@@ -13,6 +13,8 @@ but the `shared` scalar forms, which take and give tuples of floats.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from harness.jit import shared
@@ -176,6 +178,21 @@ def euler_from_quat(q):
         phi = np.where(locked, phi_locked, phi)
         psi = np.where(locked, 0.0, psi)
     return phi, theta, psi
+
+
+@shared
+def euler_from_quat_scalar(e0, e1, e2, e3):
+    """`euler_from_quat` of one quaternion's four floats, the same
+    operations in the same order: the form the compiled kernels inline."""
+    d11 = e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3
+    d12 = 2 * (e1 * e2 + e0 * e3)
+    d13 = 2 * (e1 * e3 - e0 * e2)
+    cos2 = d11 * d11 + d12 * d12
+    if cos2 <= GIMBAL_LOCK_COS2:  # eqs. (70)-(72), corrected as above
+        sign = 1.0 if -d13 > 0 else -1.0
+        return math.atan2(sign * 2 * (e1 * e2 - e0 * e3), e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3), sign * (math.pi / 2), 0.0
+    # eqs. (68), (67), (69)
+    return math.atan2(2 * (e0 * e1 + e2 * e3), e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3), math.atan2(-d13, math.sqrt(cos2)), math.atan2(d12, d11)
 
 
 def quat_from_dcm(T):

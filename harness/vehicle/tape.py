@@ -510,6 +510,28 @@ def schedule_at(t, data, off, n, is_step):
 def forces(air, tape):
     """(Fx, Fy, Fz lbf, L, M, N ft lbf), body axes, about the CG, from the
     air data (the fields of AirData, in order): harness.engines.common.ForceModel."""
+    Fa, Ma, Fe, Me = load_parts(air, tape)
+    # FGAircraft::Run: aero + external
+    return (Fa[0] + Fe[0], Fa[1] + Fe[1], Fa[2] + Fe[2], Ma[0] + Me[0], Ma[1] + Me[1], Ma[2] + Me[2])
+
+
+@njit
+def loads_at(air_rows, tape):
+    """`load_parts` at each row of air data (n, the fields of AirData): an
+    (n, 12) array of the aerodynamic force and moment, then the external
+    ones, as the trajectory columns take them."""
+    out = np.empty((air_rows.shape[0], 12))
+    for i in range(air_rows.shape[0]):
+        Fa, Ma, Fe, Me = load_parts(air_rows[i], tape)
+        for k in range(3):
+            out[i, k], out[i, 3 + k], out[i, 6 + k], out[i, 9 + k] = Fa[k], Ma[k], Fe[k], Me[k]
+    return out
+
+
+@njit
+def load_parts(air, tape):
+    """(F_aero, M_aero, F_external, M_external), body axes, lbf and ft lbf,
+    about the CG, from the air data: Vehicle.loads' four."""
     v = tape.init.copy()
     air_slot, schedules, schedule_data = tape.air_slot, tape.schedules, tape.schedule_data
     for i in range(len(air)):
@@ -559,5 +581,4 @@ def forces(air, tape):
         fb, m = item_loads(is_force != 0, T, v[slot], (ext_vec[j, 0], ext_vec[j, 1], ext_vec[j, 2]), (ext_vec[j, 3], ext_vec[j, 4], ext_vec[j, 5]))
         fe0, fe1, fe2 = fe0 + fb[0], fe1 + fb[1], fe2 + fb[2]
         me0, me1, me2 = me0 + m[0], me1 + m[1], me2 + m[2]
-    # FGAircraft::Run: aero + external
-    return (Fa[0] + fe0, Fa[1] + fe1, Fa[2] + fe2, Ma[0] + me0, Ma[1] + me1, Ma[2] + me2)
+    return Fa, Ma, (fe0, fe1, fe2), (me0, me1, me2)
