@@ -70,6 +70,8 @@ def _cols(frame, prefix, axes):
 def common_times(a: pd.DataFrame, b: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The rows of a and b at the output times they share (within 1e-9 s)."""
     ta, tb = a["time"].to_numpy(), b["time"].to_numpy()
+    if len(ta) == len(tb) and np.all(np.abs(ta - tb) <= _TIME_TOL_S):  # two flights of one case: no copies (a sweep's run copied 0.5 MB)
+        return a, b
     j = np.searchsorted(tb, ta)
     j = np.clip(j, 0, len(tb) - 1)
     best = np.where((j > 0) & (np.abs(tb[j - 1] - ta) < np.abs(tb[j] - ta)), j - 1, j)

@@ -57,6 +57,7 @@ from __future__ import annotations
 
 
 import numpy as np
+import pandas as pd
 
 from harness.models import entry, geodesy, rotations
 from harness.models.ground_track import downrange_crossrange
@@ -178,14 +179,16 @@ def ground_ranges(frame, start, radius_ft: float):
 
 
 def with_entry_columns(frame, case, mass_slug: float):
-    """`frame` with the entry columns of the module docstring added."""
-    frame = frame.copy()
+    """`frame` with the entry columns of the module docstring added (a new
+    frame, made in one step: a column at a time into a copy cost a sweep's
+    run 9 ms)."""
     force = np.stack([frame[f"aero_bodyForce_lbf_{a}"].to_numpy() + frame[f"external_bodyForce_lbf_{a}"].to_numpy() for a in "XYZ"], axis=-1)
-    total, axial, normal = entry.load_factors_body(force, mass_slug * JSBSIM_LBS_PER_SLUG)
-    frame["loadFactor_total"], frame["loadFactor_axial"], frame["loadFactor_normal"] = total, axial, normal
-    frame["downrange_ft"], frame["crossrange_ft"] = ground_ranges(frame, frame, case.planet.semimajor_ft)
+    new = dict(zip(("loadFactor_total", "loadFactor_axial", "loadFactor_normal"), entry.load_factors_body(force, mass_slug * JSBSIM_LBS_PER_SLUG)))
+    new["downrange_ft"], new["crossrange_ft"] = ground_ranges(frame, frame, case.planet.semimajor_ft)
     if case.entry is not None:
-        frame["heatRateChapman_BTU_ft2_s"] = entry.chapman_heat_rate(
+        new["heatRateChapman_BTU_ft2_s"] = entry.chapman_heat_rate(
             frame["trueAirspeed_ft_s"].to_numpy(), frame["airDensity_slug_ft3"].to_numpy(), case.entry.nose_radius_ft,
             case.entry.rho0_slug_ft3, case.planet.gm_ft3_s2, case.planet.semimajor_ft)
-    return frame
+    out = pd.concat([frame, pd.DataFrame(new, index=frame.index)], axis=1)
+    out.attrs = frame.attrs
+    return out
