@@ -51,7 +51,7 @@ import pandas as pd
 
 from harness.models import geodesy, gravity, rotations
 from harness.compare.quantities import DIFFERENCE_QUANTITIES
-from harness.compare.trajectory import ground_ranges
+from harness.compare.trajectory import column_arrays, ground_ranges
 from harness.models.planet import Planet
 from harness.models.rotations import wrap_deg
 
@@ -63,8 +63,11 @@ _RPY = ("Roll", "Pitch", "Yaw")
 _TIME_TOL_S = 1e-9
 
 
-def _cols(frame, prefix, axes):
-    return frame[[f"{prefix}{a}" for a in axes]].to_numpy(dtype=float)
+def _cols(columns, prefix, axes):
+    """(n, len(axes)) of the columns prefix + axis (`columns`: column_arrays),
+    in column order in memory, as pandas hands out a frame's columns:
+    np.einsum sums the products of a row in another order otherwise (1 ulp)."""
+    return np.stack([columns[f"{prefix}{a}"] for a in axes]).astype(float, copy=False).T
 
 
 def common_times(a: pd.DataFrame, b: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -81,28 +84,28 @@ def common_times(a: pd.DataFrame, b: pd.DataFrame) -> tuple[pd.DataFrame, pd.Dat
     return a[keep].reset_index(drop=True), b.iloc[best[keep]].reset_index(drop=True)
 
 
-def _inertial_velocity_ecef(frame, planet: Planet) -> np.ndarray:
+def _inertial_velocity_ecef(c, planet: Planet) -> np.ndarray:
     """Inertial velocity in ECEF axes: the Earth-relative NED velocity
-    rotated to ECEF, plus omega x r."""
-    lat = np.radians(frame["latitude_deg"].to_numpy())
-    lon = np.radians(frame["longitude_deg"].to_numpy())
-    v_ned = _cols(frame, "feVelocity_ft_s_", _XYZ)
+    rotated to ECEF, plus omega x r (`c`: a trajectory's column_arrays)."""
+    lat = np.radians(c["latitude_deg"])
+    lon = np.radians(c["longitude_deg"])
+    v_ned = _cols(c, "feVelocity_ft_s_", _XYZ)
     v_ecef = np.einsum("nji,nj->ni", rotations.T_ecef2ned(lat, lon), v_ned)
-    r = _cols(frame, "gePosition_ft_", _XYZ)
+    r = _cols(c, "gePosition_ft_", _XYZ)
     return v_ecef + np.cross([0.0, 0.0, planet.rotation_rad_s], r)
 
 
 def _has(frames, *columns) -> bool:
-    return all(c in f.columns for f in frames for c in columns)
+    return all(c in f for f in frames for c in columns)
 
 
 def trajectory_differences(a: pd.DataFrame, b: pd.DataFrame, planet: Planet) -> pd.DataFrame:
     """a - b at their common output times (columns: the module docstring).
     A quantity either trajectory has not got the columns for (a recorded
     engine's file, harness.engines.recorded) is left out, not NaN."""
-    a, b = common_times(a, b)
+    a, b = (column_arrays(f) for f in common_times(a, b))
     both = (a, b)
-    out = {"time": b["time"].to_numpy()}
+    out = {"time": b["time"]}
     position = _has(both, *(f"gePosition_ft_{k}" for k in _XYZ))
     if position:
         ra, rb = _cols(a, "gePosition_ft_", _XYZ), _cols(b, "gePosition_ft_", _XYZ)
@@ -116,8 +119,8 @@ def trajectory_differences(a: pd.DataFrame, b: pd.DataFrame, planet: Planet) -> 
     if position and _has((b,), *track):
         # along-track is the direction of b's inertial velocity off the radius;
         # with none (a vertical drop on a non-rotating planet), local north
-        lat = np.radians(b["latitudeGeocentric_deg"].to_numpy())
-        lon = np.radians(b["longitude_deg"].to_numpy())
+        lat = np.radians(b["latitudeGeocentric_deg"])
+        lon = np.radians(b["longitude_deg"])
         north = np.stack([-np.sin(lat) * np.cos(lon), -np.sin(lat) * np.sin(lon), np.cos(lat)], axis=1)
         cross = np.cross(rb, _inertial_velocity_ecef(b, planet))
         norm = np.linalg.norm(cross, axis=1, keepdims=True)
@@ -133,15 +136,15 @@ def trajectory_differences(a: pd.DataFrame, b: pd.DataFrame, planet: Planet) -> 
         out["downrange_ft"] = down_a - down_b
         out["crossrange_ft"] = cross_a - cross_b
     if _has(both, "latitude_deg"):
-        dlat = a["latitude_deg"].to_numpy() - b["latitude_deg"].to_numpy()
+        dlat = a["latitude_deg"] - b["latitude_deg"]
         out["latitude_deg"] = dlat
         out["latitude_ft"] = np.radians(dlat) * planet.semimajor_ft
     if _has(both, "longitude_deg", "latitude_deg"):
-        dlon = wrap_deg(a["longitude_deg"].to_numpy() - b["longitude_deg"].to_numpy())
+        dlon = wrap_deg(a["longitude_deg"] - b["longitude_deg"])
         out["longitude_deg"] = dlon
-        out["longitude_ft"] = np.radians(dlon) * planet.semimajor_ft * np.cos(np.radians(b["latitude_deg"].to_numpy()))
+        out["longitude_ft"] = np.radians(dlon) * planet.semimajor_ft * np.cos(np.radians(b["latitude_deg"]))
     if _has(both, "altitudeMsl_ft"):
-        out["altitude_ft"] = a["altitudeMsl_ft"].to_numpy() - b["altitudeMsl_ft"].to_numpy()
+        out["altitude_ft"] = a["altitudeMsl_ft"] - b["altitudeMsl_ft"]
     if _has(both, *(f"feVelocity_ft_s_{k}" for k in _XYZ)):
         dv = _cols(a, "feVelocity_ft_s_", _XYZ) - _cols(b, "feVelocity_ft_s_", _XYZ)
         for k, axis in enumerate("NED"):
@@ -151,20 +154,20 @@ def trajectory_differences(a: pd.DataFrame, b: pd.DataFrame, planet: Planet) -> 
         out["attitude_error_rad"] = rotations.attitude_error_rad(qa, qb)
     for axis in _RPY:
         if _has(both, f"eulerAngle_deg_{axis}"):
-            out[f"euler_deg_{axis}"] = wrap_deg(a[f"eulerAngle_deg_{axis}"].to_numpy() - b[f"eulerAngle_deg_{axis}"].to_numpy())
+            out[f"euler_deg_{axis}"] = wrap_deg(a[f"eulerAngle_deg_{axis}"] - b[f"eulerAngle_deg_{axis}"])
     for axis in _RPY:
         if _has(both, f"bodyAngularRateWrtEi_deg_s_{axis}"):
-            out[f"rates_deg_s_{axis}"] = a[f"bodyAngularRateWrtEi_deg_s_{axis}"].to_numpy() - b[f"bodyAngularRateWrtEi_deg_s_{axis}"].to_numpy()
+            out[f"rates_deg_s_{axis}"] = a[f"bodyAngularRateWrtEi_deg_s_{axis}"] - b[f"bodyAngularRateWrtEi_deg_s_{axis}"]
     if _has(both, *(f"gravityEcef_ft_s2_{k}" for k in _XYZ)):
         ga, gb = _cols(a, "gravityEcef_ft_s2_", _XYZ), _cols(b, "gravityEcef_ft_s2_", _XYZ)
         for k, axis in enumerate(_XYZ):
             out[f"gravity_ecef_ftps2_{axis}"] = ga[:, k] - gb[:, k]
         out["gravity_magnitude_ftps2"] = np.linalg.norm(ga, axis=1) - np.linalg.norm(gb, axis=1)
     elif _has(both, "localGravity_ft_s2"):  # a recorded file logs the magnitude only
-        out["gravity_magnitude_ftps2"] = a["localGravity_ft_s2"].to_numpy() - b["localGravity_ft_s2"].to_numpy()
+        out["gravity_magnitude_ftps2"] = a["localGravity_ft_s2"] - b["localGravity_ft_s2"]
     for column, quantity in (("airDensity_slug_ft3", "density_slug_ft3"), ("mach", "mach"), ("dynamicPressure_lbf_ft2", "dynamic_pressure_psf")):
         if _has(both, column):
-            out[quantity] = a[column].to_numpy() - b[column].to_numpy()
+            out[quantity] = a[column] - b[column]
     frame = pd.DataFrame({k: out[k] for k in ("time", *DIFFERENCE_QUANTITIES) if k in out})
     assert set(out) <= {"time", *DIFFERENCE_QUANTITIES}
     return frame
@@ -172,15 +175,16 @@ def trajectory_differences(a: pd.DataFrame, b: pd.DataFrame, planet: Planet) -> 
 
 def model_differences(trajectory: pd.DataFrame, planet: Planet) -> pd.DataFrame:
     """Same-point model differences along one trajectory (the module docstring)."""
-    r = _cols(trajectory, "gePosition_ft_", _XYZ)
-    out = {"time": trajectory["time"].to_numpy()}
+    c = column_arrays(trajectory)
+    r = _cols(c, "gePosition_ft_", _XYZ)
+    out = {"time": c["time"]}
     g = {m: gravity.gravity_ecef(r, planet, m) for m in GRAVITY_MODELS}
     for m in GRAVITY_MODELS:
         for k, axis in enumerate(_XYZ):
             out[f"gravity/{m}_ecef_ftps2_{axis}"] = g[m][:, k]
     for m1, m2 in GRAVITY_PAIRS:
         out[f"gravity/{m1}-{m2}_ftps2"] = np.linalg.norm(g[m1] - g[m2], axis=1)
-    g_engine = _cols(trajectory, "gravityEcef_ft_s2_", _XYZ)
+    g_engine = _cols(c, "gravityEcef_ft_s2_", _XYZ)
     for m in GRAVITY_MODELS:
         out[f"gravity/engine-{m}_ftps2"] = np.linalg.norm(g_engine - g[m], axis=1)
     lat_o, _, alt_o = geodesy.ecef_to_geodetic(r, planet, "bisection")
@@ -191,21 +195,22 @@ def model_differences(trajectory: pd.DataFrame, planet: Planet) -> pd.DataFrame:
     _, lat_gc, _ = geodesy.geocentric(r)
     out["frames/ned_to_lv_deg"] = np.degrees(lat_o - lat_gc)
     for axis in _RPY:
-        out[f"frames/euler_ned_deg_{axis}"] = trajectory[f"eulerAngle_deg_{axis}"].to_numpy()
+        out[f"frames/euler_ned_deg_{axis}"] = c[f"eulerAngle_deg_{axis}"]
     for axis in _RPY:
-        out[f"frames/euler_lv_deg_{axis}"] = trajectory[f"eulerAngleLv_deg_{axis}"].to_numpy()
+        out[f"frames/euler_lv_deg_{axis}"] = c[f"eulerAngleLv_deg_{axis}"]
     return pd.DataFrame(out)
 
 
 def metrics(frame: pd.DataFrame) -> dict:
     """Per column but time: max |value|, the time of the max, the final
     value, the RMS."""
-    t = frame["time"].to_numpy()
+    c = column_arrays(frame)
+    t = c["time"]
     result = {}
-    for name in frame.columns:
+    for name, v in c.items():
         if name == "time":
             continue
-        v = frame[name].to_numpy(dtype=float)
+        v = v.astype(float, copy=False)
         k = int(np.argmax(np.abs(v)))
         result[name] = {"max": float(abs(v[k])), "t_max": float(t[k]), "final": float(v[-1]), "rms": float(np.sqrt(np.mean(v * v)))}
     return result

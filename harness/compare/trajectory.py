@@ -167,27 +167,42 @@ def _norm(v):
     return np.sqrt(np.matmul(v[..., None, :], v[..., :, None])[..., 0, 0])
 
 
+def column_arrays(frame: pd.DataFrame) -> dict[str, np.ndarray]:
+    """Every column of `frame` by name, as numpy arrays read at once.
+    pandas 3 (its column labels Arrow strings) takes 40 us to hand out one
+    column and 0.8 ms a list of three: a sweep run's comparison read 150
+    of them, 15 ms.  The arrays are views of one copy of the frame."""
+    names, values = frame.columns.tolist(), frame.to_numpy()
+    if values.dtype.kind != "f":  # a column that is not float: each as it is
+        return {name: frame[name].to_numpy() for name in names}
+    return dict(zip(names, values.T))
+
+
 def ground_ranges(frame, start, radius_ft: float):
     """(downrange_ft, crossrange_ft) of every row of `frame` from the first
-    row of `start`: its point and its Earth-relative azimuth (north when it
-    has no horizontal velocity).  Seed 001, harness.models.ground_track."""
-    lat0 = np.radians(start["latitudeGeocentric_deg"].iloc[0])
-    lon0 = np.radians(start["longitude_deg"].iloc[0])
-    azimuth0 = np.arctan2(start["feVelocity_ft_s_Y"].iloc[0], start["feVelocity_ft_s_X"].iloc[0])
-    lat = np.radians(frame["latitudeGeocentric_deg"].to_numpy())
-    return downrange_crossrange(lat0, lon0, azimuth0, lat, np.radians(frame["longitude_deg"].to_numpy()), radius_ft)
+    row of `start` (each a DataFrame or column_arrays): its point and its
+    Earth-relative azimuth (north when it has no horizontal velocity).
+    Seed 001, harness.models.ground_track."""
+    def first(name):
+        return np.asarray(start[name])[0]
+
+    lat0, lon0 = np.radians(first("latitudeGeocentric_deg")), np.radians(first("longitude_deg"))
+    azimuth0 = np.arctan2(first("feVelocity_ft_s_Y"), first("feVelocity_ft_s_X"))
+    lat = np.radians(np.asarray(frame["latitudeGeocentric_deg"]))
+    return downrange_crossrange(lat0, lon0, azimuth0, lat, np.radians(np.asarray(frame["longitude_deg"])), radius_ft)
 
 
 def with_entry_columns(frame, case, mass_slug: float):
     """`frame` with the entry columns of the module docstring added (a new
     frame, made in one step: a column at a time into a copy cost a sweep's
     run 9 ms)."""
-    force = np.stack([frame[f"aero_bodyForce_lbf_{a}"].to_numpy() + frame[f"external_bodyForce_lbf_{a}"].to_numpy() for a in "XYZ"], axis=-1)
+    c = column_arrays(frame)
+    force = np.stack([c[f"aero_bodyForce_lbf_{a}"] + c[f"external_bodyForce_lbf_{a}"] for a in "XYZ"], axis=-1)
     new = dict(zip(("loadFactor_total", "loadFactor_axial", "loadFactor_normal"), entry.load_factors_body(force, mass_slug * JSBSIM_LBS_PER_SLUG)))
-    new["downrange_ft"], new["crossrange_ft"] = ground_ranges(frame, frame, case.planet.semimajor_ft)
+    new["downrange_ft"], new["crossrange_ft"] = ground_ranges(c, c, case.planet.semimajor_ft)
     if case.entry is not None:
         new["heatRateChapman_BTU_ft2_s"] = entry.chapman_heat_rate(
-            frame["trueAirspeed_ft_s"].to_numpy(), frame["airDensity_slug_ft3"].to_numpy(), case.entry.nose_radius_ft,
+            c["trueAirspeed_ft_s"], c["airDensity_slug_ft3"], case.entry.nose_radius_ft,
             case.entry.rho0_slug_ft3, case.planet.gm_ft3_s2, case.planet.semimajor_ft)
     out = pd.concat([frame, pd.DataFrame(new, index=frame.index)], axis=1)
     out.attrs = frame.attrs
