@@ -210,6 +210,7 @@ def _series_seed001(r_ft, lat_gc_rad, planet: Planet):
 _MAX_BISECTIONS = 2200
 
 
+@shared
 def nearest_point_bisection(w_ft: float, z_ft: float, semimajor_ft: float, semiminor_ft: float) -> tuple[float, float]:
     """(lat_gd_rad, alt_gd_ft) of the nearest point of the ellipse to the
     meridian-plane point (w >= 0, z): D. Eberly, "Distance from a Point to an
@@ -248,7 +249,14 @@ def nearest_point_bisection(w_ft: float, z_ft: float, semimajor_ft: float, semim
     return math.copysign(lat, z_ft), -dist if inside else dist
 
 
-_bisection_vec = np.vectorize(nearest_point_bisection, otypes=[float, float])
+@njit
+def _bisection_all(w_ft, z_ft, semimajor_ft, semiminor_ft):
+    """nearest_point_bisection of every point (1-D w, z), compiled: 301
+    points took a sweep's run 8 ms in Python."""
+    lat, alt = np.empty(w_ft.size), np.empty(w_ft.size)
+    for i in range(w_ft.size):
+        lat[i], alt[i] = nearest_point_bisection(w_ft[i], z_ft[i], semimajor_ft, semiminor_ft)
+    return lat, alt
 
 
 def ecef_to_geodetic(r_ecef_ft, planet: Planet, method: str = "tp"):
@@ -262,7 +270,9 @@ def ecef_to_geodetic(r_ecef_ft, planet: Planet, method: str = "tp"):
         lat_gd, alt = _fukushima_jsbsim(r_ecef_ft, planet)
     elif method == "bisection":
         r = np.asarray(r_ecef_ft, dtype=float)
-        lat_gd, alt = _bisection_vec(np.hypot(r[..., 0], r[..., 1]), r[..., 2], planet.semimajor_ft, planet.semiminor_ft)
+        w = np.hypot(r[..., 0], r[..., 1])
+        lat_gd, alt = (v.reshape(w.shape) for v in _bisection_all(w.ravel(), np.ascontiguousarray(r[..., 2]).ravel(),
+                                                                   planet.semimajor_ft, planet.semiminor_ft))
     else:
         lat_gd, alt = _series_seed001(r_ft, lat_gc, planet)
     return lat_gd, lon, alt
