@@ -549,7 +549,9 @@ def _bench_case(args, path: str, import_s: float | None) -> int:
             w = report["sweep"]
             print(f"  sweep of {w['runs']} runs on {w['workers']} workers: {w['seconds']:.1f} s, {w['runs_per_s']:.2f} runs/s "
                   f"({w['steady_runs_per_s']:.2f} once the cluster is up); ideal {w['ideal_runs_per_s']:.2f} runs/s "
-                  f"(workers / the engines' integration a run, {simulation_s:.3f} s): {100 * w['fraction_of_ideal']:.0f} %", flush=True)
+                  f"(workers / the engines' integration a run, {simulation_s:.3f} s): {100 * w['fraction_of_ideal']:.0f} %; "
+                  f"with the integration's CPU time as the sweep's runs measured it ({w['integration_in_sweep_s']:.3f} s a run): "
+                  f"{100 * w['fraction_of_ideal_in_sweep']:.0f} %", flush=True)
     return EXIT_OK
 
 
@@ -573,8 +575,19 @@ def _bench_sweep(path: str, names, runs: int, workers: int | None, integration_s
             return None
     steady = (stamps[-1][0] - stamps[0][0]) / (stamps[-1][1] - stamps[0][1]) if len(stamps) > 1 and stamps[-1][1] > stamps[0][1] else math.nan
     ideal = done.workers / integration_s if integration_s else math.nan
+    # The same ideal with the integration's CPU time as the sweep's own
+    # runs measured it, while they shared the machine: this machine's speed
+    # drifts by up to 1.6x within minutes (another tenant's load), which
+    # moves the ideal of the runs flown alone before the sweep as much as
+    # the sweep.  CPU, not wall time: a worker's engine and its JSBSim
+    # child fly at once, each on a share of the cores.
+    timed = [c for c in done.runs.columns if c.endswith(".integration_s")]
+    ok = done.runs[done.runs["status"] == "ok"]
+    in_sweep_s = float(ok[timed].sum(axis=1).mean()) if timed and len(ok) else math.nan
+    ideal_in_sweep = done.workers / in_sweep_s
     return {"runs": runs, "workers": done.workers, "failed": done.failed, "seconds": done.seconds, "runs_per_s": done.flown / done.seconds,
-            "steady_runs_per_s": steady, "ideal_runs_per_s": ideal, "fraction_of_ideal": steady / ideal}
+            "steady_runs_per_s": steady, "ideal_runs_per_s": ideal, "fraction_of_ideal": steady / ideal,
+            "integration_in_sweep_s": in_sweep_s, "ideal_in_sweep_runs_per_s": ideal_in_sweep, "fraction_of_ideal_in_sweep": steady / ideal_in_sweep}
 
 
 def _gate(args) -> int:

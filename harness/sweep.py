@@ -25,7 +25,9 @@ A run's row: `run`, `in.<field>` (its draws), `status` ("ok" or "failed")
 and `error`, `<engine>.status` and `<engine>.error`, `<pair>.<quantity>.
 <metric>` (harness.compare.metrics: max, t_max, final, rms) for every pair
 of flown engines and `model.<quantity>.<metric>` for the same-point model
-differences, `identity.passed`, `wall_s`, `worker`, `attempts`.  A run
+differences, `identity.passed`, `<engine>.integration_s` (the seconds
+of its integration, as `harness bench` counts them), `wall_s`, `worker`,
+`attempts`.  A run
 whose engine fails, or whose draws make no valid case, is a failed row and
 the sweep goes on; a run whose worker dies (the process, not an engine)
 is flown once more on another, and failed if that one dies too.
@@ -128,6 +130,8 @@ def _fly_into(row: dict, spec: dict, run: int) -> None:
     for engine, status in result.engine_status().items():
         row[f"{engine}.status"] = status["status"]
         row[f"{engine}.error"] = status.get("error")
+    for engine, timing in result.timings.items():
+        row[f"{engine}.integration_s"] = timing.cpu_seconds  # its CPU time: the sweep's own ideal (harness bench)
     if result.failures:
         row.update(status="failed", error=result.failure)
     for prefix, metrics in result.metrics.items():

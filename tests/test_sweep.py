@@ -31,6 +31,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SHIPPED = ROOT / "cases" / "sweeps" / "nesc_atmos_09_dispersed.toml"
 # every column but where and how long a run flew
 VOLATILE = ("wall_s", "worker", "attempts")
+TIMED = ".integration_s"  # <engine>.integration_s: how long, too
 
 
 def short_case(folder: Path, runs: int = 6, seconds: float = 2.0) -> Path:
@@ -47,7 +48,7 @@ def short_case(folder: Path, runs: int = 6, seconds: float = 2.0) -> Path:
 
 
 def values(frame: pd.DataFrame) -> pd.DataFrame:
-    return frame.drop(columns=[c for c in VOLATILE if c in frame]).sort_values("run").reset_index(drop=True)
+    return frame.drop(columns=[c for c in frame if c in VOLATILE or c.endswith(TIMED)]).sort_values("run").reset_index(drop=True)
 
 
 def test_a_local_sweep_gives_each_run_as_flown_alone_from_one_worker_or_two(tmp_path):
@@ -308,3 +309,7 @@ def test_bench_measures_a_sweeps_rate_against_its_ideal(tmp_path):
     # the ideal: one worker flying the two engines' integration alone, back to back
     assert swept["ideal_runs_per_s"] == pytest.approx(1.0 / sum(e["seconds"] for e in engines.values()))
     assert 0.0 < swept["fraction_of_ideal"] < 1.0 and swept["steady_runs_per_s"] > 0.0
+    # and against the integration the sweep's own runs timed: each run's
+    # engines' seconds, which no rate of runs can beat on one worker
+    assert swept["ideal_in_sweep_runs_per_s"] == pytest.approx(1.0 / swept["integration_in_sweep_s"])
+    assert 0.0 < swept["fraction_of_ideal_in_sweep"] < 1.0

@@ -6,7 +6,6 @@ harness.compare.trajectory plus the TP's own states (`TP_COLUMNS`)."""
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pandas as pd
@@ -69,9 +68,9 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows
     advance = _stepped(case, kernel, model) if stepped else _compiled(case, kernel, model, x)
     try:
         for _ in range(len(case.output_times()) - 1):
-            t0 = time.perf_counter()
+            t0 = Timing.now()
             x, n, beyond = advance(x, every)
-            timing.seconds += time.perf_counter() - t0
+            timing.add(t0)
             timing.steps += every
             timing.evaluations += n
             if not math.isnan(beyond):

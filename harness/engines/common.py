@@ -145,12 +145,27 @@ class Outputs:
 
 
 class Timing:
-    """Wall time of the integration alone (outputs excluded)."""
+    """Wall time of the integration alone (outputs excluded), and its CPU
+    time (the flying thread's): what it cost where processes share the
+    cores (a sweep's workers and their JSBSim children), which wall time
+    does not tell."""
 
     def __init__(self):
         self.seconds = 0.0
+        self.cpu_seconds = 0.0
         self.steps = 0
         self.evaluations = 0
+
+    @staticmethod
+    def now() -> tuple[float, float]:
+        """(wall, this thread's CPU) seconds, for `add`."""
+        return time.perf_counter(), time.thread_time()
+
+    def add(self, since: tuple[float, float], less: tuple[float, float] = (0.0, 0.0)) -> None:
+        """Count the time from `since` (now()) to now, less `less`."""
+        wall, cpu = Timing.now()
+        self.seconds += wall - since[0] - less[0]
+        self.cpu_seconds += cpu - since[1] - less[1]
 
     @property
     def us_per_step(self) -> float:

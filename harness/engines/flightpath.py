@@ -39,7 +39,6 @@ sets of rates equal at many states, and both against Newton's law in ECEF):
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pandas as pd
@@ -308,9 +307,9 @@ def run_flightpath(case: Case, vehicle: Vehicle, timing=None, on_rows=None) -> p
     try:
         advance(y, 0, 0, case.dt_s, compiled_model)  # loads (or compiles) the machine code: not timed
         for _ in range(len(times) - 1):
-            t0 = time.perf_counter()
+            t0 = Timing.now()
             y, failed = advance(y, step, every, case.dt_s, compiled_model)
-            timing.seconds += time.perf_counter() - t0
+            timing.add(t0)
             if failed >= 0:  # the Python rates say why, at the same step
                 rk4_step(model, failed * case.dt_s, y, case.dt_s)
                 raise AssertionError("the compiled and Python flight-path rates disagree on a state they can take")

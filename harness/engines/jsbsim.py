@@ -306,6 +306,7 @@ def run_jsbsim(case: Case, vehicle=None, timing=None, on_rows=None):
     frame = pd.DataFrame(trajectory_rows(readings, case))
     if timing is not None:
         timing.seconds += info["seconds"]
+        timing.cpu_seconds += info["cpu_seconds"]
         timing.steps += info["steps"]
         timing.evaluations = info["steps"]
     frame.attrs["jsbsim"] = Info(info)

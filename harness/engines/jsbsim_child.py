@@ -156,7 +156,7 @@ def fly(case: Case, planet_xml: str, w_eb_rad_s) -> tuple[np.ndarray, dict]:
     readings = np.empty((len(times), len(READ_COLUMNS)))
     finite = _read(fdm, readings[0])
     read = 1
-    seconds = 0.0
+    seconds = cpu_seconds = 0.0
     # run_ic clears the wind: set it again; a steady wind then stays, a
     # sheared one follows the height before every step
     _set_wind(fdm, case)
@@ -165,7 +165,7 @@ def fly(case: Case, planet_xml: str, w_eb_rad_s) -> tuple[np.ndarray, dict]:
     for k in range(len(times) - 1):
         if not finite:
             break
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         for j in range(every):
             if sheared:
                 _set_wind(fdm, case)
@@ -176,9 +176,10 @@ def fly(case: Case, planet_xml: str, w_eb_rad_s) -> tuple[np.ndarray, dict]:
                 _set_inputs(fdm, case, (k * every + j + 1) * case.dt_s)
             fdm.run()
         seconds += time.perf_counter() - t0
+        cpu_seconds += time.thread_time() - c0
         finite = _read(fdm, readings[read])
         read += 1
-    info["seconds"] = seconds
+    info["seconds"], info["cpu_seconds"] = seconds, cpu_seconds
     info["steps"] = every * (read - 1)
     return readings[:read], info
 

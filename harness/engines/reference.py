@@ -17,7 +17,6 @@ first call with numba 0.68.
 
 from __future__ import annotations
 
-import time
 
 import numpy as np
 import pandas as pd
@@ -185,16 +184,17 @@ def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None, on
     breaks = sorted({t for s in schedules for t in s.time_s})
     counting = _Counting(model)
     outputs = Outputs(case, forces, rotation=case.point_mass is None, on_rows=on_rows)
-    output_s = 0.0
+    output_s = [0.0, 0.0]  # wall, CPU
 
     def on_state(t, y):  # each output row as soon as it is reached; not timed
-        nonlocal output_s
-        t0 = time.perf_counter()
+        t0 = Timing.now()
         outputs.add(model.evaluate(t, y))
-        output_s += time.perf_counter() - t0
+        t1 = Timing.now()
+        output_s[0] += t1[0] - t0[0]
+        output_s[1] += t1[1] - t0[1]
 
     model.rhs(0.0, y0)  # loads (or compiles) the machine code: not timed
-    t0 = time.perf_counter()
+    t0 = Timing.now()
     try:
         if case.integrators.reference_method == "jsbsim":
             integrate_multistep(model, counting.rhs, y0, case, on_state)
@@ -203,7 +203,7 @@ def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None, on
     except vehicle_tape.MalformedConditional as exc:
         raise compiled_vehicle.error(exc) from None
     timing = timing or Timing()
-    timing.seconds += time.perf_counter() - t0 - output_s
+    timing.add(t0, less=tuple(output_s))
     timing.steps += round(case.duration_s / case.dt_s)
     timing.evaluations = counting.calls
     return reported_geodesy(outputs.frame(), case)
