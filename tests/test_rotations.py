@@ -66,6 +66,7 @@ def test_quaternion_of_euler_gives_the_same_dcm(e):
 def test_euler_extraction_round_trip_including_gimbal_lock(e):
     q = R.quat_from_euler(*e)
     phi, theta, psi = R.euler_from_quat(q)
+    assert R.euler_from_quat_scalar(*(float(c) for c in q)) == (float(phi), float(theta), float(psi))  # the kernels' form
     # the attitude is recovered everywhere, pitch -> +-90 deg included
     np.testing.assert_allclose(R.dcm_from_euler(phi, theta, psi), R.dcm_from_quat(q), rtol=0, atol=1e-7)
     assert abs(theta - e[1]) < 1e-7
@@ -87,6 +88,10 @@ def test_exact_gimbal_lock_branch_eqs_70_72(theta, phi_minus_psi):
     phi_x, theta_x, psi_x = R.euler_from_quat(q)
     assert theta_x == theta and psi_x == 0.0
     np.testing.assert_allclose(R.dcm_from_euler(phi_x, theta_x, psi_x), R.dcm_from_quat(q), rtol=0, atol=1e-15)
+    # the kernels' scalar form (the AFRC engine's Euler rates, eqs. (179)-(181)) takes the same branch
+    scalar = R.euler_from_quat_scalar(*(float(c) for c in q))
+    assert scalar == (float(phi_x), float(theta_x), float(psi_x))
+    np.testing.assert_allclose(R.dcm_from_euler(*scalar), R.dcm_from_quat(q), rtol=0, atol=1e-15)
 
 
 @settings(max_examples=300, deadline=None)
