@@ -17,6 +17,8 @@ import math
 from functools import lru_cache
 from typing import NamedTuple
 
+import numpy as np
+
 from harness.afrc.derivc import airmass, rates
 from harness.afrc.integrator import make_step, range_limits
 from harness.afrc.state import LAT
@@ -46,11 +48,11 @@ def kernel(forces) -> Kernel:
         x, with tp_rk2's saved derivative f_n.  Returns (x, f_n, evaluations,
         beyond): `beyond` is the first latitude past the limit (NaN if none);
         without `warn` the steps stop at its state."""
+        x, f_n, work = x.copy(), f_n.copy(), np.empty_like(x)  # the caller's arrays are left as they were
         evaluations = 0
         beyond = math.nan
         for _ in range(n_steps):
-            x, f_n, n = step(x, f_n, dt, method, model)
-            evaluations += n
+            evaluations += step(x, f_n, dt, method, model, work)
             lam = x[LAT]
             if range_limits(x, warn) and math.isnan(beyond):
                 beyond = lam

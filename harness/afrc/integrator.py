@@ -29,30 +29,51 @@ class LatitudeLimitError(RuntimeError):
 
 
 def make_step(derivative):
-    """step(x, f_n, dt, method, model) -> (x_next, f_n_next, evaluations)
-    for derivative(x, model) -> xdot.  `f_n` is tp_rk2's saved derivative at
-    the start of the step (seeded by the caller with one derivative call;
-    the TP seeds its past derivatives while in RESET, section 15); the other
-    methods pass it through."""
+    """step(x, f_n, dt, method, model, work) -> evaluations, for
+    derivative(x, model) -> xdot: one step of `method` from x, in place (x
+    becomes x_next).  `f_n` is tp_rk2's saved derivative at the start of the
+    step, replaced by the next one (seeded by the caller with one
+    derivative call; the TP seeds its past derivatives while in RESET,
+    section 15); the other methods leave it.  `work`: scratch of len(x).
+    Element by element: each element is the expression of the array form
+    (x + 0.5 * k1, ...), so the same bits, without an array a term."""
 
-    def step(x, f_n, dt, method, model):
+    def step(x, f_n, dt, method, model, work):
+        n = x.shape[0]
         if method == TP_RK2:
             # CAUTION: the five steps of TP section 13, in this order.
-            k1 = dt * f_n  # step 1, eq. (253): the saved derivative
-            f_half = derivative(x + 0.5 * k1, model)  # step 2, eqs. (254)-(256): one DERIVC call
-            x_next = x + dt * f_half  # step 3, eq. (257)
-            f_n = 1.5 * f_half - 0.5 * f_n  # step 4, eq. (259)
+            for i in range(n):
+                work[i] = x[i] + 0.5 * (dt * f_n[i])  # step 1, eq. (253): k1 = dt f_n, the saved derivative
+            f_half = derivative(work, model)  # step 2, eqs. (254)-(256): one DERIVC call
+            for i in range(n):
+                x[i] = x[i] + dt * f_half[i]  # step 3, eq. (257)
+                f_n[i] = 1.5 * f_half[i] - 0.5 * f_n[i]  # step 4, eq. (259)
             # step 5 (extrapolating derived parameters) is not needed: the
             # outputs are computed from the end-of-step state itself.
-            return x_next, f_n, 1
+            return 1
         if method == RK2:
-            k1 = dt * derivative(x, model)  # eq. (236)
-            return x + dt * derivative(x + 0.5 * k1, model), f_n, 2  # eqs. (235), (237)
+            k1 = derivative(x, model)
+            for i in range(n):
+                work[i] = x[i] + 0.5 * (dt * k1[i])  # eq. (236)
+            k2 = derivative(work, model)
+            for i in range(n):
+                x[i] = x[i] + dt * k2[i]  # eqs. (235), (237)
+            return 2
+        half = 0.5 * dt
         k1 = derivative(x, model)
-        k2 = derivative(x + 0.5 * dt * k1, model)
-        k3 = derivative(x + 0.5 * dt * k2, model)
-        k4 = derivative(x + dt * k3, model)
-        return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4), f_n, 4
+        for i in range(n):
+            work[i] = x[i] + half * k1[i]
+        k2 = derivative(work, model)
+        for i in range(n):
+            work[i] = x[i] + half * k2[i]
+        k3 = derivative(work, model)
+        for i in range(n):
+            work[i] = x[i] + dt * k3[i]
+        k4 = derivative(work, model)
+        sixth = dt / 6.0
+        for i in range(n):
+            x[i] = x[i] + sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        return 4
 
     return step
 
@@ -147,7 +168,7 @@ class Integrator:
         if self.code == TP_RK2 and self._f_n is None:
             self._f_n = derivc(x, self.p)
             self.evaluations += 1
-        x_next, self._f_n, n = _step(x, self._f_n, self.dt, self.code, self.p)
-        self.evaluations += n
+        x_next = np.array(x, dtype=float)
+        self.evaluations += _step(x_next, self._f_n, self.dt, self.code, self.p, np.empty_like(x_next))
         apply_range_limits(x_next, self.latitude_guard)
         return x_next
