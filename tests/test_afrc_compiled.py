@@ -102,7 +102,7 @@ def test_one_machine_code_for_every_case():
         case = load_case(ROOT / "cases" / f"{name}.toml")
         case = dataclasses.replace(case, duration_s=case.output_dt_s, integrators=dataclasses.replace(case.integrators, afrc_method=method))
         engines.ENGINES["afrc"](case, load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs]))
-    assert len(compiled.kernel(vehicle_tape.forces).advance.signatures) == 1
+    assert len(compiled.kernel(vehicle_tape.forces).fly.signatures) == 1  # fly runs advance inside it
 
 
 def test_the_latitude_guard_stops_the_compiled_run():

@@ -28,6 +28,7 @@ from harness.jit import njit
 class Kernel(NamedTuple):
     derivative: object  # derivative(x, model) -> xdot, model = (harness.afrc.derivc.Constants, vehicle data)
     advance: object  # advance(x, f_n, n_steps, dt, method, model, warn) -> (x, f_n, evaluations, beyond)
+    fly: object  # fly(x, f_n, every, dt, method, model, warn, rows) -> (x, f_n, evaluations, beyond, rows filled)
 
 
 @lru_cache(maxsize=None)
@@ -60,4 +61,26 @@ def kernel(forces) -> Kernel:
                     break
         return x, f_n, evaluations, beyond
 
-    return Kernel(derivative, njit(advance))
+    advance = njit(advance)
+
+    def fly(x, f_n, every, dt, method, model, warn, rows):
+        """`advance` `every` steps at a time, the state after each call
+        into the next row of `rows` (the states at the next output times):
+        many output intervals a call, as numba's dispatch of these
+        arguments costs 14 us a call (0.14 us a step at 100 steps an
+        output).  Stops after a row that is not finite (its caller names
+        it) and, without `warn`, after the latitude limit.  Returns (x,
+        f_n, evaluations, beyond, rows filled)."""
+        evaluations = 0
+        beyond = math.nan
+        for k in range(rows.shape[0]):
+            x, f_n, n, beyond_k = advance(x, f_n, every, dt, method, model, warn)
+            evaluations += n
+            rows[k] = x
+            if math.isnan(beyond):
+                beyond = beyond_k
+            if (not warn and not math.isnan(beyond)) or not np.isfinite(x).all():
+                return x, f_n, evaluations, beyond, k + 1
+        return x, f_n, evaluations, beyond, rows.shape[0]
+
+    return Kernel(derivative, advance, njit(fly))

@@ -62,20 +62,25 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows
     )
     every = case.steps_per_output
     outputs = CompiledOutputs(case, p.constants(), compiled_vehicle.tape, on_rows)
-    outputs.add(x)
+    outputs.rows(1)[0] = x
+    outputs.filled(1)
     timing = timing or Timing()
     stepped = case.integrators.afrc_method == "jsbsim" or case.models.wind_sampling == "held"
-    advance = _stepped(case, kernel, model) if stepped else _compiled(case, kernel, model, x)
+    advance = _by_output(_stepped(case, kernel, model), every) if stepped else _compiled(case, kernel, model, x)
+    # output intervals a call: the compiled loop flies them all at once, or
+    # a second of flight at a time for a live viewer (on_rows); stepped from
+    # Python, one, as it always was
+    chunk = 1 if stepped else max(1, round(1.0 / case.output_dt_s)) if on_rows else len(case.output_times())
     try:
-        for _ in range(len(case.output_times()) - 1):
+        while outputs.n < len(outputs.X):
             t0 = Timing.now()
-            x, n, beyond = advance(x, every)
+            x, n, beyond, filled = advance(x, outputs.rows(chunk))
             timing.add(t0)
-            timing.steps += every
+            timing.steps += every * filled
             timing.evaluations += n
             if not math.isnan(beyond):
                 raise integrator.LatitudeLimitError(integrator.latitude_message(beyond))
-            outputs.add(x)
+            outputs.filled(filled)
         frame, tp = outputs.frames()
     except vehicle_tape.MalformedConditional as exc:
         raise compiled_vehicle.error(exc) from None
@@ -91,7 +96,9 @@ class CompiledOutputs:
     (harness.vehicle.tape.loads_at), compiled.  `add` raises NonFiniteState
     for a state whose position, velocity, attitude or body rates are not
     finite, as harness.engines.common.Outputs does; `on_rows` receives the
-    rows while the engine flies (RowStream)."""
+    rows while the engine flies (RowStream).  The engine writes the states
+    into `rows(k)`, the next k output times' rows, and hands over the
+    first `filled(k)` of them."""
 
     def __init__(self, case: Case, constants, tape, on_rows=None):
         self.case, self.constants, self.tape = case, constants, tape
@@ -99,12 +106,18 @@ class CompiledOutputs:
         self.n = 0
         self.stream = RowStream(on_rows)
 
-    def add(self, x: np.ndarray) -> None:
-        self.X[self.n] = x
-        self.n += 1
-        if not np.isfinite(x).all():  # stop at the first state whose outputs are not finite
-            self._physical(self.n - 1, self.n)
-        self.stream.offer(self.n, lambda first: pd.DataFrame(self.columns(first, self.n)[0]).to_dict("records"))
+    def rows(self, k: int) -> np.ndarray:
+        """The rows of the next (up to) k output times, to be written."""
+        return self.X[self.n : self.n + k]
+
+    def filled(self, k: int) -> None:
+        """The next k rows hold their states: NonFiniteState at the first
+        whose outputs are not finite."""
+        first, self.n = self.n, self.n + k
+        finite = np.isfinite(self.X[first : self.n]).all(axis=1)
+        if not finite.all():
+            self._physical(first + int(np.argmin(finite)), self.n)
+        self.stream.offer(self.n, lambda sent: pd.DataFrame(self.columns(sent, self.n)[0]).to_dict("records"))
 
     def _physical(self, first: int, last: int) -> conversions.PhysicalStates:
         X = self.X[first:last]
@@ -133,21 +146,40 @@ class CompiledOutputs:
 
 
 def _compiled(case: Case, kernel, model, x):
-    """advance(x, n) -> (x, evaluations, beyond) by the compiled loop, n
-    steps a call.  tp_rk2's seed is one DERIVC call (TP section 15); the
+    """advance(x, rows) -> (x, evaluations, beyond, rows filled) by the
+    compiled loop (kernel.fly), an output interval a row, as many as the
+    rows a call.  tp_rk2's seed is one DERIVC call (TP section 15); the
     machine code is loaded (or compiled) here by a call of no steps, so it
     is not timed."""
     method = integrator.method_code(case.integrators.afrc_method)
     tp_rk2 = method == integrator.TP_RK2
     state = {"f_n": kernel.derivative(x, model) if tp_rk2 else np.zeros_like(x), "seed": int(tp_rk2)}
-    kernel.advance(x, state["f_n"], 0, case.dt_s, method, model, False)
+    every = case.steps_per_output
+    kernel.fly(x, state["f_n"], every, case.dt_s, method, model, False, np.empty((0, len(x))))
 
-    def advance(x, n):
-        x, state["f_n"], evaluations, beyond = kernel.advance(x, state["f_n"], n, case.dt_s, method, model, False)
+    def advance(x, rows):
+        x, state["f_n"], evaluations, beyond, filled = kernel.fly(x, state["f_n"], every, case.dt_s, method, model, False, rows)
         seed, state["seed"] = state["seed"], 0
-        return x, evaluations + seed, beyond
+        return x, evaluations + seed, beyond, filled
 
     return advance
+
+
+def _by_output(advance, every: int):
+    """advance(x, rows) -> (x, evaluations, beyond, rows filled) of an
+    advance(x, n) -> (x, evaluations, beyond) of n steps."""
+
+    def by_output(x, rows):
+        evaluations = 0
+        for k in range(len(rows)):
+            x, n, beyond = advance(x, every)
+            evaluations += n
+            rows[k] = x
+            if not math.isnan(beyond):
+                return x, evaluations, beyond, k + 1
+        return x, evaluations, math.nan, len(rows)
+
+    return by_output
 
 
 def _stepped(case: Case, kernel, model):
