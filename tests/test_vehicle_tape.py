@@ -61,6 +61,19 @@ def test_tape_forces_equal_the_closures_bit_for_bit(kind, name, variant_root):  
             assert np.array_equal(expected, got, equal_nan=True), (name, air, expected, got)
 
 
+def test_instructions_of_constants_are_folded_into_the_initial_values():
+    # The NESC sphere: its drag (qbar S CD, qbar the air data's), the move
+    # into its property and its one axis sum stay; its eight empty axis
+    # sums are 0.0 from the start.  The bit-for-bit test above holds the
+    # folded tape to the closures on every vehicle.
+    case = load_case(ROOT / "cases" / "nesc_atmos_06.toml")
+    tape = vehicle_tape.compile_vehicle(case, load_vehicle(case.root, case.vehicle)).tape
+    assert [int(op) for op in tape.code[:, 0]] == [vehicle_tape.PRODUCT, vehicle_tape.MOVE, vehicle_tape.SUM]
+    # a brick with no aerodynamics (NESC case 2): nothing left to run
+    case = load_case(ROOT / "cases" / "nesc_atmos_02.toml")
+    assert len(vehicle_tape.compile_vehicle(case, load_vehicle(case.root, case.vehicle)).tape.code) == 0
+
+
 def test_one_machine_code_for_every_vehicle():
     """No vehicle costs a compilation: the interpreter has one signature
     (two vehicles evaluated here, so that the test holds alone and in any

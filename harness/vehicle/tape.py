@@ -212,6 +212,51 @@ class _Builder:
         return self.tables[id(lookup)]
 
 
+def _inputs(ins) -> list[int]:
+    """The slots instruction `ins` reads."""
+    op, _out, a, b, _c = ins
+    if op in (MOVE, NOT, JUMP_FALSE, JUMP_TRUE) or op >= ABS:
+        return [a]
+    if op == JUMP:
+        return []
+    if op == TABLE or PRODUCT <= op <= MAX:
+        return []  # its operands are args slots: _fold reads them
+    return [a, b]  # MUL, ADD, I2VEL, QUOTIENT ... NQ
+
+
+def _fold(b: _Builder, variable: set[int]) -> None:
+    """Constant folding: an instruction ahead of the first jump whose
+    operands are all constants (slots no instruction, air datum or input
+    schedule writes, or the results of instructions folded before it), and
+    whose result slot nothing else writes, is run once here by the
+    interpreter itself (`_run`, the same machine code, so the same bits)
+    and becomes its slot's initial value.  A vehicle's empty axis sums,
+    its constant products and tables of constants cost a derivative
+    nothing then: 8 of the NESC sphere's 11 instructions."""
+    writes: dict[int, int] = {}
+    for ins in b.code:
+        if ins[0] not in (JUMP_FALSE, JUMP_TRUE, JUMP):
+            writes[ins[1]] = writes.get(ins[1], 0) + 1
+    changing = set(variable) | set(writes)
+    first_jump = next((pc for pc, ins in enumerate(b.code) if ins[0] in (NOT, JUMP_FALSE, JUMP_TRUE, JUMP)), len(b.code))
+    init, args, data = np.array(b.init, dtype=float), _i64(b.args), np.array(b.data, dtype=float)
+    keys = np.zeros(max([1] + [ins[3] for ins in b.code if ins[0] == TABLE]))
+    keep = []
+    for pc, ins in enumerate(b.code):
+        op, out, a, n, _c = ins
+        operands = args[a : a + n].tolist() if op == TABLE or PRODUCT <= op <= MAX else _inputs(ins)
+        if pc < first_jump and writes[out] == 1 and out not in variable and not set(operands) & changing:
+            _run(init, _i64([ins], 5), args, data, keys)
+            changing.discard(out)
+        else:
+            keep.append(pc)
+    dropped = len(b.code) - len(keep)
+    for pc in keep:
+        if b.code[pc][0] in (JUMP_FALSE, JUMP_TRUE, JUMP):
+            b.code[pc][3] -= dropped  # every jump and its target lie past the folded ones
+    b.code, b.sources, b.init = [b.code[pc] for pc in keep], [b.sources[pc] for pc in keep], init.tolist()
+
+
 def _i64(rows, width=None) -> np.ndarray:
     a = np.array(rows, dtype=np.int64)
     return a.reshape(-1, width) if width else a
@@ -256,6 +301,7 @@ def compile_vehicle(case: Case, vehicle: Vehicle) -> CompiledVehicle:
             b.emit(f)
     plan = [p.has_forces, _FORCE_FRAMES[p.force_frame], _MOMENT_FRAMES[p.moment_frame], *fn, *fcg, *mn,
             b.named("aero/alpha-rad"), b.named("aero/beta-rad")]
+    _fold(b, set(air_slot) | {s[0] for s in schedules})
     n_keys = max([1] + [n for op, _out, _a, n, _c in b.code if op == TABLE])
     tape = Tape(
         code=_i64(b.code, 5), args=_i64(b.args), data=np.array(b.data, dtype=float), init=np.array(b.init, dtype=float),
