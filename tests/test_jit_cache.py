@@ -93,7 +93,7 @@ LOADS = PROBE + """
 from harness.afrc import compiled
 from harness.vehicle import tape
 kernel = compiled.kernel(tape.forces)
-print(sum(kernel.advance.stats.cache_misses.values()), sum(kernel.advance.stats.cache_hits.values()))
+print(sum(kernel.fly.stats.cache_misses.values()), sum(kernel.fly.stats.cache_hits.values()))
 """
 
 
