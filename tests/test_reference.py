@@ -161,6 +161,21 @@ def test_a_spin_about_a_principal_axis_keeps_its_rates_exactly_whatever_the_tole
         assert abs(np.linalg.norm(y[6:10]) - 1.0) < 1e-15
 
 
+def test_the_quaternion_rate_is_that_of_the_unit_quaternion():
+    # Between the outputs DOP853 lets |q| drift off 1 (the test above): the
+    # rate eq. (64) is that of q / |q|, so a quaternion twice as long has
+    # the same rate.  Doubling is exact in IEEE arithmetic (and so is
+    # |2 q| = 2 |q|): bit for bit.
+    model = reference.ReferenceModel(ROUND.replace(gm_ft3_s2=0.0), "point", 1.0, np.diag([2.0, 3.0, 4.0]), lambda air: (0.0,) * 6, CALM, CALM)
+    q = np.array([0.8, 0.2, -0.4, 0.4])  # |q| = 1 to round-off
+    y = reference.initial_state([1e9, 0.0, 0.0], [0.0, 0.0, 0.0], np.eye(3), [0.3, -0.5, 0.7], ROUND)
+    y[6:10] = q
+    unit = model.rhs(0.0, y)[6:10]
+    y[6:10] = 2.0 * q
+    assert np.array_equal(model.rhs(0.0, y)[6:10], unit)
+    assert np.abs(unit).max() > 0.1  # a rate to compare: w is not zero
+
+
 @pytest.mark.parametrize("loads, part", [((math.nan, 0.0, 0.0, 0.0, 0.0, 0.0), "velocity eci fps"),
                                          ((0.0, 0.0, 0.0, 0.0, math.nan, 0.0), "body rates rad s")])
 def test_a_derivative_that_is_not_finite_is_named(loads, part):

@@ -53,6 +53,16 @@ def test_the_scalar_forms_are_the_array_forms(e, v):
     np.testing.assert_allclose(R.mat_t_vec(T, R.mat_vec(T, v)), v, rtol=0, atol=2 * scale)  # a rotation: T^T T = I
 
 
+@settings(max_examples=200, deadline=None)
+@given(st.floats(-math.pi / 2, math.pi / 2), st.floats(-math.pi, math.pi))
+def test_the_scalar_frame_rotations_are_the_array_ones(lat, lon):
+    # The kernels' tuple forms of eq. (103) and of Rz against the array
+    # ones, which eq. (102)'s product and the wheel test hold: equal to
+    # 2 ulp of 1 (math's sin and cos against numpy's, each within an ulp)
+    np.testing.assert_allclose(np.array(R.local_level_scalar(lat, lon)), R.T_ecef2lv(lat, lon), rtol=0, atol=2 * EPS)
+    np.testing.assert_allclose(np.array(R.rot_z_scalar(lon)), R.T_eci2ecef(lon), rtol=0, atol=2 * EPS)
+
+
 @settings(max_examples=300, deadline=None)
 @given(angles)
 def test_quaternion_of_euler_gives_the_same_dcm(e):

@@ -16,7 +16,7 @@ from harness.afrc.derivc import Constants, Params, airmass, h_dot, rates
 from harness.jit import njit
 from harness.models.air_data import AirData
 from harness.models.planet import Planet
-from harness.models.rotations import euler_from_quat_scalar, mat_t_vec
+from harness.models.rotations import euler_from_quat_scalar, local_level_scalar, mat_t_vec, rot_z_scalar
 
 
 def initial_state(
@@ -106,15 +106,13 @@ def _physical_states(X, c: Constants):
         a, geometry = airmass(x, c)
         xdot, (g_north, g_down, _a_xh, _a_yh, _a_zh, p_lv, q_lv, r_lv) = rates(x, c, geometry, _NO_LOADS)
         r_ft, u_lv, v_lv, w_lv, D = geometry[0], geometry[7], geometry[8], geometry[9], geometry[10]
-        lat_gc, lon = x[S.LAT], x[S.LON]
-        sl, cl, so, co = math.sin(lat_gc), math.cos(lat_gc), math.sin(lon), math.cos(lon)
-        L = ((-sl * co, -sl * so, cl), (-so, co, 0.0), (-cl * co, -cl * so, -sl))  # ECEF -> lv, eq. (103)
+        cl = math.cos(x[S.LAT])
+        L = local_level_scalar(x[S.LAT], x[S.LON])  # ECEF -> lv, eq. (103)
         r = mat_t_vec(L, (0.0, 0.0, -r_ft))  # eq. (114): R along -down
         v_inertial = mat_t_vec(L, (u_lv, v_lv, w_lv))
         v_earth = mat_t_vec(L, (u_lv, v_lv - r_ft * cl * c.omega_rad_s, w_lv))  # eq. (14)
         angle = c.omega_rad_s * x[S.T]  # the i-frame is the e-frame at t = 0
-        ca, sa = math.cos(angle), math.sin(angle)
-        v_i = mat_t_vec(((ca, sa, 0.0), (-sa, ca, 0.0), (0.0, 0.0, 1.0)), v_inertial)  # ECI <- ECEF, Rz(angle)^T
+        v_i = mat_t_vec(rot_z_scalar(angle), v_inertial)  # ECI <- ECEF, Rz(angle)^T
         g = mat_t_vec(L, (g_north, 0.0, g_down))
         for j in range(3):
             r_ecef[i, j], v_eci[i, j], v_rel[i, j], g_ecef[i, j] = r[j], v_i[j], v_earth[j], g[j]

@@ -37,7 +37,7 @@ from harness.models.atmosphere import us1976
 from harness.models.geodesy import local_radius_ft, tp_geodetic_scalar
 from harness.models.gravity import gravity_ecef_jsbsim_xyz, gravity_ecef_xyz, zonal_for
 from harness.models.planet import Planet
-from harness.models.rotations import dcm_from_quat_scalar, mat_t_vec, mat_vec
+from harness.models.rotations import dcm_from_quat_scalar, local_level_scalar, mat_t_vec, mat_vec, rot_z_scalar
 from harness.models.units import RAD_PER_DEG
 from harness.vehicle.frames import cross
 from harness.vehicle.tape import one_schedule_at, schedule_array
@@ -110,23 +110,6 @@ def _rot_y(angle):
     return ((c, 0.0, -s), (0.0, 1.0, 0.0), (s, 0.0, c))
 
 
-@shared
-def _rot_z(angle):
-    """Frame rotation about z (harness.models.rotations.rot_z): ECI -> ECEF
-    by the Earth's rotation angle, JSBSim's Rz(epa)."""
-    c, s = math.cos(angle), math.sin(angle)
-    return ((c, s, 0.0), (-s, c, 0.0), (0.0, 0.0, 1.0))
-
-
-@shared
-def _local_level(lat_rad, lon_rad):
-    """ECEF -> north-east-down at a latitude and longitude, TP eq. (103):
-    geocentric, the lv-frame; geodetic, NED (harness.models.rotations)."""
-    sl, cl = math.sin(lat_rad), math.cos(lat_rad)
-    so, co = math.sin(lon_rad), math.cos(lon_rad)
-    return ((-sl * co, -sl * so, cl), (-so, co, 0.0), (-cl * co, -cl * so, -sl))
-
-
 # -- the equations ---------------------------------------------------------
 
 @njit
@@ -134,7 +117,7 @@ def frames(t, y, c: Constants):
     """At (t, y): (air, r_ecef_ft, v_ecef_rel_fps, T_eci2ecef, T_ecef2b,
     T_eci2b, w_ib_b_rad_s), `air` the fields of AirData in order; a point
     mass's body rates are NaN (it has none)."""
-    T_eci2ecef = _rot_z(c.omega_rad_s * t)
+    T_eci2ecef = rot_z_scalar(c.omega_rad_s * t)
     r_eci = (y[0], y[1], y[2])
     omega_x_r = cross((0.0, 0.0, c.omega_rad_s), r_eci)
     r_ecef = mat_vec(T_eci2ecef, r_eci)
@@ -148,18 +131,18 @@ def frames(t, y, c: Constants):
     sn, se, sd = c.wind_shear_ned_per_s
     if not wn == we == wd == sn == se == sd == 0.0:
         lat_gd, alt_gd, _ = tp_geodetic_scalar(r_ft, lat_gc, c.semimajor_ft, c.semiminor_ft)
-        wind_ecef = mat_t_vec(_local_level(lat_gd, lon), (wn + sn * alt_gd, we + se * alt_gd, wd + sd * alt_gd))
+        wind_ecef = mat_t_vec(local_level_scalar(lat_gd, lon), (wn + sn * alt_gd, we + se * alt_gd, wd + sd * alt_gd))
     v_air_ecef = (v_rel_ecef[0] - wind_ecef[0], v_rel_ecef[1] - wind_ecef[1], v_rel_ecef[2] - wind_ecef[2])
     if c.point_mass:
         # The prescribed attitude (harness.engines.common.T_lv2b_point_mass):
         # the air-relative velocity's azimuth psi and flight-path angle gamma
         # (seed 001), then the bank about it and the angle of attack.
-        T_ecef2lv = _local_level(lat_gc, lon)
+        T_ecef2lv = local_level_scalar(lat_gc, lon)
         vn, ve, vd = mat_vec(T_ecef2lv, v_air_ecef)
         horizontal = math.hypot(vn, ve)
         gamma, psi = math.atan2(-vd, horizontal), math.atan2(ve, vn)
         bank = one_schedule_at(t, c.bank_deg, c.bank_step) * RAD_PER_DEG
-        T_lv2b = _mm(_rot_y(c.alpha_rad), _mm(_rot_x(bank), _mm(_rot_y(gamma), _rot_z(psi))))
+        T_lv2b = _mm(_rot_y(c.alpha_rad), _mm(_rot_x(bank), _mm(_rot_y(gamma), rot_z_scalar(psi))))
         T_ecef2b = _mm(T_lv2b, T_ecef2lv)
         T_eci2b = _mm(T_ecef2b, T_eci2ecef)
         w_ib_b = (math.nan, math.nan, math.nan)

@@ -111,6 +111,24 @@ def mat_vec(T, v):
 
 
 @shared
+def rot_z_scalar(angle_rad):
+    """`rot_z` as a tuple of rows, from math's cos and sin: ECI -> ECEF by
+    the Earth's rotation angle, JSBSim's Rz(epa)."""
+    c, s = math.cos(angle_rad), math.sin(angle_rad)
+    return ((c, s, 0.0), (-s, c, 0.0), (0.0, 0.0, 1.0))
+
+
+@shared
+def local_level_scalar(lat_rad, lon_rad):
+    """ECEF -> north-east-down at a latitude and longitude, TP eq. (103), as
+    a tuple of rows: geocentric, the lv-frame; geodetic, NED (`T_ecef2lv`,
+    `T_ecef2ned`)."""
+    sl, cl = math.sin(lat_rad), math.cos(lat_rad)
+    so, co = math.sin(lon_rad), math.cos(lon_rad)
+    return ((-sl * co, -sl * so, cl), (-so, co, 0.0), (-cl * co, -cl * so, -sl))
+
+
+@shared
 def mat_t_vec(T, v):
     """T^T v, T a tuple of rows: for a rotation, the inverse transform."""
     return (T[0][0] * v[0] + T[1][0] * v[1] + T[2][0] * v[2], T[0][1] * v[0] + T[1][1] * v[1] + T[2][1] * v[2],
