@@ -584,7 +584,7 @@ def _bench_sweep(path: str, names, runs: int, workers: int | None, integration_s
     timed = [c for c in done.runs.columns if c.endswith(".integration_s")]
     ok = done.runs[done.runs["status"] == "ok"]
     in_sweep_s = float(ok[timed].sum(axis=1).mean()) if timed and len(ok) else math.nan
-    ideal_in_sweep = done.workers / in_sweep_s
+    ideal_in_sweep = done.workers / in_sweep_s if in_sweep_s else math.nan
     return {"runs": runs, "workers": done.workers, "failed": done.failed, "seconds": done.seconds, "runs_per_s": done.flown / done.seconds,
             "steady_runs_per_s": steady, "ideal_runs_per_s": ideal, "fraction_of_ideal": steady / ideal,
             "integration_in_sweep_s": in_sweep_s, "ideal_in_sweep_runs_per_s": ideal_in_sweep, "fraction_of_ideal_in_sweep": steady / ideal_in_sweep}

@@ -212,15 +212,15 @@ class _Builder:
         return self.tables[id(lookup)]
 
 
-def _inputs(ins) -> list[int]:
+def _operands(ins, args: list[int]) -> list[int]:
     """The slots instruction `ins` reads."""
     op, _out, a, b, _c = ins
+    if op == TABLE or PRODUCT <= op <= MAX:
+        return args[a : a + b]
     if op in (MOVE, NOT, JUMP_FALSE, JUMP_TRUE) or op >= ABS:
         return [a]
     if op == JUMP:
         return []
-    if op == TABLE or PRODUCT <= op <= MAX:
-        return []  # its operands are args slots: _fold reads them
     return [a, b]  # MUL, ADD, I2VEL, QUOTIENT ... NQ
 
 
@@ -243,9 +243,8 @@ def _fold(b: _Builder, variable: set[int]) -> None:
     keys = np.zeros(max([1] + [ins[3] for ins in b.code if ins[0] == TABLE]))
     keep = []
     for pc, ins in enumerate(b.code):
-        op, out, a, n, _c = ins
-        operands = args[a : a + n].tolist() if op == TABLE or PRODUCT <= op <= MAX else _inputs(ins)
-        if pc < first_jump and writes[out] == 1 and out not in variable and not set(operands) & changing:
+        out = ins[1]
+        if pc < first_jump and writes[out] == 1 and out not in variable and not set(_operands(ins, b.args)) & changing:
             _run(init, _i64([ins], 5), args, data, keys)
             changing.discard(out)
         else:
