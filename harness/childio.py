@@ -8,6 +8,7 @@ from __future__ import annotations
 import os
 import sys
 from contextlib import contextmanager
+from pathlib import Path
 
 
 @contextmanager
@@ -34,8 +35,12 @@ PARENT_PID_VARIABLE = "HARNESS_PARENT_PID"
 
 
 def child_environment() -> dict:
-    """The environment of a child: this one, and who its parent is."""
-    return dict(os.environ, **{PARENT_PID_VARIABLE: str(os.getpid())})
+    """The environment of a child: this one, who its parent is, and this very
+    package first on its path (the child imports it, wherever the parent was
+    run from)."""
+    package_parent = str(Path(__file__).resolve().parent.parent)
+    return dict(os.environ, **{PARENT_PID_VARIABLE: str(os.getpid()),
+                               "PYTHONPATH": package_parent + os.pathsep + os.environ.get("PYTHONPATH", "")})
 
 
 def die_with_parent(parent: int | None = None) -> None:

@@ -1,4 +1,4 @@
-"""Command line: `harness check | run | bench | gate | report | explain | sweep | view`.
+"""Command line: `harness check | run | bench | gate | report | explain | sweep | import-daveml | view`.
 
 Exit codes: 0 all good, 1 a run failed, 2 unusable input (one line on
 stderr naming the file, the field and what is wrong; never a traceback;
@@ -14,10 +14,11 @@ import argparse
 import json
 import math
 import os
+import re
 import sys
 from pathlib import Path
 
-from harness.case import CaseError, case_files, load_case, render_case
+from harness.case import ROOT_VARIABLE, CaseError, case_files, load_case, render_case
 from harness.interrupts import EXIT_INTERRUPTED
 from harness.vehicle.check import VehicleError, check_loads
 
@@ -1009,6 +1010,7 @@ EXIT_CODES = {
               "2 unusable input (the other cases are still reported)",
     "explain": "0 explained; 1 a flight failed; 2 unusable input",
     "sweep": "0 every run flown and every tolerance holds; 1 a run or a check failed; 2 unusable input",
+    "import-daveml": "0 written and every check case passes; 1 written and a check case fails; 2 unusable input",
     "view": "0 the viewer opened; 1 it cannot start here (no display); 2 not a recording",
 }
 CASE_HELP = "a case file (cases/*.toml; docs/cases.md)"
@@ -1025,6 +1027,83 @@ def _version() -> str:
             return "not installed"
 
     return f"harness {version('harness')} (JSBSim {version('jsbsim')}, Rerun {version('rerun-sdk')}, Python {sys.version.split()[0]})"
+
+
+def _setting(text: str) -> tuple[str, float]:
+    """An argparse type: NAME=VALUE, a DAVE-ML input fixed to a number."""
+    name, eq, value = text.partition("=")
+    if not eq or not name.strip():
+        raise argparse.ArgumentTypeError(f"{text!r}: write NAME=VALUE (an input's name or varID)")
+    try:
+        number = float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: {value!r} is not a number") from None
+    if not math.isfinite(number):
+        raise argparse.ArgumentTypeError(f"{text!r}: {value!r} is not a finite number")
+    return name.strip(), number
+
+
+def _import_daveml(args) -> int:
+    """Convert DAVE-ML files to aircraft/NAME/NAME.xml, keep the sources and
+    the check cases beside it, and run the check cases three ways."""
+    import shutil
+
+    from harness.daveml import checks
+    from harness.daveml.jsbsim import to_jsbsim
+    from harness.daveml.model import DaveMLError, read_model
+
+    if _missing("import-daveml", args.files):
+        return EXIT_BAD_INPUT
+    if not re.fullmatch(r"[A-Za-z0-9_][A-Za-z0-9_.-]*", args.name) or args.name in (".", ".."):
+        _error("import-daveml", f"--name {args.name!r}: a folder name under aircraft/ (letters, digits, '_', '-', '.')")
+        return EXIT_BAD_INPUT
+    settings = dict(args.set or ())
+    root = os.environ.get(ROOT_VARIABLE) or "."
+    if root == "jsbsim":
+        _error("import-daveml", "--root jsbsim: the harness does not write into JSBSim's installation; give a project folder")
+        return EXIT_BAD_INPUT
+    folder = Path(root) / "aircraft" / args.name
+    try:
+        models = [read_model(Path(f)) for f in args.files]
+        text = to_jsbsim(models, args.name, settings)
+        shots = checks.check_shots(models)
+    except DaveMLError as exc:
+        _error("import-daveml", str(exc))
+        return EXIT_BAD_INPUT
+    try:
+        (folder / "daveml").mkdir(parents=True, exist_ok=True)
+        for m in models:  # the sources beside the file made from them (its header names their sha256)
+            target = folder / "daveml" / m.path.name
+            if not target.exists() or not target.samefile(m.path):
+                shutil.copyfile(m.path, target)
+        (folder / f"{args.name}.xml").write_text(text)
+        (folder / "checkdata.json").write_text(checks.to_json(shots))
+    except OSError as exc:
+        _error("import-daveml", f"cannot write {folder}: {exc.strerror or exc}")
+        return EXIT_BAD_INPUT
+    _say(f"# wrote {folder / (args.name + '.xml')}, {folder / 'checkdata.json'} ({len(shots)} check cases) and the sources in {folder / 'daveml'}")
+    if not shots:
+        return EXIT_OK
+    try:
+        results = {"direct": checks.direct_values(models, shots), "harness": checks.harness_values(models, settings, shots),
+                   "jsbsim": checks.jsbsim_values(models, settings, shots)}
+    except (DaveMLError, RuntimeError) as exc:
+        _error("import-daveml", f"the check cases: {exc}")
+        return EXIT_RUN_FAILED
+    failed = False
+    print("| file | shots | outputs | evaluator | worst error | worst / tol | at |")
+    print("|---|---|---|---|---|---|---|")
+    for evaluator, values in results.items():
+        for w in checks.worst(shots, values):
+            failed |= w.ratio > 1.0
+            print(f"| {w.file} | {w.shots} | {w.outputs} | {evaluator} | {w.error:.3g} | {w.ratio:.3g} | {w.where} |")
+    for m in models:
+        if not m.shots:
+            print(f"| {m.path.name} | 0 | 0 | - | - | - | no checkData in the file |")
+    if failed:
+        _error("import-daveml", "a check case is outside its tolerance: the converted file does not reproduce the model")
+        return EXIT_RUN_FAILED
+    return EXIT_OK
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -1110,6 +1189,12 @@ def build_parser() -> argparse.ArgumentParser:
     sweep_p.add_argument("--print-run", type=_count(0, 10_000_000, "a run's index"), metavar="K",
                          help="print run K as its own case file (fly it with harness run) and fly nothing")
     sweep_p.set_defaults(run=_sweep)
+    daveml_p = command("import-daveml", "convert DAVE-ML (S-119) models to one JSBSim aircraft file every engine flies, and run their check cases")
+    daveml_p.add_argument("files", nargs="+", metavar="FILE.dml", help="the vehicle's DAVE-ML files (aerodynamics, propulsion, inertia, ...)")
+    daveml_p.add_argument("--name", required=True, help="the aircraft: writes aircraft/NAME/NAME.xml under --root (default: here)")
+    daveml_p.add_argument("--set", action="append", type=_setting, metavar="NAME=VALUE",
+                          help="fix an input to a number (its name or varID; e.g. vrsPositionOfCM=25); repeatable")
+    daveml_p.set_defaults(run=_import_daveml)
     view = command("view", "open a recording (DIR/run.rrd) in the Rerun viewer")
     view.add_argument("recording", metavar="RRD", help="a recording: harness run's DIR/run.rrd, or harness explain's explain.rrd")
     view.set_defaults(run=_view)
@@ -1143,8 +1228,6 @@ def main(argv: list[str] | None = None) -> int:
             _error(command, str(exc))
             return EXIT_BAD_INPUT
     if getattr(args, "root", None) is not None:  # through the environment: the workers of gate, report, explain and sweep see it too
-        from harness.case import ROOT_VARIABLE
-
         if not args.root.strip():
             _error(command, "--root: an empty path")
             return EXIT_BAD_INPUT

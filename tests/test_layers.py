@@ -23,6 +23,7 @@ LAYERS = (
     ("harness.afrc",),
     ("harness.case", "harness.dispersion"),
     ("harness.vehicle",),
+    ("harness.daveml",),
     ("harness.compare",),
     ("harness.engines",),
     ("harness.pipeline",),

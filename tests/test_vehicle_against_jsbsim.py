@@ -81,6 +81,11 @@ SETTINGS = {
     "fcs/spoiler-norm": (0.0, 0.25, 1.0),
     "fcs/thrust-lbs": (0.0, 1500.0, 4321.5),
     "fcs/trim-moment-norm": (0.5, -1.0),
+    # the F-16 converted from DAVE-ML (harness import-daveml): control positions beyond the tables too
+    "daveml/F16_aero/input/el": (0.0, -3.2, 12.0, -30.0, 24.0),
+    "daveml/F16_aero/input/ail": (0.0, 5.0, -21.5, 30.0),
+    "daveml/F16_aero/input/rdr": (0.0, -7.0, 30.0, -40.0),
+    "daveml/F16_prop/input/PWR": (0.0, 13.9, 50.0, 77.0, 100.0),
 }
 
 
@@ -177,7 +182,7 @@ def variant_root(tmp_path_factory) -> Path:
     return root
 
 
-CASES = [("root", n) for n in NESC] + [("data", "lifting_body")] + [("variants", n) for n in AXIS_VARIANTS]
+CASES = [("root", n) for n in (*NESC, "f16")] + [("data", "lifting_body")] + [("variants", n) for n in AXIS_VARIANTS]
 
 
 def _root(kind, variant_root):

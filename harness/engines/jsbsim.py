@@ -43,7 +43,6 @@ import sys
 import tempfile
 import threading
 import time
-from pathlib import Path
 from xml.sax.saxutils import escape
 
 import numpy as np
@@ -159,7 +158,6 @@ class _Child:
 
     def __init__(self):
         env = child_environment()
-        env["PYTHONPATH"] = str(Path(__file__).resolve().parent.parent.parent) + os.pathsep + env.get("PYTHONPATH", "")
         self.log = tempfile.TemporaryFile()
         self.owner = os.getpid()
         self.pending: Case | None = None  # the flight sent and not yet answered

@@ -10,7 +10,6 @@ what JSBSim read (mass, inertia) or exits 1 with JSBSim's last words.
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 from dataclasses import dataclass
@@ -38,9 +37,6 @@ class LoadedVehicle:
 def check_loads(root: Path, name: str) -> LoadedVehicle:
     """Load aircraft/<name>/<name>.xml under `root` in JSBSim, in a child process."""
     env = child_environment()
-    # the child must import this very package, wherever it was run from
-    package_parent = str(Path(__file__).resolve().parent.parent.parent)
-    env["PYTHONPATH"] = package_parent + os.pathsep + env.get("PYTHONPATH", "")
     try:
         proc = subprocess.run(
             [sys.executable, "-m", "harness.vehicle.check", str(root), name],

@@ -91,10 +91,13 @@ class _TooDeep(Exception):
     pass
 
 
-def parse_xml(path: Path) -> El:
+def parse_xml(path: Path, external_doctype: bool = False) -> El:
     """Parse with expat (the parser under ElementTree), refusing any DOCTYPE
     before its internal subset is read, so no entity is ever declared,
-    expanded or fetched.  Data lines as FGXMLParse::dumpDataLines makes them."""
+    expanded or fetched.  Data lines as FGXMLParse::dumpDataLines makes them.
+    With `external_doctype` a DOCTYPE that only names an external DTD (a
+    PUBLIC or SYSTEM identifier, no internal subset: DAVE-ML files name
+    theirs) is let through; that DTD is never read."""
     try:
         data = path.read_bytes()
     except OSError as exc:
@@ -135,7 +138,11 @@ def parse_xml(path: Path) -> El:
         if stack:
             stack[-1]._text.append(chunk)
 
-    parser.StartDoctypeDeclHandler = refuse("DOCTYPE declaration")
+    def doctype(_name, _system_id, _public_id, has_internal_subset):
+        if has_internal_subset or not external_doctype:
+            refuse("DOCTYPE declaration")()
+
+    parser.StartDoctypeDeclHandler = doctype
     parser.EntityDeclHandler = refuse("entity declaration")
     parser.UnparsedEntityDeclHandler = refuse("entity declaration")
     parser.NotationDeclHandler = refuse("notation declaration")

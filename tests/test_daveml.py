@@ -1,0 +1,326 @@
+"""DAVE-ML (ANSI/AIAA S-119) models converted to the JSBSim file every
+engine flies (harness.daveml).  The independent reference is each file's
+own checkData: the values and tolerances its authors state, computed by
+their tools.  Each shot passes three ways: the model evaluated directly as
+S-119 defines it, the converted file read by harness.vehicle, and the
+converted file in JSBSim itself through its property interface.  The
+shipped aircraft/f16 is what the converter writes from its sources today."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from harness.daveml import checks
+from harness.daveml.evaluate import evaluate
+from harness.daveml.jsbsim import to_jsbsim
+from harness.daveml.model import DaveMLError, read_model
+
+ROOT = Path(__file__).resolve().parent.parent
+F16 = ROOT / "aircraft" / "f16"
+# The files, and what `harness import-daveml` was given (aircraft/f16/f16.xml's header):
+# the CG at 25 % MAC, the NESC cases' (CASES 11-16 set-up; the file's own default is 35).
+F16_FILES = ("F16_aero.dml", "F16_prop.dml", "F16_inertia.dml")
+F16_SETTINGS = {"vrsPositionOfCM": 25.0}
+
+
+@pytest.fixture(scope="module")
+def f16_models():
+    return [read_model(F16 / "daveml" / f) for f in F16_FILES]
+
+
+@pytest.fixture(scope="module")
+def f16_shots(f16_models):
+    return checks.check_shots(f16_models)
+
+
+def _assert_within_stated_tolerances(shots, values):
+    for s, got in zip(shots, values):
+        for prop, (value, tol, name) in s.outputs.items():
+            assert abs(got[prop] - value) <= tol, (s.file, s.shot, name, got[prop], value, tol)
+
+
+def _assert_internal_values(shots, values):
+    """internalValues carry no tolerance: each is held to the smallest
+    tolerance its shot states for an output (1e-6 in the aerodynamics,
+    1e-5 lbf in the propulsion)."""
+    for s, got in zip(shots, values):
+        tol = min(t for _v, t, _n in s.outputs.values())
+        for prop, value in s.internal.items():
+            assert abs(got[prop] - value) <= tol, (s.file, s.shot, prop, got[prop], value)
+
+
+def test_every_check_case_of_the_f16_files_is_there(f16_models, f16_shots):
+    """16 aerodynamic shots (9 outputs each) and 9 propulsion shots (6
+    outputs), as the files hold them; the inertia file has none."""
+    assert [len(m.shots) for m in f16_models] == [16, 9, 0]
+    assert sum(len(s.outputs) for s in f16_shots) == 16 * 9 + 9 * 6
+    assert sum(len(s.internal) for s in f16_shots) > 16 * 40
+
+
+def test_check_cases_pass_evaluated_directly(f16_models, f16_shots):
+    values = checks.direct_values(f16_models, f16_shots)
+    _assert_within_stated_tolerances(f16_shots, values)
+    _assert_internal_values(f16_shots, values)
+
+
+@pytest.mark.jsbsim
+def test_check_cases_pass_in_the_harness_reader(f16_models, f16_shots):
+    values = checks.harness_values(f16_models, F16_SETTINGS, f16_shots)
+    _assert_within_stated_tolerances(f16_shots, values)
+    _assert_internal_values(f16_shots, values)
+
+
+@pytest.mark.jsbsim
+def test_check_cases_pass_in_jsbsim_itself(f16_models, f16_shots):
+    values = checks.jsbsim_values(f16_models, F16_SETTINGS, f16_shots)
+    _assert_within_stated_tolerances(f16_shots, values)
+    _assert_internal_values(f16_shots, values)
+
+
+def test_the_two_mid_envelope_thrust_shots_carry_single_precision_values(f16_models):
+    """The only shots near their tolerance: F16_prop's two mid-envelope
+    shots state 5319.3491 and 9298.8926 lbf where double precision gives
+    5319.34867 and 9298.89203, 0.89 and 0.58 single-precision ulps away
+    (4.9e-4, 9.8e-4 lbf at those magnitudes): the file's values were made
+    in single precision, hence its tolerances of 1e-3 and 6e-4 lbf there
+    against 1e-5 elsewhere.  Pinned so a change in either is seen."""
+    prop = f16_models[1]
+    for shot, ulp in (("middle of envelope, less than mil power", 0.89), ("middle of envelope, greater than mil power", 0.58)):
+        s = next(x for x in prop.shots if x.name == shot)
+        got = evaluate(prop, {prop.var_id(k): v for k, v in s.inputs.items()})["FEX"]
+        stated, _tol = s.outputs["thrustBodyForce_X"]
+        assert abs(got - stated) / np.spacing(np.float32(stated)) == pytest.approx(ulp, abs=0.01)
+
+
+def test_the_shipped_f16_is_the_converters_output(f16_models, f16_shots):
+    """aircraft/f16/f16.xml and its checkdata.json are what the converter
+    writes from aircraft/f16/daveml today: nothing edited by hand, nothing
+    stale."""
+    assert (F16 / "f16.xml").read_text() == to_jsbsim(f16_models, "f16", F16_SETTINGS)
+    assert checks.from_json((F16 / "checkdata.json").read_text()) == f16_shots
+
+
+def test_the_f16s_mass_properties_are_the_files(f16_models):
+    """The inertia file's values in JSBSim's terms: 637.1595 slug, the S-119
+    product Ixz = 982 slug ft^2 as the tensor's -982, the CG 1.132 ft ahead
+    of the 35 % MAC reference point (DXCG = 0.01 * 11.32 * (35 - 25))."""
+    from harness.vehicle.loader import load_vehicle
+
+    v = load_vehicle(ROOT, "f16")
+    assert v.mass_slug == pytest.approx(637.1595, rel=1e-15)
+    assert np.array_equal(v.inertia_slug_ft2, [[9496.0, 0.0, -982.0], [0.0, 55814.0, 0.0], [-982.0, 0.0, 63100.0]])
+    assert v.cg_in[0] == pytest.approx(-12 * 1.132, abs=1e-12) and v.aerorp_in[0] == 0.0
+    assert (v.wingarea_ft2, v.wingspan_ft, v.chord_ft) == (300.0, 30.0, 11.32)
+
+
+# --------------------------------------------------------------------------
+# What the check cases of the F-16 do not reach: a 3-D table, input limits
+# inside the breakpoints, every MathML operator.  A synthetic model,
+# evaluated directly and through JSBSim, at points on and off the grid.
+
+_SYNTHETIC = """<?xml version="1.0"?>
+<!DOCTYPE DAVEfunc PUBLIC "-//AIAA//DTD for Flight Dynamic Models - Functions 2.0//EN" "http://www.daveml.org/DTDs/2p0/DAVEfunc.dtd">
+<DAVEfunc xmlns="http://daveml.org/2010/DAVEML">
+  <fileHeader name="synthetic"><fileVersion>1</fileVersion></fileHeader>
+  <variableDef name="a" varID="a" units="nd"><isInput/></variableDef>
+  <variableDef name="b" varID="b" units="nd" minValue="-2" maxValue="3"><isInput/></variableDef>
+  <variableDef name="c" varID="c" units="nd" initialValue="0.5"><isInput/></variableDef>
+  <variableDef name="t3" varID="t3" units="nd"><isOutput/></variableDef>
+  <variableDef name="mix" varID="mix" units="nd">
+    <calculation><math xmlns="http://www.w3.org/1998/Math/MathML">
+      <apply><plus/>
+        <apply><times/><cn>0.5</cn><apply><sin/><ci>a</ci></apply><apply><cos/><ci>b</ci></apply></apply>
+        <apply><divide/><apply><power/><apply><abs/><ci>a</ci></apply><cn>1.5</cn></apply><cn>7</cn></apply>
+        <apply><minus/><apply><exp/><apply><divide/><ci>c</ci><cn>4</cn></apply></apply></apply>
+        <apply><minus/><apply><ln/><cn>3</cn></apply><apply><log/><cn>20</cn></apply></apply>
+        <apply><root/><apply><plus/><cn>2</cn><apply><abs/><ci>b</ci></apply></apply></apply>
+        <apply><arctan/><ci>a</ci></apply>
+        <apply><arcsin/><cn>0.25</cn></apply>
+        <apply><arccos/><cn>0.25</cn></apply>
+        <apply><tan/><cn>0.3</cn></apply>
+        <apply><floor/><ci>a</ci></apply>
+        <apply><ceiling/><ci>b</ci></apply>
+        <apply><max/><ci>a</ci><ci>b</ci><ci>c</ci></apply>
+        <apply><min/><ci>a</ci><ci>b</ci></apply>
+        <apply><quotient/><cn>-7</cn><cn>2</cn></apply>
+        <apply><rem/><ci>a</ci><cn>0.7</cn></apply>
+        <apply><csymbol definitionURL="http://daveml.org/function_spaces.html#atan2" encoding="text">atan2</csymbol><ci>b</ci><ci>a</ci></apply>
+        <apply><piecewise>
+          <piece><cn>10</cn><apply><and/><apply><gt/><ci>a</ci><cn>0</cn></apply><apply><leq/><ci>b</ci><cn>1</cn></apply></apply></piece>
+          <piece><cn>20</cn><apply><or/><apply><lt/><ci>a</ci><cn>-1</cn></apply><apply><eq/><ci>b</ci><cn>3</cn></apply></apply></piece>
+          <piece><cn>30</cn><apply><not/><apply><geq/><ci>c</ci><cn>0.25</cn></apply></apply></piece>
+          <piece><cn>40</cn><apply><neq/><ci>c</ci><cn>0.5</cn></apply></piece>
+          <otherwise><cn>50</cn></otherwise>
+        </piecewise></apply>
+        <ci>t3</ci>
+      </apply>
+    </math></calculation>
+    <isOutput/>
+  </variableDef>
+  <breakpointDef bpID="A"><bpVals>-1, 0, 2</bpVals></breakpointDef>
+  <breakpointDef bpID="B"><bpVals>-3, -1, 0, 1, 4</bpVals></breakpointDef>
+  <breakpointDef bpID="C"><bpVals>0, 1</bpVals></breakpointDef>
+  <function name="t3">
+    <independentVarRef varID="a" min="-0.5" max="1.5" extrapolate="neither"/>
+    <independentVarRef varID="b" extrapolate="neither"/>
+    <independentVarRef varID="c" extrapolate="neither"/>
+    <dependentVarRef varID="t3"/>
+    <functionDefn><griddedTableDef>
+      <breakpointRefs><bpRef bpID="A"/><bpRef bpID="B"/><bpRef bpID="C"/></breakpointRefs>
+      <dataTable>{data}</dataTable>
+    </griddedTableDef></functionDefn>
+  </function>
+</DAVEfunc>
+"""
+
+
+def _synthetic(tmp_path: Path):
+    data = ", ".join(repr(float(x)) for x in np.random.default_rng(4).uniform(-5, 5, 3 * 5 * 2).round(3))
+    path = tmp_path / "synthetic.dml"
+    path.write_text(_SYNTHETIC.format(data=data))
+    return read_model(path)
+
+
+def _points():
+    rng = np.random.default_rng(7)
+    pts = [{"a": a, "b": b, "c": c} for a, b, c in rng.uniform((-2.5, -5, -0.5), (3, 6, 1.5), (40, 3))]
+    pts += [{"a": a, "b": b, "c": c} for a in (-1.0, 0.0, 2.0) for b in (-3.0, 1.0, 3.0) for c in (0.0, 1.0)]  # on the grid and the limits
+    return pts
+
+
+@pytest.mark.jsbsim
+def test_a_3d_table_limits_and_every_operator_agree_in_jsbsim_and_the_harness(tmp_path):
+    """JSBSim and the harness against the direct S-119 evaluation at 58
+    points: inside, on and beyond the grid, below and above the limits of
+    b (its minValue/maxValue) and of a (the table input's min/max, inside
+    its breakpoints).  1e-12 relative: the same arithmetic in another
+    order (a 3-D interpolation blends its axes in another sequence)."""
+    model = _synthetic(tmp_path)
+    read = {f"daveml/synthetic/{k}": (math.nan, math.inf, k) for k in ("t3", "mix", "b")}  # no stated value: read only
+    shots = [checks.CheckShot("synthetic.dml", str(i), {f"daveml/synthetic/input/{k}": v for k, v in p.items()}, read, {})
+             for i, p in enumerate(_points())]
+    direct = checks.direct_values([model], shots)
+    spread = {round(d["daveml/synthetic/t3"], 9) for d in direct}
+    assert len(spread) > 40  # the table is exercised, not its corner
+    assert {d["daveml/synthetic/b"] for d in direct} >= {-2.0, 3.0}  # both limits reached
+    for values in (checks.harness_values([model], {}, shots), checks.jsbsim_values([model], {}, shots)):
+        for d, got in zip(direct, values):
+            for prop in ("daveml/synthetic/t3", "daveml/synthetic/mix", "daveml/synthetic/b"):
+                assert got[prop] == pytest.approx(d[prop], rel=1e-12, abs=1e-12), (prop, d, got[prop])
+
+
+def test_the_direct_evaluation_of_a_3d_table_is_multilinear(tmp_path):
+    """An independent check of the direct evaluator's table: data that are a
+    trilinear function of the breakpoints are reproduced exactly inside the
+    grid and held at its faces outside (extrapolate="neither")."""
+    model = _synthetic(tmp_path)
+    a_bp, b_bp, c_bp = model.functions[0].table.breakpoints
+    f = lambda a, b, c: 1.0 + 2.0 * a - 3.0 * b + 0.5 * c + a * b - b * c + 0.25 * a * b * c  # noqa: E731
+    data = tuple(f(a, b, c) for a in a_bp for b in b_bp for c in c_bp)
+    table = model.functions[0].table.__class__(model.functions[0].table.name, (a_bp, b_bp, c_bp), data, 0)
+    function = model.functions[0].__class__("t3", model.functions[0].axes, "t3", table, 0)
+    model = model.__class__(model.path, model.name, model.version, model.variables, (function,), (), model.by_name)
+    for p in _points():
+        a = min(max(p["a"], -0.5), 1.5)  # the input limits of the function
+        b = min(max(p["b"], -2.0), 3.0)  # the variable's limits
+        c = min(max(p["c"], 0.0), 1.0)  # the breakpoints
+        assert evaluate(model, p, wanted=("t3",))["t3"] == pytest.approx(f(a, b, c), rel=1e-13, abs=1e-13)
+
+
+# --------------------------------------------------------------------------
+# What cannot be converted is an error naming the element and its line
+
+
+def _edited(tmp_path, old, new):
+    text = (F16 / "daveml" / "F16_prop.dml").read_text()
+    assert old in text
+    path = tmp_path / "F16_prop.dml"
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+@pytest.mark.parametrize("old,new,element,words", [
+    ('varID="RMACH" min="0.0" max="1.0" extrapolate="neither"', 'varID="RMACH" min="0.0" max="1.0" extrapolate="both"',
+     "independentVarRef", "cannot extend a table"),
+    ('varID="ALT" min="0.0" max="50000" extrapolate="neither"', 'varID="ALT" min="0.0" max="50000" extrapolate="neither" interpolate="cubic"',
+     "independentVarRef", "linearly only"),
+    ("<lt/>", "<factorial/>", "factorial", "not supported"),
+    ("<otherwise>", "<otherwise><cn>1</cn>", "otherwise", "holds one value"),
+    ('<bpRef bpID="ALT_PTS"/>', '<bpRef bpID="ALT_PTZ"/>', "bpRef", "not defined"),
+    ("<isInput/>", "<isInput/><isState/>", "isState", "static models only"),
+    ('<variableDef name="mach"', '<variableDef nom="mach"', "variableDef", "'nom' is not supported"),
+])
+def test_what_cannot_be_converted_is_an_error_with_its_line(tmp_path, old, new, element, words):
+    path = _edited(tmp_path, old, new)
+    line = path.read_text().split(new)[0].count("\n") + 1
+    with pytest.raises(DaveMLError) as err:
+        to_jsbsim([read_model(path)], "x")
+    assert err.value.element == element and words in err.value.message, err.value
+    assert err.value.line in (line, line + 1), (err.value.line, line)  # the element's first line, or the next when it starts it
+
+
+def test_a_doctype_with_an_internal_subset_is_refused(tmp_path):
+    """The external DTD a DAVE-ML file names is never read; an internal
+    subset (where entities are declared) is refused before it is read."""
+    path = tmp_path / "bomb.dml"
+    path.write_text('<?xml version="1.0"?>\n<!DOCTYPE DAVEfunc [<!ENTITY a "aaaaaaaa">]>\n<DAVEfunc>&a;</DAVEfunc>\n')
+    with pytest.raises(DaveMLError, match="DOCTYPE declaration refused"):
+        read_model(path)
+
+
+def test_an_input_in_other_units_than_the_harness_supplies_is_an_error(tmp_path):
+    path = _edited(tmp_path, 'varID="ALT" units="ft"', 'varID="ALT" units="m"')
+    with pytest.raises(DaveMLError, match="units 'ft', but 'altitudeMSL' is defined in 'm'"):  # its check cases say ft
+        read_model(path)
+    text = path.read_text()
+    path.write_text(text[:text.index("<checkData>")] + text[text.index("</checkData>") + len("</checkData>"):])
+    with pytest.raises(DaveMLError, match="'altitudeMSL' in 'm': the harness supplies it in ft"):
+        to_jsbsim([read_model(path)], "x")
+
+
+def test_a_setting_that_names_no_input_is_an_error(f16_models):
+    with pytest.raises(DaveMLError, match="names no input"):
+        to_jsbsim(f16_models, "x", {"vrsPositionOfCG": 25.0})
+    with pytest.raises(DaveMLError, match="is not an input"):
+        to_jsbsim(f16_models, "x", {"totalMass": 600.0})
+
+
+def test_missing_mass_properties_are_an_error(f16_models):
+    with pytest.raises(DaveMLError, match="no file gives 'totalMass'"):
+        to_jsbsim(f16_models[:2], "x")
+
+
+# --------------------------------------------------------------------------
+# The command
+
+
+@pytest.mark.jsbsim
+def test_import_daveml_writes_the_file_its_sources_and_checks_and_passes_them(tmp_path):
+    files = [str(F16 / "daveml" / f) for f in F16_FILES]
+    proc = subprocess.run([sys.executable, "-m", "harness", "import-daveml", *files, "--name", "f16", "--set", "vrsPositionOfCM=25",
+                           "--root", str(tmp_path)], capture_output=True, text=True, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    out = tmp_path / "aircraft" / "f16"
+    assert (out / "f16.xml").read_text() == (F16 / "f16.xml").read_text()
+    assert sorted(p.name for p in (out / "daveml").iterdir()) == sorted(F16_FILES)
+    assert len(json.loads((out / "checkdata.json").read_text())) == 25
+    rows = [line for line in proc.stdout.splitlines() if line.startswith("| F16_")]
+    checked = [r for r in rows if "F16_inertia" not in r]  # aero and prop, each by three evaluators
+    assert len(checked) == 6 and all(float(r.split("|")[6]) <= 1.0 for r in checked), proc.stdout
+    assert "| F16_inertia.dml | 0 | 0 | - | - | - | no checkData in the file |" in rows
+
+
+def test_import_daveml_refuses_a_bad_file_in_one_line(tmp_path):
+    bad = tmp_path / "bad.dml"
+    bad.write_text("<DAVEfunc><fileHeader/><variableDef varID='x'/></DAVEfunc>")
+    proc = subprocess.run([sys.executable, "-m", "harness", "import-daveml", str(bad), "--name", "b", "--root", str(tmp_path)],
+                          capture_output=True, text=True, cwd=tmp_path)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr
+    assert "attribute 'name' is missing" in proc.stderr and not (tmp_path / "aircraft").exists()
