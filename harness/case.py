@@ -259,7 +259,7 @@ class Initial:
     velocity_frame: str  # "ned" or "body"
     velocity_fps: tuple[float, float, float]  # (v_north, v_east, v_down) or (u, v, w)
     rates_deg_s: tuple[float, float, float]  # (p, q, r)
-    rates_frame: str  # "eci" or "ecef"
+    rates_frame: str  # "eci", "ecef" or "ned" (the geodetic NED frame, moving with the vehicle)
 
     @property
     def lat_gd_rad(self) -> float:
@@ -312,6 +312,24 @@ class InputSchedule:
             return values[k]
         frac = (t_s - times[k]) / (times[k + 1] - times[k])
         return values[k] + frac * (values[k + 1] - values[k])
+
+
+@dataclass(frozen=True)
+class Trim:
+    """[trim]: the initial state and controls solved before any engine flies
+    (harness.trim), so that every engine starts in the same steady flight.
+    `free`: "pitch_deg" (the initial pitch attitude, the velocity held, so
+    the angle of attack) and properties the vehicle declares (its controls),
+    held at their solved values for the whole flight.  `target` "level":
+    zero rate of the speed, of the vertical speed over the ellipsoid and of
+    the pitch rate at t = 0.  `solved`/`residuals`: set by harness.trim."""
+
+    target: str
+    free: tuple[str, ...]
+    low: tuple[float, ...]  # bounds of each free value (-inf, inf: none)
+    high: tuple[float, ...]
+    solved: tuple = ()  # ((name, value), ...) in `free`'s order
+    residuals: tuple = ()  # ((name, value, unit), ...): the targets at the solution
 
 
 @dataclass(frozen=True)
@@ -486,6 +504,7 @@ class Case:
     vehicle_overrides: VehicleOverrides = VehicleOverrides()
     dispersions: tuple[Dispersion, ...] = ()
     sweep: Sweep | None = None  # set when the case has [[dispersions]]
+    trim: Trim | None = None
 
     @property
     def vehicle_xml(self) -> Path:
@@ -552,7 +571,7 @@ _INITIAL_SPEC = {
     "yaw_deg": _Num(default=0.0, lo=-360.0, hi=360.0),
     **{k: _Num(default=None, lo=-_SPEED_LIMIT_FPS, hi=_SPEED_LIMIT_FPS) for k in _VEL_NED + _VEL_BODY},
     **{k: _Num(default=0.0, lo=-3600.0, hi=3600.0) for k in _RATES},
-    "rates_frame": _Text(choices=("eci", "ecef")),
+    "rates_frame": _Text(choices=("eci", "ecef", "ned")),
 }
 
 _WIND_COMPONENTS = ("north", "east", "down")
@@ -612,6 +631,14 @@ _BAND_SPEC = {
     "label": _Text(default=""),
 }
 
+TRIM_TARGETS = ("level",)
+TRIM_PITCH = "pitch_deg"  # [trim] free: the initial pitch attitude
+_TRIM_SPEC = {
+    "target": _Text(choices=TRIM_TARGETS),
+    "free": _List(_Text(pattern=_PROPERTY_RE), min_len=3, max_len=3, unique=True),
+    "low": _List(_Num(), min_len=3, max_len=3, default=None),
+    "high": _List(_Num(), min_len=3, max_len=3, default=None),
+}
 _VEHICLE_SPEC = {"empty_mass_slug": _Num(default=None, lo=0.0, lo_open=True, hi=1e9)}
 
 _DISPERSION_SPEC = {
@@ -641,9 +668,11 @@ _FIELD_PATH_RE = re.compile(r"([a-z_]+)((?:\.[A-Za-z0-9_]+|\[[0-9]+\])+)")
 _FIELD_STEP_RE = re.compile(r"\.([A-Za-z0-9_]+)|\[([0-9]+)\]")
 
 _TOP_SECTIONS = ("case", "planet", "initial", "wind", "inputs", "point_mass", "entry", "integrator", "models", "vehicle",
-                 "recorded", "band", "tolerances", "identity", "dispersions", "sweep")
+                 "recorded", "band", "tolerances", "identity", "dispersions", "sweep", "trim")
 # harness.compare.identity.QUANTITIES: what the t = 0 identity check compares
 IDENTITY_QUANTITIES = ("position", "velocity", "attitude", "rates", "mass", "cg", "inertia", "aero_force", "aero_moment", "external_force", "external_moment")
+# and, in a case with a [trim], JSBSim's own accelerations at t = 0 (harness.models.steady)
+IDENTITY_TRIM_QUANTITIES = ("trim_speed_rate", "trim_vertical_speed_rate", "trim_pitch_acceleration")
 
 
 def _resolve_planet(raw: dict, where: _Where) -> tuple[Planet, str]:
@@ -685,6 +714,24 @@ def _resolve_initial(raw: dict, where: _Where) -> Initial:
         rates_deg_s=tuple(fields[k] for k in _RATES),
         rates_frame=fields["rates_frame"],
     )
+
+
+def _resolve_trim(raw, where: _Where, inputs, point_mass) -> Trim:
+    fields = _fields(raw, where, _TRIM_SPEC)
+    if point_mass is not None:
+        where.fail("a point-mass case prescribes its attitude: there is nothing to trim")
+    if TRIM_PITCH not in fields["free"]:
+        where.child("free").fail(f"the level trim frees {TRIM_PITCH!r} and two controls (the speed, vertical and pitch equations need three unknowns)")
+    scheduled = {s.property for s in inputs}
+    for i, name in enumerate(fields["free"]):
+        if name in scheduled:
+            where.child("free").index(i).fail(f"{name!r} also has an [[inputs]] schedule: the trim holds it at its solved value")
+    low = fields["low"] if fields["low"] is not None else (-math.inf,) * 3
+    high = fields["high"] if fields["high"] is not None else (math.inf,) * 3
+    for i, (lo, hi) in enumerate(zip(low, high)):
+        if not lo < hi:
+            where.child("high").index(i).fail(f"{_num(hi)} is not above low = {_num(lo)}")
+    return Trim(fields["target"], fields["free"], tuple(low), tuple(high))
 
 
 def _resolve_inputs(raw, where: _Where, duration_s: float) -> tuple[InputSchedule, ...]:
@@ -988,7 +1035,7 @@ def parse_tables(raw: dict, path: Path, root: Path | None = None) -> Case:
     recorded = _resolve_recorded(raw.get("recorded", []), top.child("recorded"), Path(path), meta["engines"])
     band = _resolve_band(raw["band"], top.child("band"), recorded, meta["engines"]) if "band" in raw else None
     tolerances = _resolve_tolerances(raw.get("tolerances", {}), top.child("tolerances"), meta["engines"], recorded, band)
-    identity = _fields(raw.get("identity", {}), top.child("identity"), {q: _Text(default=None) for q in IDENTITY_QUANTITIES})
+    identity = _fields(raw.get("identity", {}), top.child("identity"), {q: _Text(default=None) for q in (*IDENTITY_QUANTITIES, *IDENTITY_TRIM_QUANTITIES)})
     identity = {q: reason for q, reason in identity.items() if reason is not None}
     point_mass = None
     if "point_mass" in raw:
@@ -1000,6 +1047,7 @@ def parse_tables(raw: dict, path: Path, root: Path | None = None) -> Case:
     if "sweep" in raw and not dispersions:
         top.child("sweep").fail("a sweep needs [[dispersions]]: the fields it draws")
     sweep = _resolve_sweep(raw.get("sweep", {}), top.child("sweep")) if dispersions else None
+    trim = _resolve_trim(raw["trim"], top.child("trim"), inputs, point_mass) if "trim" in raw else None
     vehicle, root = _resolve_vehicle(meta["vehicle"], Path(path), root, where_case.child("vehicle"))
     return Case(
         path=Path(path),
@@ -1029,6 +1077,7 @@ def parse_tables(raw: dict, path: Path, root: Path | None = None) -> Case:
         vehicle_overrides=overrides,
         dispersions=dispersions,
         sweep=sweep,
+        trim=trim,
     )
 
 
@@ -1198,6 +1247,11 @@ def render_case(case: Case) -> str:
         ])
     if case.identity:
         lines += _toml_table("identity", [(q, reason, "expected t=0 difference") for q, reason in case.identity.items()])
+    if case.trim is not None:
+        lines += _toml_table("trim", [("target", case.trim.target, "solved before any engine flies (harness.trim)"),
+                                      ("free", list(case.trim.free), ""),
+                                      *((k, list(v), "bounds of each free value") for k, v in (("low", case.trim.low), ("high", case.trim.high))
+                                        if all(math.isfinite(x) for x in v))])
     for t in case.tolerances:
         lines += _toml_table(f"tolerances.{t.name}", [
             ("pair", "-".join(t.pair), ""),

@@ -396,6 +396,10 @@ def _run_locked(args, loaded, out: Path) -> int:
             print(f"  {q:<26}" + "".join(f" {_max_cell(result.metrics[pair].get(q, {}).get('max', math.nan)):>22}" for pair in shown))
     if result.band is not None:
         print(_band_table(result))
+    if case.trim is not None and case.trim.solved:
+        from harness.trim import describe
+
+        print(f"  {describe(case.trim)}")
     if result.identity is not None:
         print(identity.table(result.identity))
         if bad:

@@ -40,6 +40,7 @@ from harness.engines import recorded as recorded_engines
 from harness.engines.recorded import play_recorded
 from harness.engines.common import Timing
 from harness.vehicle import Vehicle, VehicleError
+from harness.trim import trim_json, trimmed
 from harness.vehicle.loader import vehicle_for
 
 
@@ -129,6 +130,8 @@ class Result:
             out["band"] = {"name": self.case.band.name, "label": self.case.band.label, "members": list(self.case.band.members)}
         if self.identity is not None:
             out["identity"] = self.identity
+        if self.case is not None and self.case.trim is not None and self.case.trim.solved:
+            out["trim"] = trim_json(self.case.trim)
         out["provenance"] = self.provenance
         return out
 
@@ -140,6 +143,8 @@ def load(path, engines=None) -> tuple[Case, Vehicle, list[str]]:
         case = path if isinstance(path, Case) else load_case(Path(path))
         tolerances.check_quantities(case)
         vehicle = vehicle_for(case)
+        if case.trim is not None and not case.trim.solved:
+            case = trimmed(case, vehicle)
         play_recorded(case)
     except (CaseError, VehicleError, recorded_engines.RecordedError) as exc:
         raise BadInput(str(exc)) from None

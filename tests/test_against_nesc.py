@@ -1,7 +1,8 @@
-"""Every shipped engine against the NESC band on the ten NESC atmospheric
-cases (NASA/TM-2015-218675 data in harness/nesc_data, played back as the
+"""Every shipped engine against the NESC band on the NESC atmospheric cases
+1-12 (NASA/TM-2015-218675 data in harness/nesc_data, played back as the
 recorded engines sim01..sim06 of each case; the band: SIMs 04, 05, 06,
-harness.compare.band).
+harness.compare.band; SIMs 04 and 05 in the F-16 cases 11 and 12, the only
+two of those without known errors).
 
 On every quantity of every case each engine must be inside the band
 (band_ratio <= 1: its worst distance from the band's median within the
@@ -25,7 +26,8 @@ from harness.pipeline import fly_cases
 pytestmark = pytest.mark.jsbsim
 
 ROOT = Path(__file__).resolve().parent.parent
-CASES = tuple(range(1, 11))
+CASES = tuple(range(1, 13))
+F16 = (11, 12)  # the trimmed F-16 of aircraft/f16 (harness import-daveml)
 
 _GAS = ("the harness's US 1976 atmosphere uses JSBSim 1.3's gas constant (R* / M_air = 8314.32 / 28.9645, harness.models.atmosphere), "
         "so that afrc and jsbsim share one atmosphere; at 30,000 ft at t = 0, with the temperature of SIMs 05/06 to 1e-10 relative, "
@@ -58,7 +60,7 @@ FAST = ("afrc", "jsbsim")
 
 @functools.cache
 def _all(engines: tuple | None) -> dict:
-    """The ten cases flown once, in parallel (harness.pipeline.fly_cases)."""
+    """The cases flown once, in parallel (harness.pipeline.fly_cases)."""
     paths = [str(ROOT / "cases" / f"nesc_atmos_{n:02d}.toml") for n in CASES]
     return dict(zip(CASES, fly_cases(paths, engines=list(engines) if engines else None)))
 
@@ -74,13 +76,14 @@ def flown(number: int, engines: tuple | None = None):
 def test_every_engine_inside_the_nesc_band(number, engines):
     result = flown(number, engines)
     band = result.case.band
-    assert band.name == "nesc" and band.members == ("sim04", "sim05", "sim06")
+    assert band.name == "nesc" and band.members == (("sim04", "sim05") if number in F16 else ("sim04", "sim05", "sim06"))
     outside = []
     for engine in result.engines:
         metrics = result.metrics[f"{engine}-nesc"]
-        # every quantity that SIMs 04-06 all logged is judged
+        # every quantity that the band's SIMs all logged is judged (SIM 04 logs no ECEF position in 11 and 12)
         assert {"altitude_ft", "latitude_deg", "longitude_deg", "velocity_ned_fps_N", "velocity_ned_fps_E", "velocity_ned_fps_D",
-                "position_ecef_ft_X", "euler_deg_Roll", "rates_deg_s_Yaw", "mach", "dynamic_pressure_psf"} <= set(metrics)
+                "euler_deg_Roll", "rates_deg_s_Yaw", "mach", "dynamic_pressure_psf",
+                *(() if number in F16 else ("position_ecef_ft_X",))} <= set(metrics)
         for quantity, m in metrics.items():
             ratio = m["band_ratio"]
             if math.isnan(ratio):
@@ -105,6 +108,23 @@ def test_the_euler_angles_and_rates_of_case_4_inside_the_band():
     for engine in FAST:
         for q in ("euler_deg_Roll", "euler_deg_Pitch", "euler_deg_Yaw", "rates_deg_s_Roll", "rates_deg_s_Pitch", "rates_deg_s_Yaw"):
             assert result.metrics[f"{engine}-nesc"][q]["band_ratio"] <= 1.0, (engine, q)
+
+
+@pytest.mark.parametrize("number", F16)
+def test_the_f16_flies_as_sim05_to_a_centimetre(number):
+    """The F-16 converted from the NESC DAVE-ML, trimmed by the harness and
+    flown 180 s by the TP's equations and by JSBSim, against SIM 05 (whose
+    initial rates follow the NED frame, as the case's): measured afrc 1.0e-3
+    and 3.1e-3 ft in altitude, 5e-3 and 1.1e-2 ft in horizontal position,
+    1.4e-5 and 1.5e-6 deg in pitch; SIM 04 is 0.15 and 1.0 ft away.  Limits
+    a few times that: a change in the aerodynamic tables, the trim, the
+    moment transfer or the inertia moves these by far more."""
+    result = flown(number, FAST)
+    for engine in FAST:
+        m = result.metrics[f"{engine}-sim05"]
+        assert m["altitude_ft"]["max"] < 0.01, (engine, m["altitude_ft"]["max"])
+        assert max(m["latitude_ft"]["max"], m["longitude_ft"]["max"]) < 0.03, engine
+        assert m["euler_deg_Pitch"]["max"] < 5e-5, (engine, m["euler_deg_Pitch"]["max"])
 
 
 @pytest.mark.slow

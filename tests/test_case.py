@@ -33,8 +33,8 @@ def run_cli(*args, cwd=ROOT):
     return subprocess.run([sys.executable, "-m", "harness", *args], capture_output=True, text=True, cwd=cwd, env=env, timeout=120)
 
 
-def test_ten_nesc_cases_ship():
-    assert [p.stem for p in CASES] == [f"nesc_atmos_{n:02d}" for n in range(1, 11)]
+def test_the_nesc_cases_ship():
+    assert [p.stem for p in CASES] == [f"nesc_atmos_{n:02d}" for n in range(1, 13)]
 
 
 @pytest.mark.parametrize("path", ALL_CASES, ids=lambda p: p.stem)
@@ -123,7 +123,7 @@ def test_check_prints_the_resolved_case():
 def test_check_every_shipped_case_at_once():
     proc = run_cli("check", *[str(p.relative_to(ROOT)) for p in CASES])
     assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.count("# vehicle check: JSBSim") == 10
+    assert proc.stdout.count("# vehicle check: JSBSim") == len(CASES)
 
 
 # -- malformed input --------------------------------------------------------

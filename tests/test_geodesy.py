@@ -286,3 +286,53 @@ def test_bisection_oracle_reaches_the_50_digit_oracle():
         lat, _, h = geodesy.ecef_to_geodetic(pts, WGS84, "bisection")
         assert np.max(np.abs(lat - lat_o)) < 1e-13
         assert np.max(np.abs(h - h_o)) < 8 * np.spacing(A_FT)
+
+
+@pytest.mark.parametrize("lat_deg", [0.0, 17.0, 36.019, 45.0, 71.5, 89.95])
+def test_radii_of_curvature_are_the_lengths_along_the_ellipsoid(lat_deg):
+    """M and N against 50-digit derivatives of the geodetic -> ECEF point
+    (h = 0): |dr/dphi| = M along the meridian, |dr/dlambda| = N cos(phi)
+    along the parallel.  Central differences of 1e-12 rad in mpmath at 50
+    digits: their truncation, ~(1e-12)^2 relative, is far below the 1e-14
+    asked."""
+    with mp.workdps(50):
+        a, f = mp.mpf(WGS84.semimajor_ft), mp.mpf(WGS84.flattening)
+        e2 = 2 * f - f * f
+
+        def point(phi, lam):
+            c = a / mp.sqrt(1 - e2 * mp.sin(phi) ** 2)
+            s = c * (1 - f) ** 2
+            return mp.matrix([c * mp.cos(phi) * mp.cos(lam), c * mp.cos(phi) * mp.sin(lam), s * mp.sin(phi)])
+
+        phi, d = mp.radians(lat_deg), mp.mpf("1e-12")
+        m_exact = float(mp.norm(point(phi + d, 0) - point(phi - d, 0)) / (2 * d))
+        n_cos_exact = float(mp.norm(point(phi, d) - point(phi, -d)) / (2 * d))
+    m, n = geodesy.radii_of_curvature_ft(math.radians(lat_deg), WGS84)
+    assert m == pytest.approx(m_exact, rel=1e-14)
+    assert n * math.cos(math.radians(lat_deg)) == pytest.approx(n_cos_exact, rel=1e-14, abs=1e-6)
+    assert m < n  # the meridian is flatter, short of the pole
+
+
+@pytest.mark.parametrize("lat_deg, v_ned", [(36.0191666667, (400.0, 400.0, 0.0)), (0.0, (563.6, 0.0, 0.0)), (-60.0, (-120.0, 900.0, 30.0)),
+                                            (89.95, (0.0, 563.6428, 0.0))])
+def test_ned_rate_is_how_the_geodetic_frame_turns_along_the_motion(lat_deg, v_ned):
+    """Against the frame itself: T_ecef2ned at the geodetic points (the TP's
+    exact conversion) of r -+ v dt, dT/dt = -[w x] T by central differences
+    of 0.01 s; their truncation (dt^2 times the frame's rate of change) and
+    round-off (1e-16 / (w dt)) are both below 1e-7 of w."""
+    from harness.models import rotations
+
+    lat, lon, h, dt = math.radians(lat_deg), math.radians(-75.0), 10013.0, 0.01
+    T0 = rotations.T_ecef2ned(lat, lon)
+    r0 = geodesy.geodetic_to_ecef(lat, lon, h, WGS84)
+    v_ecef = T0.T @ np.array(v_ned)
+
+    def frame(r):
+        lat_gd, lon_gd, _h = (float(x) for x in geodesy.ecef_to_geodetic(r, WGS84))
+        return rotations.T_ecef2ned(lat_gd, lon_gd)
+
+    dT = (frame(r0 + v_ecef * dt) - frame(r0 - v_ecef * dt)) / (2 * dt)
+    skew = -dT @ T0.T
+    w_fd = np.array([skew[2, 1], skew[0, 2], skew[1, 0]])
+    w = geodesy.ned_rate_ecef_rad_s(lat, h, v_ned, WGS84)
+    assert np.max(np.abs(w - w_fd)) <= 1e-7 * np.max(np.abs(w)), (w, w_fd)

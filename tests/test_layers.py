@@ -26,6 +26,7 @@ LAYERS = (
     ("harness.daveml",),
     ("harness.compare",),
     ("harness.engines",),
+    ("harness.trim",),
     ("harness.pipeline",),
     ("harness.explain",),
     ("harness.sweep",),

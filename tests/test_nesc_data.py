@@ -359,3 +359,34 @@ def test_case9_altitude_agreement():
     # the data: 0.01046 ft and 4.27 ft
     assert 0.0104 < _final(9, "altitudeMsl_ft", (4, 5)) < 0.0105
     assert _final(9, "altitudeMsl_ft") == pytest.approx(4.27, abs=0.005)
+
+
+# -- the F-16 cases 11 and 12 (harness/nesc_data/f16) ---------------------------
+
+F16_DIR = ROOT / "harness" / "nesc_data" / "f16"
+
+
+def test_the_f16_manifest_names_every_shipped_file():
+    lines = [ln.split() for ln in (F16_DIR / "SOURCE.sha256").read_text().splitlines() if ln and not ln.startswith("#")]
+    assert sorted(Path(name).name + ".gz" for _digest, name in lines) == sorted(p.name for p in F16_DIR.glob("*.csv.gz"))
+    assert sorted(p.name for p in F16_DIR.glob("*.csv.gz")) == [f"Atmos_{c}_sim_{s:02d}.csv.gz" for c in (11, 12) for s in (2, 4, 5)]
+
+
+def test_the_f16_copies_are_the_published_files_trimmed(source, tmp_path):
+    """tools/nesc_trim.py --whole makes the shipped bytes again from the published files."""
+    import subprocess
+    import sys
+
+    subprocess.run([sys.executable, str(ROOT / "tools" / "nesc_trim.py"), "--whole", str(source), str(tmp_path), "11", "12"], check=True,
+                   capture_output=True)
+    for p in F16_DIR.iterdir():
+        assert (tmp_path / p.name).read_bytes() == p.read_bytes(), p.name
+
+
+@pytest.mark.parametrize("number, rows", [(11, {2: 2001, 4: 1801, 5: 1801}), (12, {2: 2001, 4: 1801, 5: 1801})])
+def test_every_f16_file_holds_every_grid_row_to_its_end(number, rows):
+    for sim, n in rows.items():
+        with gzip.open(F16_DIR / f"Atmos_{number}_sim_{sim:02d}.csv.gz", "rt", encoding="ascii", newline="") as f:
+            data = list(csv.reader(f))[1:]
+        t = np.array([float(r[0]) for r in data])
+        assert len(t) == n and np.all(np.abs(t - np.arange(n) / 10.0) <= 1e-5), (number, sim)  # SIM 05: float32 stamps, 7.6e-6 s at 180 s

@@ -1,9 +1,14 @@
 """Trim the published NESC check-case files into the copies the package ships.
 
     .venv/bin/python tools/nesc_trim.py SOURCE_DIR OUT_DIR [CASE ...]
+    .venv/bin/python tools/nesc_trim.py --whole SOURCE_DIR harness/nesc_data/f16 11 12
 
 SOURCE_DIR holds the published ``Atmos_NN_<Name>/Atmos_NN_sim_KK.csv``
-folders of NASA/TM-2015-218675; CASE defaults to all of 1..10.  For every
+folders of NASA/TM-2015-218675; CASE defaults to all of 1..10.  With
+``--whole`` (the F-16 cases, 180-200 s) every row on the 0.1 s grid is kept,
+to the end of each file, and a row is on the grid when its time is within
+1e-6 s of k * 0.1 s or is k * 0.1 s in single precision (SIM 05's stamps:
+179.89999389648438 for 179.9 s).  For every
 published file of those cases this writes ``OUT_DIR/Atmos_NN_sim_KK.csv.gz``
 and (re)writes ``OUT_DIR/SOURCE.sha256``: the sha256 of each published file
 used, sorted by folder/file, keeping the entries of the cases not named and
@@ -33,6 +38,7 @@ import csv
 import gzip
 import hashlib
 import io
+import struct
 import sys
 from pathlib import Path
 
@@ -59,8 +65,14 @@ def published(source: Path, case: int) -> list[Path]:
     return files
 
 
-def trim(path: Path) -> bytes:
-    """The shipped .csv.gz bytes of one published file."""
+def _on_grid(t: float, k: int) -> bool:
+    """The --whole rule: within GRID_TOL_S of k * DT_S, or k * DT_S in single precision."""
+    return abs(t - k * DT_S) <= GRID_TOL_S or float(struct.unpack("f", struct.pack("f", k * DT_S))[0]) == t
+
+
+def trim(path: Path, whole: bool = False) -> bytes:
+    """The shipped .csv.gz bytes of one published file (all its grid rows
+    with `whole`, else the first N_TIMES)."""
     with open(path, newline="", encoding="ascii") as f:
         rows = list(csv.reader(f))
     header, body = rows[0], rows[1:]
@@ -70,11 +82,12 @@ def trim(path: Path) -> bytes:
     kept_names = [c for c in COLUMNS if c in first]
     repeats = {name: [i for i, n in enumerate(header) if n == name] for name in kept_names}
 
-    kept_rows: list[list[str] | None] = [None] * N_TIMES
+    n_times = round(float(body[-1][0]) / DT_S) + 1 if whole else N_TIMES
+    kept_rows: list[list[str] | None] = [None] * n_times
     for row in body:
         t = float(row[0])
         k = round(t / DT_S)
-        if not (0 <= k < N_TIMES and abs(t - k * DT_S) <= GRID_TOL_S):
+        if not (0 <= k < n_times and (_on_grid(t, k) if whole else abs(t - k * DT_S) <= GRID_TOL_S)):
             continue
         if kept_rows[k] is not None:
             raise SystemExit(f"{path}: two rows at grid time {k * DT_S:.1f} s")
@@ -121,12 +134,13 @@ def main(argv=None) -> None:
     parser.add_argument("source", type=Path, help="folder of the published Atmos_NN_<Name> folders")
     parser.add_argument("out", type=Path, help="folder to write the .csv.gz files and SOURCE.sha256 into")
     parser.add_argument("cases", type=int, nargs="*", default=list(ALL_CASES), help="NESC case numbers (default: 1..10)")
+    parser.add_argument("--whole", action="store_true", help="keep every grid row to the end of each file (the F-16 cases)")
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     digests = {}
     for case in sorted(set(args.cases)):
         for path in published(args.source, case):
-            (args.out / (path.name + ".gz")).write_bytes(trim(path))
+            (args.out / (path.name + ".gz")).write_bytes(trim(path, args.whole))
             digests[path.relative_to(args.source).as_posix()] = hashlib.sha256(path.read_bytes()).hexdigest()
     write_manifest(args.out, digests, sorted(set(args.cases)))
     print(f"{len(digests)} files of cases {sorted(set(args.cases))} -> {args.out}")

@@ -49,7 +49,9 @@ def initial_state(
     psi_h = math.atan2(v_lv, u_lv)  # eqs. (10)-(11)
     # body rates relative to inertial space
     w = np.asarray(rates_rad_s, dtype=float)
-    if rates_frame == "ecef":
+    if rates_frame == "ned":  # relative to the moving geodetic NED frame: add its rate relative to the Earth
+        w = w + T_ned2b @ geodesy.ned_rate_ecef_rad_s(lat_gd_rad, alt_gd_ft, v_ned, planet)
+    if rates_frame in ("ecef", "ned"):
         w = w + T_lv2b @ np.array([p.omega_rad_s * math.cos(lat_gc), 0.0, -p.omega_rad_s * math.sin(lat_gc)])  # eq. (175)
     x = np.zeros(S.N_STATES)
     x[S.RATES] = w

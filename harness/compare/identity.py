@@ -5,7 +5,9 @@ Compared at t = 0 (row 0 of each trajectory, and the mass properties each
 side read from the one aircraft file): ECEF position, Earth-relative
 velocity, ECEF->body attitude, inertial body rates, mass, CG, inertia, and
 the aerodynamic and external forces and moments.  Limits (the issue): 1e-6 ft,
-1e-9 ft/s, 1e-12 rad (and rad/s), 1e-9 relative.  A case excuses a
+1e-9 ft/s, 1e-12 rad (and rad/s), 1e-9 relative.  In a trimmed case
+([trim]) JSBSim's own accelerations at t = 0 are held to the trim's
+targets too (harness.models.steady: LEVEL_LIMITS).  A case excuses a
 quantity with a reason in its [identity] table.
 """
 
@@ -15,8 +17,8 @@ import math
 
 import numpy as np
 
-from harness.models import rotations
-from harness.case import IDENTITY_QUANTITIES as QUANTITIES, Case
+from harness.models import rotations, steady
+from harness.case import IDENTITY_QUANTITIES as QUANTITIES, IDENTITY_TRIM_QUANTITIES as TRIM_QUANTITIES, Case
 _XYZ = ("X", "Y", "Z")
 _LMN = ("L", "M", "N")
 
@@ -58,11 +60,18 @@ def check(case: Case, vehicle, afrc_frame, jsbsim_frame) -> list[dict]:
         ("external_force", _relative(_vec(a, "external_bodyForce_lbf_", _XYZ), _vec(j, "external_bodyForce_lbf_", _XYZ), weight_lbf), 1e-9, "relative"),
         ("external_moment", _relative(_vec(a, "external_bodyMoment_ftlbf_", _LMN), _vec(j, "external_bodyMoment_ftlbf_", _LMN), moment_ftlbf), 1e-9, "relative"),
     ]
+    trimmed = case.trim is not None and bool(case.trim.solved)
+    if trimmed:  # JSBSim's own accelerations at t = 0 against the trim's targets (zero)
+        ini, acc = case.initial, info["accelerations"]
+        residuals = steady.level_residuals_body(rotations.dcm_from_euler(*ini.euler_ned_rad), acc["uvw_fps"], acc["uvw_dot_fps2"],
+                                                acc["pqr_eb_rad_s"], acc["pqr_dot_ib_rad_s2"][1], ini.lat_gd_rad, ini.alt_gd_ft, case.planet)
+        rows += [(name, abs(float(r)), limit, unit)
+                 for name, r, limit, (_n, unit) in zip(TRIM_QUANTITIES, residuals, steady.LEVEL_LIMITS, steady.LEVEL_RESIDUALS)]
     out = []
     for name, diff, limit, unit in rows:
         reason = case.identity.get(name)
         out.append({"quantity": name, "difference": diff, "limit": limit, "unit": unit, "passed": diff <= limit, "expected": reason})
-    assert [r['quantity'] for r in out] == list(QUANTITIES)
+    assert [r['quantity'] for r in out] == list(QUANTITIES) + (list(TRIM_QUANTITIES) if trimmed else [])
     return out
 
 
@@ -76,8 +85,8 @@ def describe(rows) -> str:
 
 
 def table(rows) -> str:
-    lines = [f"  {'t=0 identity':<16} {'afrc - jsbsim':>14} {'limit':>9}  unit"]
+    lines = [f"  {'t=0 identity':<24} {'afrc - jsbsim':>14} {'limit':>9}  unit"]
     for r in rows:
         verdict = "ok" if r["passed"] else (f"expected: {r['expected']}" if r["expected"] else "FAILS")
-        lines.append(f"  {r['quantity']:<16} {r['difference']:>14.3g} {r['limit']:>9.0e}  {r['unit']:<8} {verdict}")
+        lines.append(f"  {r['quantity']:<24} {r['difference']:>14.3g} {r['limit']:>9.0e}  {r['unit']:<8} {verdict}")
     return "\n".join(lines)

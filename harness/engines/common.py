@@ -48,7 +48,9 @@ def initial_physical(case: Case) -> dict:
     v = np.array(ini.velocity_fps)
     v_ecef = T_ecef2b.T @ v if ini.velocity_frame == "body" else T_ecef2ned.T @ v
     w = np.array(ini.rates_rad_s)
-    if ini.rates_frame == "ecef":
+    if ini.rates_frame == "ned":  # relative to the moving NED frame: add its rate relative to the Earth
+        w = w + T_ned2b @ geodesy.ned_rate_ecef_rad_s(ini.lat_gd_rad, ini.alt_gd_ft, T_ecef2ned @ v_ecef, planet)
+    if ini.rates_frame in ("ecef", "ned"):
         w = w + T_ecef2b @ np.array([0.0, 0.0, planet.rotation_rad_s])
     return {"r_ecef_ft": r_ecef, "v_ecef_rel_fps": v_ecef, "T_ecef2b": T_ecef2b, "w_ib_b_rad_s": w}
 

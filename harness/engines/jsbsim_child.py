@@ -150,6 +150,14 @@ def fly(case: Case, planet_xml: str, w_eb_rad_s) -> tuple[np.ndarray, dict]:
         "cg_in": [fdm["inertia/cg-x-in"], fdm["inertia/cg-y-in"], fdm["inertia/cg-z-in"]],
         "inertia_slug_ft2": np.asarray(fdm.get_mass_balance().get_J()).tolist(),
         "jsbsim_version": jsbsim.__version__,
+        # JSBSim's own accelerations at t = 0 (FGAccelerations, run by run_ic):
+        # what a [trim] is checked against (harness.trim.jsbsim_residuals)
+        "accelerations": {
+            "uvw_fps": [fdm["velocities/u-fps"], fdm["velocities/v-fps"], fdm["velocities/w-fps"]],
+            "uvw_dot_fps2": [fdm["accelerations/udot-ft_sec2"], fdm["accelerations/vdot-ft_sec2"], fdm["accelerations/wdot-ft_sec2"]],
+            "pqr_eb_rad_s": [fdm["velocities/p-rad_sec"], fdm["velocities/q-rad_sec"], fdm["velocities/r-rad_sec"]],
+            "pqr_dot_ib_rad_s2": [fdm["accelerations/pidot-rad_sec2"], fdm["accelerations/qidot-rad_sec2"], fdm["accelerations/ridot-rad_sec2"]],
+        },
     }
     every = case.steps_per_output
     times = case.output_times()

@@ -55,6 +55,33 @@ def geodetic_to_ecef(lat_gd_rad, lon_rad, alt_gd_ft, planet: Planet):
     return np.stack([w * np.cos(lon), w * np.sin(lon), (s + h) * sin_lat], axis=-1)
 
 
+def radii_of_curvature_ft(lat_gd_rad, planet: Planet) -> tuple[float, float]:
+    """(M, N), ft: the ellipsoid's meridian and prime-vertical radii of
+    curvature at geodetic latitude phi.  N is seed 001's c = a / sqrt(1 - (2f
+    - f^2) sin^2 phi) ("Conversion of geocentric radius and declination");
+    M = N (1 - e^2) / (1 - e^2 sin^2 phi), e^2 = 2f - f^2, the radius of the
+    meridian ellipse (c cos phi, s sin phi): |d/dphi| of that point.  A
+    vehicle at height h moving north at v_N turns the geodetic NED frame at
+    v_N / (M + h) about east, east at v_E at v_E / (N + h) about north."""
+    f = planet.flattening
+    e2 = 2.0 * f - f * f
+    w2 = 1.0 - e2 * math.sin(lat_gd_rad) ** 2
+    n = planet.semimajor_ft / math.sqrt(w2)
+    return n * (1.0 - e2) / w2, n
+
+
+def ned_rate_ecef_rad_s(lat_gd_rad: float, alt_gd_ft: float, v_ned_fps, planet: Planet) -> np.ndarray:
+    """The angular velocity of the geodetic NED frame relative to the Earth,
+    NED axes, rad/s, at a point moving at the Earth-relative `v_ned_fps`: the
+    latitude turns at v_N / (M + h), the longitude at v_E / ((N + h) cos phi)
+    (`radii_of_curvature_ft`), and the frame turns with the longitude about
+    the Earth's axis (cos phi north, -sin phi down) and with the latitude
+    about west: [v_E / (N + h), -v_N / (M + h), -v_E tan(phi) / (N + h)]."""
+    m, n = radii_of_curvature_ft(lat_gd_rad, planet)
+    v_n, v_e = float(v_ned_fps[0]), float(v_ned_fps[1])
+    return np.array([v_e / (n + alt_gd_ft), -v_n / (m + alt_gd_ft), -v_e * math.tan(lat_gd_rad) / (n + alt_gd_ft)])
+
+
 def local_radius(lat_gc_rad, planet: Planet):
     """Radius of the ellipsoid at geocentric latitude lambda, ft.  TP eq. (6)."""
     return local_radius_ft(lat_gc_rad, planet.semimajor_ft, planet.semiminor_ft)
