@@ -328,8 +328,11 @@ class Trim:
     free: tuple[str, ...]
     low: tuple[float, ...]  # bounds of each free value (-inf, inf: none)
     high: tuple[float, ...]
+    settings: tuple = ()  # ((property, value), ...) held while the trim is solved (controllers off), not in flight
+    set: tuple = ()  # ((property, source), ...): in flight, a property held at a trimmed value ("pitch_deg", "alpha_deg")
     solved: tuple = ()  # ((name, value), ...) in `free`'s order
-    residuals: tuple = ()  # ((name, value, unit), ...): the targets at the solution
+    residuals: tuple = ()  # ((name, value, unit), ...): the targets at the solution, with `settings`
+    start: tuple = ()  # the same three of the case as flown (without `settings`) at t = 0, ECI truth
 
 
 @dataclass(frozen=True)
@@ -633,6 +636,7 @@ _BAND_SPEC = {
 
 TRIM_TARGETS = ("level",)
 TRIM_PITCH = "pitch_deg"  # [trim] free: the initial pitch attitude
+TRIM_VALUES = (TRIM_PITCH, "alpha_deg")  # [trim.set]: the solved pitch, the initial angle of attack
 _TRIM_SPEC = {
     "target": _Text(choices=TRIM_TARGETS),
     "free": _List(_Text(pattern=_PROPERTY_RE), min_len=3, max_len=3, unique=True),
@@ -717,6 +721,25 @@ def _resolve_initial(raw: dict, where: _Where) -> Initial:
 
 
 def _resolve_trim(raw, where: _Where, inputs, point_mass) -> Trim:
+    if not isinstance(raw, dict):
+        where.fail(f"expected a table, got {_show(raw)}")
+    raw = dict(raw)
+    settings = raw.pop("settings", {})
+    copied = raw.pop("set", {})
+    if not isinstance(copied, dict):
+        where.child("set").fail(f"expected a table of property = \"pitch_deg\" or \"alpha_deg\", got {_show(copied)}")
+    for key, value in copied.items():
+        if not _PROPERTY_RE.fullmatch(key):
+            where.child("set").child(key).fail("not a property name")
+        if value not in TRIM_VALUES:
+            where.child("set").child(key).fail(f"{_show(value)}: one of {', '.join(TRIM_VALUES)}")
+    if not isinstance(settings, dict):
+        where.child("settings").fail(f"expected a table of property = number, got {_show(settings)}")
+    for key, value in settings.items():
+        if not _PROPERTY_RE.fullmatch(key):
+            where.child("settings").child(key).fail("not a property name")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            where.child("settings").child(key).fail(f"expected a finite number, got {_show(value)}")
     fields = _fields(raw, where, _TRIM_SPEC)
     if point_mass is not None:
         where.fail("a point-mass case prescribes its attitude: there is nothing to trim")
@@ -731,7 +754,15 @@ def _resolve_trim(raw, where: _Where, inputs, point_mass) -> Trim:
     for i, (lo, hi) in enumerate(zip(low, high)):
         if not lo < hi:
             where.child("high").index(i).fail(f"{_num(hi)} is not above low = {_num(lo)}")
-    return Trim(fields["target"], fields["free"], tuple(low), tuple(high))
+    for name in settings:
+        if name in fields["free"]:
+            where.child("settings").child(name).fail("is also free: the trim solves it")
+    scheduled = {s.property for s in inputs}
+    for name in copied:
+        if name in fields["free"] or name in scheduled:
+            where.child("set").child(name).fail("is also free or scheduled: the trim sets it")
+    return Trim(fields["target"], fields["free"], tuple(low), tuple(high), tuple((k, float(v)) for k, v in settings.items()),
+                tuple(copied.items()))
 
 
 def _resolve_inputs(raw, where: _Where, duration_s: float) -> tuple[InputSchedule, ...]:
@@ -1252,6 +1283,10 @@ def render_case(case: Case) -> str:
                                       ("free", list(case.trim.free), ""),
                                       *((k, list(v), "bounds of each free value") for k, v in (("low", case.trim.low), ("high", case.trim.high))
                                         if all(math.isfinite(x) for x in v))])
+        if case.trim.settings:
+            lines += _toml_table("trim.settings", [(f'"{k}"', v, "") for k, v in case.trim.settings])
+        if case.trim.set:
+            lines += _toml_table("trim.set", [(f'"{k}"', v, "") for k, v in case.trim.set])
     for t in case.tolerances:
         lines += _toml_table(f"tolerances.{t.name}", [
             ("pair", "-".join(t.pair), ""),

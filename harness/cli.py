@@ -1069,7 +1069,7 @@ def _import_daveml(args) -> int:
     folder = Path(root) / "aircraft" / args.name
     try:
         models = [read_model(Path(f)) for f in args.files]
-        text = to_jsbsim(models, args.name, settings)
+        text = to_jsbsim(models, args.name, settings, inputs=tuple(args.input or ()))
         shots = checks.check_shots(models)
     except DaveMLError as exc:
         _error("import-daveml", str(exc))
@@ -1198,6 +1198,8 @@ def build_parser() -> argparse.ArgumentParser:
     daveml_p.add_argument("--name", required=True, help="the aircraft: writes aircraft/NAME/NAME.xml under --root (default: here)")
     daveml_p.add_argument("--set", action="append", type=_setting, metavar="NAME=VALUE",
                           help="fix an input to a number (its name or varID; e.g. vrsPositionOfCM=25); repeatable")
+    daveml_p.add_argument("--input", action="append", metavar="NAME",
+                          help="make a constant an input a case sets, its initialValue the default (e.g. trimmedTheta); repeatable")
     daveml_p.set_defaults(run=_import_daveml)
     view = command("view", "open a recording (DIR/run.rrd) in the Rerun viewer")
     view.add_argument("recording", metavar="RRD", help="a recording: harness run's DIR/run.rrd, or harness explain's explain.rrd")

@@ -8,8 +8,15 @@ the vertical speed over the ellipsoid and the pitch rate do not change at
 t = 0 (harness.models.steady states the three accelerations).  They come
 from the ECI truth equations (harness.engines.eci) with the harness's
 reading of the vehicle, independent of the AFRC formulation and of JSBSim;
-JSBSim's own accelerations at t = 0 are then held to the same limits by the
-t = 0 identity check (harness.compare.identity).  Solved by scipy's
+JSBSim's own accelerations at t = 0 are then held to the truth's of the case
+as flown by the t = 0 identity check (harness.compare.identity).  `settings`
+hold properties while solving (the controllers off, as the NESC F-16 is
+trimmed before its autopilot engages); the case then flies with its own
+schedules, and `start` records its accelerations at t = 0.  `set` holds
+properties at a trimmed value in flight: the NESC F-16's control laws
+regulate to trim references that the SIMs set to their own trim (SIM 05:
+no transient when the autopilot engages; the file's constants, a trim in
+constant gravity, pitch the aircraft up 0.015 deg and 0.3 ft).  Solved by scipy's
 least_squares (Levenberg-Marquardt, tolerances at round-off): three
 equations, three unknowns; the lateral equations are left as they are
 (roll is not freed), as in the NESC F-16 cases' trim.
@@ -28,9 +35,12 @@ from harness.models import rotations, steady
 from harness.vehicle.model import Vehicle
 
 
-def _with(case: Case, free: tuple[str, ...], values) -> Case:
-    """The case at one candidate: the pitch and the controls replaced."""
-    initial, inputs = case.initial, list(case.inputs)
+def _with(case: Case, free: tuple[str, ...], values, settings=()) -> Case:
+    """The case at one candidate: the pitch and the controls replaced, and
+    `settings` held instead of those properties' schedules."""
+    held = {name for name, _v in settings}
+    initial = case.initial
+    inputs = [s for s in case.inputs if s.property not in held] + [InputSchedule(n, (0.0,), (v,), "linear") for n, v in settings]
     for name, value in zip(free, values):
         if name == TRIM_PITCH:
             initial = replace(initial, pitch_deg=float(value))
@@ -52,6 +62,16 @@ def level_residuals(case: Case, vehicle: Vehicle) -> np.ndarray:
     return steady.level_residuals(T @ v, T @ a_rel, float(s["ydot"][11]), ini.lat_gd_rad, ini.alt_gd_ft, case.planet)
 
 
+def initial_alpha_rad(case: Case) -> float:
+    """The angle of attack at t = 0: the Earth-relative velocity less the
+    wind, in body axes (TP eq. (19))."""
+    ini = case.initial
+    T_ned2b = rotations.dcm_from_euler(*ini.euler_ned_rad)
+    v = np.array(ini.velocity_fps) if ini.velocity_frame == "body" else T_ned2b @ np.array(ini.velocity_fps)
+    u, _v, w = v - T_ned2b @ np.array(case.wind.ned_fps(ini.alt_gd_ft))
+    return math.atan2(w, u)
+
+
 def trimmed(case: Case, vehicle: Vehicle) -> Case:
     """The case with its [trim] solved: the initial pitch and the free
     controls at the solution, `case.trim.solved` and `.residuals` set.
@@ -68,7 +88,7 @@ def trimmed(case: Case, vehicle: Vehicle) -> Case:
     scale = np.array([1.0, 1.0, 1e-2])  # rad/s^2 against ft/s^2: a pitch acceleration of 0.01 rad/s^2 weighs as 1 ft/s^2
 
     def residuals(x):
-        return level_residuals(_with(case, trim.free, x), vehicle) / scale
+        return level_residuals(_with(case, trim.free, x, trim.settings), vehicle) / scale
 
     bounded = any(map(math.isfinite, (*trim.low, *trim.high)))
     guess = [min(max(g, lo), hi) for g, lo, hi in zip(guess, trim.low, trim.high)]
@@ -76,25 +96,34 @@ def trimmed(case: Case, vehicle: Vehicle) -> Case:
                              xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=400)
     values = tuple(float(x) for x in solution.x)
     out = _with(case, trim.free, values)
-    res = level_residuals(out, vehicle)
+    trimmed_values = {TRIM_PITCH: out.initial.pitch_deg, "alpha_deg": math.degrees(initial_alpha_rad(out))}
+    out = replace(out, inputs=(*out.inputs, *(InputSchedule(p, (0.0,), (trimmed_values[source],), "linear") for p, source in trim.set)))
+    res = level_residuals(_with(case, trim.free, values, trim.settings), vehicle)
     bad = [f"{name} {value:.3g} {unit} (limit {limit:g})" for (name, unit), value, limit in zip(steady.LEVEL_RESIDUALS, res, steady.LEVEL_LIMITS)
            if not abs(value) <= limit]
     if bad:
         within = "" if not bounded else f" within {', '.join(f'{lo:g}..{hi:g}' for lo, hi in zip(trim.low, trim.high))}"
         raise CaseError(case.path, "trim", f"no level trim found{within} from {', '.join(f'{n} = {g:g}' for n, g in zip(trim.free, guess))}: "
                                            f"{'; '.join(bad)} remain ({solution.message})")
-    solved = replace(trim, solved=tuple(zip(trim.free, values)), residuals=
-                     tuple((name, float(value), unit) for (name, unit), value in zip(steady.LEVEL_RESIDUALS, res)))
+    start = level_residuals(out, vehicle)  # the case as flown: its controllers on, `set` held
+    solved = replace(trim, solved=tuple(zip(trim.free, values)),
+                     residuals=tuple((name, float(value), unit) for (name, unit), value in zip(steady.LEVEL_RESIDUALS, res)),
+                     start=tuple((name, float(value), unit) for (name, unit), value in zip(steady.LEVEL_RESIDUALS, start)))
     return replace(out, trim=solved)
 
 
 def trim_json(trim: Trim) -> dict:
     """A solved trim as metrics.json holds it."""
-    return {"target": trim.target, "solved": dict(trim.solved),
-            "residuals": {name: {"value": value, "unit": unit} for name, value, unit in trim.residuals}}
+    return {"target": trim.target, "solved": dict(trim.solved), "settings": dict(trim.settings), "set": dict(trim.set),
+            "residuals": {name: {"value": value, "unit": unit} for name, value, unit in trim.residuals},
+            "start": {name: {"value": value, "unit": unit} for name, value, unit in trim.start}}
 
 
 def describe(trim: Trim) -> str:
     """A solved trim in one line."""
-    return f"trim ({trim.target}): " + ", ".join(f"{name} = {value:.10g}" for name, value in trim.solved) + \
+    held = f" with {', '.join(f'{n} = {v:g}' for n, v in trim.settings)}" if trim.settings else ""
+    text = f"trim ({trim.target}{held}): " + ", ".join(f"{name} = {value:.10g}" for name, value in trim.solved) + \
         "; residuals " + ", ".join(f"{name} {value:.2g} {unit}" for name, value, unit in trim.residuals)
+    if trim.settings:
+        text += "; as flown at t = 0 " + ", ".join(f"{name} {value:.3g} {unit}" for name, value, unit in trim.start)
+    return text

@@ -14,6 +14,7 @@ from harness.models import geodesy, gravity, planet, rotations
 from harness.engines import reference
 from harness.compare import trajectory
 from harness.afrc import conversions, derivc, integrator, state as S
+from harness.models.air_data import N_AIR_PLAIN
 
 pytestmark = pytest.mark.kernel  # the pure models against their oracles: no JSBSim, seconds
 
@@ -343,3 +344,31 @@ def test_the_wind_is_zero_only_when_the_case_has_none(wind, shear):
     assert abs(lv[1] - ned[1]) <= 1e-12 * (1.0 + abs(ned[1]))  # ft/s: round-off of the height
     assert abs(np.linalg.norm(lv) - np.linalg.norm(ned)) <= 1e-12 * (1.0 + np.linalg.norm(ned))
     assert (np.linalg.norm(lv) == 0.0) == (not any(wind) and not any(shear))
+
+
+@pytest.mark.parametrize("lat, lon, alt, euler_deg", [
+    (36.0191666667, -75.6744444444, 10013.0, (0.0, 2.638914, 45.0)),
+    (-60.0, 179.99, 30000.0, (-28.1, -12.0, 359.99)),  # psi just short of 360, the longitude at the date line
+    (0.0, -179.95, 10000.0, (5.0, 2.6, 0.001)),
+    (89.5, 10.0, 5000.0, (30.0, 80.0, 181.0)),
+])
+def test_the_attitude_air_data_are_the_states_euler_angles_from_the_geodetic_ned(lat, lon, alt, euler_deg):
+    """What a control law reads (derivc.airmass with attitude_air): the
+    Euler angles, latitude, longitude and height the state was made from,
+    as JSBSim keeps them (psi in [0, 360) deg, longitude in (-180, 180]),
+    to 1e-12 rad and 1e-8 ft (the spacing of a double at the Earth radius,
+    as test_initial_state_round_trip)."""
+    p = params(WGS84)._replace(attitude_air=1)
+    euler = tuple(math.radians(a) for a in euler_deg)
+    x = conversions.initial_state(math.radians(lat), math.radians(lon), alt, euler, "ned", (300.0, 200.0, -10.0), "ecef", (0.0, 0.0, 0.0),
+                                  WGS84, p)
+    x[S.LON] += 2.0 * math.pi  # an unwrapped longitude state (TP section 14) reads wrapped
+    air = derivc.AirData(*derivc.airmass(x, p.constants())[0])
+    assert abs(air.phi_rad - euler[0]) < 1e-12 and abs(air.theta_rad - euler[1]) < 1e-12
+    assert abs(air.psi_rad - euler[2] % (2.0 * math.pi)) < 1e-12
+    assert abs(air.lat_gd_rad - math.radians(lat)) < 1e-12 and abs(air.lon_rad - math.radians(lon)) < 1e-12
+    assert abs(air.alt_gd_ft - alt) < 1e-8
+    assert derivc.AirData._fields[N_AIR_PLAIN:] == ("phi_rad", "theta_rad", "psi_rad", "lat_gd_rad", "lon_rad", "alt_gd_ft")
+    plain = derivc.AirData(*derivc.airmass(x, params(WGS84).constants())[0])
+    assert math.isnan(plain.phi_rad) and math.isnan(plain.alt_gd_ft)  # not asked for: not computed
+    assert plain[:14] == air[:14]  # and nothing else changes

@@ -26,8 +26,8 @@ from harness.pipeline import fly_cases
 pytestmark = pytest.mark.jsbsim
 
 ROOT = Path(__file__).resolve().parent.parent
-CASES = tuple(range(1, 13))
-F16 = (11, 12)  # the trimmed F-16 of aircraft/f16 (harness import-daveml)
+CASES = (*range(1, 13), "13p1", "13p2")
+F16 = (11, 12, "13p1", "13p2")  # the trimmed F-16 of aircraft/f16 (harness import-daveml); 13.x with its autopilot on
 
 _GAS = ("the harness's US 1976 atmosphere uses JSBSim 1.3's gas constant (R* / M_air = 8314.32 / 28.9645, harness.models.atmosphere), "
         "so that afrc and jsbsim share one atmosphere; at 30,000 ft at t = 0, with the temperature of SIMs 05/06 to 1e-10 relative, "
@@ -42,6 +42,11 @@ OUTSIDE = {  # (case, engine, quantity) -> (lowest, highest band_ratio measured,
     (3, "jsbsim", "euler_deg_Yaw"): (1.1, 1.4, _RECT_EULER + "; the damped brick: 0.034 deg against a spread of 0.028"),
     (3, "jsbsim", "velocity_ned_fps_D"): (1.1, 1.4, _RECT_EULER + "; the attitude error reaches the translation through the damping: "
                                           "2.7e-7 ft/s against a spread of 2.2e-7"),
+    **{("13p2", e, "density_slug_ft3"): (1.3, 1.6, "the band's density spread is 5.1e-9 slug/ft^3 and the harness's US 1976 "
+                                          "(JSBSim's gas constant) is 5.1e-9 and 9.6e-9 slug/ft^3 (2.9e-6, 5.5e-6 relative) below SIMs 05 "
+                                          "and 04 already at t = 0, at the same 10,013 ft: the atmosphere, not the flight") for e in ("afrc", "jsbsim")},
+    ("13p2", "jsbsim", "rates_deg_s_Roll"): (1.0, 1.2, "JSBSim's first-order rect-Euler rates in the autopilot's response at "
+                                             "dt = 0.005 s: 2.5e-3 deg/s against a spread of 2.2e-3; afrc 0.21"),
     (9, "jsbsim", "euler_deg_Roll"): (5.0, 50.0, "round-off: the cannonball's roll is 0 and JSBSim's 30,000 rect-Euler quaternion steps "
                                       "leave 6e-13 deg (1e-14 rad, 50 ulp of a unit quaternion); the SIMs agree to 2.8e-14 deg"),
     (9, "jsbsim", "euler_deg_Yaw"): (3e3, 3e4, "rect-Euler truncation: the yaw of the eastward cannonball drifts 1.1e-9 deg in 30 s "
@@ -61,7 +66,7 @@ FAST = ("afrc", "jsbsim")
 @functools.cache
 def _all(engines: tuple | None) -> dict:
     """The cases flown once, in parallel (harness.pipeline.fly_cases)."""
-    paths = [str(ROOT / "cases" / f"nesc_atmos_{n:02d}.toml") for n in CASES]
+    paths = [str(ROOT / "cases" / (f"nesc_atmos_{n:02d}.toml" if isinstance(n, int) else f"nesc_atmos_{n}.toml")) for n in CASES]
     return dict(zip(CASES, fly_cases(paths, engines=list(engines) if engines else None)))
 
 
@@ -110,7 +115,7 @@ def test_the_euler_angles_and_rates_of_case_4_inside_the_band():
             assert result.metrics[f"{engine}-nesc"][q]["band_ratio"] <= 1.0, (engine, q)
 
 
-@pytest.mark.parametrize("number", F16)
+@pytest.mark.parametrize("number", (11, 12))
 def test_the_f16_flies_as_sim05_to_a_centimetre(number):
     """The F-16 converted from the NESC DAVE-ML, trimmed by the harness and
     flown 180 s by the TP's equations and by JSBSim, against SIM 05 (whose
@@ -128,7 +133,7 @@ def test_the_f16_flies_as_sim05_to_a_centimetre(number):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("number", CASES)
+@pytest.mark.parametrize("number", CASES[:12])  # 13.x fly without the reference (its DOP853 crawls through the control laws' limits)
 def test_afrc_against_the_reference(number):
     # Two formulations, one model: the difference is the afrc integrator's
     # truncation at dt = 0.001 s (the TP RK2; RK4 in cases 4 and 5).

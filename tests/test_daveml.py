@@ -26,8 +26,10 @@ ROOT = Path(__file__).resolve().parent.parent
 F16 = ROOT / "aircraft" / "f16"
 # The files, and what `harness import-daveml` was given (aircraft/f16/f16.xml's header):
 # the CG at 25 % MAC, the NESC cases' (CASES 11-16 set-up; the file's own default is 35).
-F16_FILES = ("F16_aero.dml", "F16_prop.dml", "F16_inertia.dml")
+F16_FILES = ("F16_aero.dml", "F16_prop.dml", "F16_inertia.dml", "F16_control.dml")
 F16_SETTINGS = {"vrsPositionOfCM": 25.0}
+# and the control laws' trim references made inputs (the cases set them to their own trim: cases/nesc_atmos_13p1.toml)
+F16_INPUTS = ("trimmedTheta", "trimmedAlpha")
 
 
 @pytest.fixture(scope="module")
@@ -58,8 +60,8 @@ def _assert_internal_values(shots, values):
 
 def test_every_check_case_of_the_f16_files_is_there(f16_models, f16_shots):
     """16 aerodynamic shots (9 outputs each) and 9 propulsion shots (6
-    outputs), as the files hold them; the inertia file has none."""
-    assert [len(m.shots) for m in f16_models] == [16, 9, 0]
+    outputs), as the files hold them; the inertia and control files have none."""
+    assert [len(m.shots) for m in f16_models] == [16, 9, 0, 0]
     assert sum(len(s.outputs) for s in f16_shots) == 16 * 9 + 9 * 6
     assert sum(len(s.internal) for s in f16_shots) > 16 * 40
 
@@ -103,7 +105,7 @@ def test_the_shipped_f16_is_the_converters_output(f16_models, f16_shots):
     """aircraft/f16/f16.xml and its checkdata.json are what the converter
     writes from aircraft/f16/daveml today: nothing edited by hand, nothing
     stale."""
-    assert (F16 / "f16.xml").read_text() == to_jsbsim(f16_models, "f16", F16_SETTINGS)
+    assert (F16 / "f16.xml").read_text() == to_jsbsim(f16_models, "f16", F16_SETTINGS, inputs=F16_INPUTS)
     assert checks.from_json((F16 / "checkdata.json").read_text()) == f16_shots
 
 
@@ -292,6 +294,30 @@ def test_a_setting_that_names_no_input_is_an_error(f16_models):
         to_jsbsim(f16_models, "x", {"totalMass": 600.0})
 
 
+def test_a_constant_made_an_input_is_declared_with_its_value(f16_models):
+    """--input turns a constant into a property a case sets, its
+    initialValue the default; a computed variable cannot be one."""
+    text = to_jsbsim(f16_models, "x", F16_SETTINGS, inputs=("trimmedTheta",))
+    assert '<property value="2.653813535191715">daveml/F16_control/input/trimmedTheta</property>' in text
+    assert "<property>daveml/F16_control/input/trimmedTheta</property>" in text
+    with pytest.raises(DaveMLError, match="'thetaCmd' is not a constant"):
+        to_jsbsim(f16_models, "x", F16_SETTINGS, inputs=("thetaCmd",))
+    with pytest.raises(DaveMLError, match="names no variable"):
+        to_jsbsim(f16_models, "x", F16_SETTINGS, inputs=("trimmedPhi",))
+
+
+def test_the_control_laws_feed_the_airframe_and_read_the_attitude(f16_models):
+    """Linked by AIAA name: F16_control's elevatorDeflection and
+    powerLeverAngle are the aerodynamics' and the propulsion's inputs; its
+    Euler angles, equivalent airspeed and altitude are bound to what JSBSim
+    and the engines supply."""
+    text = to_jsbsim(f16_models, "x", F16_SETTINGS)
+    assert '<function name="daveml/F16_aero/el">' in text and "<property>daveml/F16_control/el</property>" in text
+    assert "daveml/F16_aero/input/el" not in text and "daveml/F16_prop/input/PWR" not in text
+    for prop in ("attitude/phi-rad", "attitude/theta-rad", "attitude/psi-rad", "position/geod-alt-ft", "atmosphere/rho-slugs_ft3"):
+        assert f"<property>{prop}</property>" in text, prop
+
+
 def test_missing_mass_properties_are_an_error(f16_models):
     with pytest.raises(DaveMLError, match="no file gives 'totalMass'"):
         to_jsbsim(f16_models[:2], "x")
@@ -305,16 +331,17 @@ def test_missing_mass_properties_are_an_error(f16_models):
 def test_import_daveml_writes_the_file_its_sources_and_checks_and_passes_them(tmp_path):
     files = [str(F16 / "daveml" / f) for f in F16_FILES]
     proc = subprocess.run([sys.executable, "-m", "harness", "import-daveml", *files, "--name", "f16", "--set", "vrsPositionOfCM=25",
-                           "--root", str(tmp_path)], capture_output=True, text=True, cwd=tmp_path)
+                           "--input", "trimmedTheta", "--input", "trimmedAlpha", "--root", str(tmp_path)], capture_output=True, text=True, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     out = tmp_path / "aircraft" / "f16"
     assert (out / "f16.xml").read_text() == (F16 / "f16.xml").read_text()
     assert sorted(p.name for p in (out / "daveml").iterdir()) == sorted(F16_FILES)
     assert len(json.loads((out / "checkdata.json").read_text())) == 25
     rows = [line for line in proc.stdout.splitlines() if line.startswith("| F16_")]
-    checked = [r for r in rows if "F16_inertia" not in r]  # aero and prop, each by three evaluators
+    checked = [r for r in rows if "no checkData" not in r]  # aero and prop, each by three evaluators
     assert len(checked) == 6 and all(float(r.split("|")[6]) <= 1.0 for r in checked), proc.stdout
     assert "| F16_inertia.dml | 0 | 0 | - | - | - | no checkData in the file |" in rows
+    assert "| F16_control.dml | 0 | 0 | - | - | - | no checkData in the file |" in rows
 
 
 def test_import_daveml_refuses_a_bad_file_in_one_line(tmp_path):

@@ -201,3 +201,32 @@ def test_the_compiled_right_hand_side_is_the_python_one(name):
     for t, y in zip(times, reference.integrate(compiled, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft)):
         for dt in (0.0, 0.37 * case.dt_s):  # between breakpoints too
             np.testing.assert_array_equal(compiled.rhs(t + dt, y), python.rhs(t + dt, y))
+
+
+@pytest.mark.parametrize("lat, lon, alt, euler_deg", [
+    (36.0191666667, -75.6744444444, 10013.0, (0.0, 2.638914, 45.0)),
+    (-60.0, 179.99, 30000.0, (-28.1, -12.0, 359.99)),
+    (89.95, -45.0, 10000.0, (-28.0, 2.7, 90.0)),
+])
+def test_the_attitude_air_data_of_the_truth_are_the_states_euler_angles(lat, lon, alt, euler_deg):
+    """eci.frames with attitude_air: the Euler angles from the geodetic NED
+    frame, latitude, longitude and height the ECI state was made from (psi
+    in [0, 2 pi) as JSBSim's), to 1e-12 rad and 1e-8 ft."""
+    import math
+
+    from harness.engines import eci
+    from harness.models import geodesy, rotations
+
+    pl = planet.preset("wgs84")
+    lat_r, lon_r = math.radians(lat), math.radians(lon)
+    euler = tuple(math.radians(a) for a in euler_deg)
+    T_ecef2b = rotations.dcm_from_euler(*euler) @ rotations.T_ecef2ned(lat_r, lon_r)
+    y0 = reference.initial_state(geodesy.geodetic_to_ecef(lat_r, lon_r, alt, pl), T_ecef2b.T @ np.array([500.0, 0.0, 0.0]), T_ecef2b,
+                                 np.zeros(3), pl)
+    c = eci.constants(pl, "J2", 1.0, np.eye(3), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), None, True)
+    air = eci.frames(0.0, y0, c)[0]
+    phi, theta, psi, lat_gd, lon_out, alt_gd = air[14:]
+    assert abs(phi - euler[0]) < 1e-12 and abs(theta - euler[1]) < 1e-12 and abs(psi - euler[2] % (2 * math.pi)) < 1e-12
+    assert abs(lat_gd - lat_r) < 1e-12 and abs(lon_out - lon_r) < 1e-12 and abs(alt_gd - alt) < 1e-8
+    plain = eci.frames(0.0, y0, c._replace(attitude_air=0))[0]
+    assert all(math.isnan(v) for v in plain[14:]) and plain[:14] == air[:14]

@@ -81,11 +81,18 @@ SETTINGS = {
     "fcs/spoiler-norm": (0.0, 0.25, 1.0),
     "fcs/thrust-lbs": (0.0, 1500.0, 4321.5),
     "fcs/trim-moment-norm": (0.5, -1.0),
-    # the F-16 converted from DAVE-ML (harness import-daveml): control positions beyond the tables too
-    "daveml/F16_aero/input/el": (0.0, -3.2, 12.0, -30.0, 24.0),
-    "daveml/F16_aero/input/ail": (0.0, 5.0, -21.5, 30.0),
-    "daveml/F16_aero/input/rdr": (0.0, -7.0, 30.0, -40.0),
-    "daveml/F16_prop/input/PWR": (0.0, 13.9, 50.0, 77.0, 100.0),
+    # the F-16 converted from DAVE-ML (harness import-daveml): its control laws'
+    # switches and commands, sticks beyond their limits too
+    "daveml/F16_control/input/sasOn": (0.0, 1.0, 1.0, 0.0, 1.0),
+    "daveml/F16_control/input/apOn": (0.0, 0.0, 1.0, 1.0),
+    "daveml/F16_control/input/longStk": (0.0, 0.3, -1.5, 0.8),
+    "daveml/F16_control/input/latStk": (0.0, -0.4, 1.2),
+    "daveml/F16_control/input/pedal": (0.0, 0.7, -0.2),
+    "daveml/F16_control/input/throttle": (0.0, 0.5, 1.3, 0.9),
+    "daveml/F16_control/input/keasCmd": (287.98, 300.0, 150.0),
+    "daveml/F16_control/input/altCmd": (10013.0, 30000.0, 500.0),
+    "daveml/F16_control/input/baseChiCmd": (45.0, -170.0, 179.0, 300.0),
+    "daveml/F16_control/input/latOffset": (0.0, 2000.0, -5000.0),
 }
 
 

@@ -54,14 +54,20 @@ HEADER = (
 )
 
 
-def published(source: Path, case: int) -> list[Path]:
+def _label(case) -> str:
+    """A case as the files name it: 1 -> "01", "13p1" as it is."""
+    return f"{int(case):02d}" if str(case).isdigit() else str(case)
+
+
+def published(source: Path, case) -> list[Path]:
     """The published files of `case`, ``Atmos_NN_<Name>/Atmos_NN_sim_KK.csv``."""
-    folders = sorted(p for p in source.glob(f"Atmos_{case:02d}_*") if p.is_dir())
+    label = _label(case)
+    folders = sorted(p for p in source.glob(f"Atmos_{label}_*") if p.is_dir())
     if len(folders) != 1:
-        raise SystemExit(f"case {case}: expected one folder Atmos_{case:02d}_* in {source}, found {[f.name for f in folders]}")
-    files = sorted(folders[0].glob(f"Atmos_{case:02d}_sim_[0-9][0-9].csv"))
+        raise SystemExit(f"case {case}: expected one folder Atmos_{label}_* in {source}, found {[f.name for f in folders]}")
+    files = sorted(folders[0].glob(f"Atmos_{label}_sim_[0-9][0-9].csv"))
     if not files:
-        raise SystemExit(f"case {case}: no Atmos_{case:02d}_sim_KK.csv in {folders[0]}")
+        raise SystemExit(f"case {case}: no Atmos_{label}_sim_KK.csv in {folders[0]}")
     return files
 
 
@@ -123,7 +129,7 @@ def write_manifest(out: Path, digests: dict[str, str], cases) -> None:
             if ln.strip() and not ln.startswith("#"):
                 digest, name = ln.split()
                 entries[name] = digest
-    named = tuple(f"Atmos_{c:02d}_" for c in cases)
+    named = tuple(f"Atmos_{_label(c)}_" for c in cases)
     entries = {name: d for name, d in entries.items() if not name.startswith(named)}
     entries.update(digests)
     path.write_text(header + "".join(f"{entries[name]}  {name}\n" for name in sorted(entries)))
@@ -133,17 +139,18 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("source", type=Path, help="folder of the published Atmos_NN_<Name> folders")
     parser.add_argument("out", type=Path, help="folder to write the .csv.gz files and SOURCE.sha256 into")
-    parser.add_argument("cases", type=int, nargs="*", default=list(ALL_CASES), help="NESC case numbers (default: 1..10)")
+    parser.add_argument("cases", nargs="*", default=list(ALL_CASES), help="NESC cases, as 1 or 13p1 (default: 1..10)")
     parser.add_argument("--whole", action="store_true", help="keep every grid row to the end of each file (the F-16 cases)")
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     digests = {}
-    for case in sorted(set(args.cases)):
+    cases = sorted(set(map(str, args.cases)), key=lambda c: (len(_label(c)), _label(c)))
+    for case in cases:
         for path in published(args.source, case):
             (args.out / (path.name + ".gz")).write_bytes(trim(path, args.whole))
             digests[path.relative_to(args.source).as_posix()] = hashlib.sha256(path.read_bytes()).hexdigest()
-    write_manifest(args.out, digests, sorted(set(args.cases)))
-    print(f"{len(digests)} files of cases {sorted(set(args.cases))} -> {args.out}")
+    write_manifest(args.out, digests, cases)
+    print(f"{len(digests)} files of cases {cases} -> {args.out}")
 
 
 if __name__ == "__main__":

@@ -5,18 +5,29 @@
     F16_aero.dml: F-16 Subsonic Aerodynamics Model (a la Garza), Mod P, 2013-10-21, sha256 82796577b989b5f3becb7d13430ff6c619b3ecd2e642a6427b743658fb177e51
     F16_prop.dml: F-16 propulsion model (a la Stevens & Lewis), Initial version, sha256 e5fd7772e5c05cdac666c94febbe4cb50139418b26045affd92dbd198f2215c6
     F16_inertia.dml: F-16 inertia model (a la Stevens & Lewis), Initial version, sha256 e11d4eba5b158d24db7034bd85682ad0b896dd2f3172f007ca3d6d6d4e693c4a
-  Inputs fixed: F16_inertia.CG_PCT_MAC = 25.0.
+    F16_control.dml: F-16 simple control system, Revision F, 2013-10-22, sha256 bca7789dde61b741de69f697ce8799ee666214d0e1fa203973523774fc3a969b
+  Inputs fixed: F16_inertia.CG_PCT_MAC = 25.0.  Constants made inputs: F16_control.trimmedAlpha, F16_control.trimmedTheta.
   Each DAVE-ML variable is the property daveml/<file>/<varID>; inputs a case sets:
-    daveml/F16_aero/input/el: elevatorDeflection
-    daveml/F16_aero/input/ail: aileronDeflection
-    daveml/F16_aero/input/rdr: rudderDeflection
-    daveml/F16_prop/input/PWR: powerLeverAngle
+    daveml/F16_control/input/apOn: autopilotOn_disc
+    daveml/F16_control/input/sasOn: stabilityAugmentationOn_disc
+    daveml/F16_control/input/trimmedAlpha: designAngleOfAttack
+    daveml/F16_control/input/altCmd: altitudeMslCommand
+    daveml/F16_control/input/trimmedTheta: designEulerAngle_Pitch
+    daveml/F16_control/input/keasCmd: equivalentAirspeedCommand
+    daveml/F16_control/input/longStk: pilotControl_long
+    daveml/F16_control/input/longStkTrim: trimmedPilotControl_long
+    daveml/F16_control/input/baseChiCmd: trueBaseCourseCommand
+    daveml/F16_control/input/latOffset: lateralDeviationError
+    daveml/F16_control/input/latStk: pilotControl_lat
+    daveml/F16_control/input/pedal: pilotControl_yaw
+    daveml/F16_control/input/throttle: pilotControl_throttle
+    daveml/F16_control/input/throttleTrim: trimmedPilotControl_throttle
   Do not edit: convert again (harness.daveml.jsbsim states the rules).
 -->
 <fdm_config name="f16" version="2.0" release="ALPHA">
   <fileheader>
     <author>harness import-daveml</author>
-    <description>F-16 Subsonic Aerodynamics Model (a la Garza), F-16 propulsion model (a la Stevens &amp; Lewis), F-16 inertia model (a la Stevens &amp; Lewis)</description>
+    <description>F-16 Subsonic Aerodynamics Model (a la Garza), F-16 propulsion model (a la Stevens &amp; Lewis), F-16 inertia model (a la Stevens &amp; Lewis), F-16 simple control system</description>
   </fileheader>
 
   <metrics>
@@ -75,10 +86,20 @@
   </external_reactions>
 
   <aerodynamics>
-    <property value="0.0">daveml/F16_aero/input/el</property>
-    <property value="0.0">daveml/F16_aero/input/ail</property>
-    <property value="0.0">daveml/F16_aero/input/rdr</property>
-    <property value="0.0">daveml/F16_prop/input/PWR</property>
+    <property value="0.0">daveml/F16_control/input/apOn</property>
+    <property value="0.0">daveml/F16_control/input/sasOn</property>
+    <property value="2.653813535191715">daveml/F16_control/input/trimmedAlpha</property>
+    <property value="0.0">daveml/F16_control/input/altCmd</property>
+    <property value="2.653813535191715">daveml/F16_control/input/trimmedTheta</property>
+    <property value="0.0">daveml/F16_control/input/keasCmd</property>
+    <property value="0.0">daveml/F16_control/input/longStk</property>
+    <property value="0.1296382327486013">daveml/F16_control/input/longStkTrim</property>
+    <property value="0.0">daveml/F16_control/input/baseChiCmd</property>
+    <property value="0.0">daveml/F16_control/input/latOffset</property>
+    <property value="0.0">daveml/F16_control/input/latStk</property>
+    <property value="0.0">daveml/F16_control/input/pedal</property>
+    <property value="0.0">daveml/F16_control/input/throttle</property>
+    <property value="0.1390191130965607">daveml/F16_control/input/throttleTrim</property>
     <function name="daveml/F16_aero/vt">
       <description>trueAirspeed [ft_s]</description>
       <max><value>0.1</value><property>velocities/vt-fps</property></max>
@@ -103,17 +124,297 @@
       <description>bodyAngularRate_Yaw [rad_s]</description>
       <property>velocities/r-aero-rad_sec</property>
     </function>
+    <function name="daveml/F16_control/apOn">
+      <description>autopilotOn_disc [nd]</description>
+      <property>daveml/F16_control/input/apOn</property>
+    </function>
+    <function name="daveml/F16_control/sasOn">
+      <description>stabilityAugmentationOn_disc [nd]</description>
+      <property>daveml/F16_control/input/sasOn</property>
+    </function>
+    <function name="daveml/F16_control/fsasOn">
+      <description>forceStabAugOn_disc [nd]</description>
+      <sum><property>daveml/F16_control/sasOn</property><property>daveml/F16_control/apOn</property></sum>
+    </function>
+    <function name="daveml/F16_control/alpha">
+      <description>angleOfAttack [deg]</description>
+      <property>aero/alpha-deg</property>
+    </function>
+    <function name="daveml/F16_control/trimmedAlpha">
+      <description>designAngleOfAttack [deg]</description>
+      <property>daveml/F16_control/input/trimmedAlpha</property>
+    </function>
+    <function name="daveml/F16_control/deltaAlpha">
+      <description>disturbedAngleOfAttack [deg]</description>
+      <difference><property>daveml/F16_control/alpha</property><property>daveml/F16_control/trimmedAlpha</property></difference>
+    </function>
+    <function name="daveml/F16_control/theta">
+      <description>eulerAngle_Pitch [deg]</description>
+      <todegrees><property>attitude/theta-rad</property></todegrees>
+    </function>
+    <function name="daveml/F16_control/altCmd">
+      <description>altitudeMslCommand [ft]</description>
+      <property>daveml/F16_control/input/altCmd</property>
+    </function>
+    <function name="daveml/F16_control/altMsl">
+      <description>altitudeMsl [ft]</description>
+      <property>position/geod-alt-ft</property>
+    </function>
+    <function name="daveml/F16_control/altErr">
+      <description>autopilotAltitudeError [ft]</description>
+      <difference><property>daveml/F16_control/altMsl</property><property>daveml/F16_control/altCmd</property></difference>
+    </function>
+    <function name="daveml/F16_control/thetaCmdAltErrGain">
+      <description>autopilotAltErrorFeedbackGain [deg_ft]</description>
+      <value>-0.05</value>
+    </function>
+    <function name="daveml/F16_control/deltaThetaCmd">
+      <description>autopilotDeltaPitchCmd [deg]</description>
+      <min><value>5.0</value><max><value>-5.0</value><product><property>daveml/F16_control/altErr</property><property>daveml/F16_control/thetaCmdAltErrGain</property></product></max></min>
+    </function>
+    <function name="daveml/F16_control/trimmedTheta">
+      <description>designEulerAngle_Pitch [deg]</description>
+      <property>daveml/F16_control/input/trimmedTheta</property>
+    </function>
+    <function name="daveml/F16_control/thetaCmd">
+      <description>autopilotPitchCmd [deg]</description>
+      <sum><property>daveml/F16_control/deltaThetaCmd</property><property>daveml/F16_control/trimmedTheta</property></sum>
+    </function>
+    <function name="daveml/F16_control/thetaCmdSw">
+      <description>switchedThetaCmd [deg]</description>
+      <ifthen><gt><property>daveml/F16_control/apOn</property><value>0.5</value></gt><property>daveml/F16_control/thetaCmd</property><property>daveml/F16_control/trimmedTheta</property></ifthen>
+    </function>
+    <function name="daveml/F16_control/deltaTheta">
+      <description>disturbedEulerAngle_pitch [deg]</description>
+      <difference><property>daveml/F16_control/theta</property><property>daveml/F16_control/thetaCmdSw</property></difference>
+    </function>
+    <function name="daveml/F16_control/Vequiv">
+      <description>equivalentAirspeed [nmi_h]</description>
+      <product><property>velocities/vt-fps</property><sqrt><quotient><property>atmosphere/rho-slugs_ft3</property><value>0.0023768924</value></quotient></sqrt><value>0.5924838012958964</value></product>
+    </function>
+    <function name="daveml/F16_control/keasCmd">
+      <description>equivalentAirspeedCommand [nmi_h]</description>
+      <property>daveml/F16_control/input/keasCmd</property>
+    </function>
+    <function name="daveml/F16_control/trimmedKEAS">
+      <description>designEquivalentAirspeed [nim_h]</description>
+      <value>287.8088596053291</value>
+    </function>
+    <function name="daveml/F16_control/keasCmdSw">
+      <description>switchedKEAScmd [nmi_h]</description>
+      <ifthen><gt><property>daveml/F16_control/apOn</property><value>0.5</value></gt><property>daveml/F16_control/keasCmd</property><property>daveml/F16_control/trimmedKEAS</property></ifthen>
+    </function>
+    <function name="daveml/F16_control/deltaVequiv">
+      <description>disturbedEquivalentAirspeed [nmi_h]</description>
+      <difference><property>daveml/F16_control/Vequiv</property><property>daveml/F16_control/keasCmdSw</property></difference>
+    </function>
+    <function name="daveml/F16_control/longLQR11">
+      <description>longLQR_gain_matrix_11 [h_nmi]</description>
+      <value>-0.063009074230494</value>
+    </function>
+    <function name="daveml/F16_control/longLQR12">
+      <description>longLQR_gain_matrix_12 [_deg]</description>
+      <value>0.113230403179271</value>
+    </function>
+    <function name="daveml/F16_control/longLQR13">
+      <description>longLQR_gain_matrix_13 [s_r]</description>
+      <value>10.113432224566077</value>
+    </function>
+    <function name="daveml/F16_control/longLQR14">
+      <description>longLQR_gain_matrix_14 [_deg]</description>
+      <value>3.154983341632913</value>
+    </function>
+    <function name="daveml/F16_control/qb">
+      <description>bodyAngularRate_Pitch [rad_s]</description>
+      <property>velocities/q-aero-rad_sec</property>
+    </function>
+    <function name="daveml/F16_control/longLQR">
+      <description>deltaLongLQR [frac]</description>
+      <product><value>-1.0</value><sum><product><property>daveml/F16_control/longLQR11</property><property>daveml/F16_control/deltaVequiv</property></product><product><property>daveml/F16_control/longLQR12</property><property>daveml/F16_control/deltaAlpha</property></product><product><property>daveml/F16_control/longLQR13</property><property>daveml/F16_control/qb</property></product><product><property>daveml/F16_control/longLQR14</property><property>daveml/F16_control/deltaTheta</property></product></sum></product>
+    </function>
+    <function name="daveml/F16_control/longLQRsw">
+      <description>switchedDeltaLongLQR [frac]</description>
+      <ifthen><gt><property>daveml/F16_control/fsasOn</property><value>0.5</value></gt><property>daveml/F16_control/longLQR</property><value>0.0</value></ifthen>
+    </function>
+    <function name="daveml/F16_control/longStk">
+      <description>pilotControl_long [frac]</description>
+      <min><value>1.0</value><max><value>-1.0</value><property>daveml/F16_control/input/longStk</property></max></min>
+    </function>
+    <function name="daveml/F16_control/longStkSw">
+      <description>switchedPilotControl_long [frac]</description>
+      <ifthen><lt><property>daveml/F16_control/apOn</property><value>0.5</value></lt><property>daveml/F16_control/longStk</property><value>0.0</value></ifthen>
+    </function>
+    <function name="daveml/F16_control/longStkTrim">
+      <description>trimmedPilotControl_long [frac]</description>
+      <property>daveml/F16_control/input/longStkTrim</property>
+    </function>
+    <function name="daveml/F16_control/totLongStk">
+      <description>totalLongCmd [frac]</description>
+      <min><value>1.0</value><max><value>-1.0</value><sum><property>daveml/F16_control/longStkTrim</property><property>daveml/F16_control/longStkSw</property><property>daveml/F16_control/longLQRsw</property></sum></max></min>
+    </function>
+    <function name="daveml/F16_control/el">
+      <description>elevatorDeflection [deg] (output)</description>
+      <product><value>-25.0</value><property>daveml/F16_control/totLongStk</property></product>
+    </function>
     <function name="daveml/F16_aero/el">
       <description>elevatorDeflection [deg]</description>
-      <property>daveml/F16_aero/input/el</property>
+      <property>daveml/F16_control/el</property>
+    </function>
+    <function name="daveml/F16_control/beta">
+      <description>angleOfSideslip [deg]</description>
+      <property>aero/beta-deg</property>
+    </function>
+    <function name="daveml/F16_control/phi">
+      <description>eulerAngle_Roll [deg]</description>
+      <todegrees><property>attitude/phi-rad</property></todegrees>
+    </function>
+    <function name="daveml/F16_control/baseChiCmd">
+      <description>trueBaseCourseCommand [deg]</description>
+      <property>daveml/F16_control/input/baseChiCmd</property>
+    </function>
+    <function name="daveml/F16_control/chiCmdYErrGain">
+      <description>autopilotLatOffsetErrorFeedbackGain [deg_ft]</description>
+      <value>-0.01</value>
+    </function>
+    <function name="daveml/F16_control/latOffset">
+      <description>lateralDeviationError [ft]</description>
+      <property>daveml/F16_control/input/latOffset</property>
+    </function>
+    <function name="daveml/F16_control/deltaChiCmd">
+      <description>autopilotCourseCorrection [deg]</description>
+      <min><value>30.0</value><max><value>-30.0</value><product><property>daveml/F16_control/chiCmdYErrGain</property><property>daveml/F16_control/latOffset</property></product></max></min>
+    </function>
+    <function name="daveml/F16_control/chiCmd">
+      <description>autopilotCourseCommand [deg]</description>
+      <sum><property>daveml/F16_control/deltaChiCmd</property><property>daveml/F16_control/baseChiCmd</property></sum>
+    </function>
+    <function name="daveml/F16_control/psi">
+      <description>eulerAngle_Yaw [deg]</description>
+      <todegrees><property>attitude/psi-rad</property></todegrees>
+    </function>
+    <function name="daveml/F16_control/chiEst">
+      <description>trackAngleEst [deg]</description>
+      <sum><property>daveml/F16_control/beta</property><property>daveml/F16_control/psi</property></sum>
+    </function>
+    <function name="daveml/F16_control/chiErrUnwrapped">
+      <description>autopilotTrackError [deg]</description>
+      <difference><property>daveml/F16_control/chiEst</property><property>daveml/F16_control/chiCmd</property></difference>
+    </function>
+    <function name="daveml/F16_control/chiErr">
+      <description>autopilotTrackErrorWrapped [deg]</description>
+      <ifthen><gt><abs><property>daveml/F16_control/chiErrUnwrapped</property></abs><value>180.0</value></gt><ifthen><gt><property>daveml/F16_control/chiErrUnwrapped</property><value>0.0</value></gt><difference><property>daveml/F16_control/chiErrUnwrapped</property><value>360.0</value></difference><sum><property>daveml/F16_control/chiErrUnwrapped</property><value>360.0</value></sum></ifthen><property>daveml/F16_control/chiErrUnwrapped</property></ifthen>
+    </function>
+    <function name="daveml/F16_control/phiCmdChiErrGain">
+      <description>autopilotTrackErrorFeedbackGain [deg_deg]</description>
+      <value>-10.0</value>
+    </function>
+    <function name="daveml/F16_control/phiCmd">
+      <description>autopilotCommandedBankAngle [deg]</description>
+      <min><value>30.0</value><max><value>-30.0</value><product><property>daveml/F16_control/phiCmdChiErrGain</property><property>daveml/F16_control/chiErr</property></product></max></min>
+    </function>
+    <function name="daveml/F16_control/phiCmdSw">
+      <description>switchedPhiCmd [deg]</description>
+      <ifthen><gt><property>daveml/F16_control/apOn</property><value>0.5</value></gt><property>daveml/F16_control/phiCmd</property><value>0.0</value></ifthen>
+    </function>
+    <function name="daveml/F16_control/deltaPhi">
+      <description>disturbedEulerAngle_roll [deg]</description>
+      <difference><property>daveml/F16_control/phi</property><property>daveml/F16_control/phiCmdSw</property></difference>
+    </function>
+    <function name="daveml/F16_control/latdLQR11">
+      <description>latdLQR_gain_matrix_11 [_deg]</description>
+      <value>3.07804394151577</value>
+    </function>
+    <function name="daveml/F16_control/latdLQR12">
+      <description>latdLQR_gain_matrix_12 [_deg]</description>
+      <value>0.032365863044163</value>
+    </function>
+    <function name="daveml/F16_control/latdLQR13">
+      <description>latdLQR_gain_matrix_13 [s_r]</description>
+      <value>4.557858908828332</value>
+    </function>
+    <function name="daveml/F16_control/latdLQR14">
+      <description>latdLQR_gain_matrix_14 [s_r]</description>
+      <value>0.589443156647647</value>
+    </function>
+    <function name="daveml/F16_control/pb">
+      <description>bodyAngularRate_Roll [rad_s]</description>
+      <property>velocities/p-aero-rad_sec</property>
+    </function>
+    <function name="daveml/F16_control/rb">
+      <description>bodyAngularRate_Yaw [rad_s]</description>
+      <property>velocities/r-aero-rad_sec</property>
+    </function>
+    <function name="daveml/F16_control/latLQR">
+      <description>deltaLatLQR [frac]</description>
+      <product><value>-1.0</value><sum><product><property>daveml/F16_control/latdLQR11</property><property>daveml/F16_control/deltaPhi</property></product><product><property>daveml/F16_control/latdLQR12</property><property>daveml/F16_control/beta</property></product><product><property>daveml/F16_control/latdLQR13</property><property>daveml/F16_control/pb</property></product><product><property>daveml/F16_control/latdLQR14</property><property>daveml/F16_control/rb</property></product></sum></product>
+    </function>
+    <function name="daveml/F16_control/latLQRsw">
+      <description>switchedDeltaLatLQR [frac]</description>
+      <ifthen><gt><property>daveml/F16_control/fsasOn</property><value>0.5</value></gt><property>daveml/F16_control/latLQR</property><value>0.0</value></ifthen>
+    </function>
+    <function name="daveml/F16_control/latStk">
+      <description>pilotControl_lat [frac]</description>
+      <min><value>1.0</value><max><value>-1.0</value><property>daveml/F16_control/input/latStk</property></max></min>
+    </function>
+    <function name="daveml/F16_control/latStkSw">
+      <description>switchedPilotControl_lat [frac]</description>
+      <ifthen><lt><property>daveml/F16_control/apOn</property><value>0.5</value></lt><property>daveml/F16_control/latStk</property><value>0.0</value></ifthen>
+    </function>
+    <function name="daveml/F16_control/totLatStk">
+      <description>totalLatCmd [frac]</description>
+      <min><value>1.0</value><max><value>-1.0</value><sum><property>daveml/F16_control/latStkSw</property><property>daveml/F16_control/latLQRsw</property></sum></max></min>
+    </function>
+    <function name="daveml/F16_control/ail">
+      <description>aileronDeflection [deg] (output)</description>
+      <product><value>-21.5</value><property>daveml/F16_control/totLatStk</property></product>
     </function>
     <function name="daveml/F16_aero/ail">
       <description>aileronDeflection [deg]</description>
-      <property>daveml/F16_aero/input/ail</property>
+      <property>daveml/F16_control/ail</property>
+    </function>
+    <function name="daveml/F16_control/latdLQR21">
+      <description>latdLQR_gain_matrix_21 [_deg]</description>
+      <value>-0.70581745275452</value>
+    </function>
+    <function name="daveml/F16_control/latdLQR22">
+      <description>latdLQR_gain_matrix_22 [_deg]</description>
+      <value>-0.256362860634868</value>
+    </function>
+    <function name="daveml/F16_control/latdLQR23">
+      <description>latdLQR_gain_matrix_23 [s_r]</description>
+      <value>-1.073666149713151</value>
+    </function>
+    <function name="daveml/F16_control/latdLQR24">
+      <description>latdLQR_gain_matrix_24 [s_r]</description>
+      <value>0.822114635953878</value>
+    </function>
+    <function name="daveml/F16_control/dirLQR">
+      <description>deltaDirLQR [frac]</description>
+      <product><value>-1.0</value><sum><product><property>daveml/F16_control/latdLQR21</property><property>daveml/F16_control/deltaPhi</property></product><product><property>daveml/F16_control/latdLQR22</property><property>daveml/F16_control/beta</property></product><product><property>daveml/F16_control/latdLQR23</property><property>daveml/F16_control/pb</property></product><product><property>daveml/F16_control/latdLQR24</property><property>daveml/F16_control/rb</property></product></sum></product>
+    </function>
+    <function name="daveml/F16_control/dirLQRsw">
+      <description>switchedDeltaDirLQR [frac]</description>
+      <ifthen><gt><property>daveml/F16_control/fsasOn</property><value>0.5</value></gt><property>daveml/F16_control/dirLQR</property><value>0.0</value></ifthen>
+    </function>
+    <function name="daveml/F16_control/pedal">
+      <description>pilotControl_yaw [frac]</description>
+      <min><value>1.0</value><max><value>-1.0</value><property>daveml/F16_control/input/pedal</property></max></min>
+    </function>
+    <function name="daveml/F16_control/pedalSw">
+      <description>switchedPilotControl_yaw [frac]</description>
+      <ifthen><lt><property>daveml/F16_control/apOn</property><value>0.5</value></lt><property>daveml/F16_control/pedal</property><value>0.0</value></ifthen>
+    </function>
+    <function name="daveml/F16_control/totPedal">
+      <description>totalDirCmd [frac]</description>
+      <min><value>1.0</value><max><value>-1.0</value><sum><property>daveml/F16_control/pedalSw</property><property>daveml/F16_control/dirLQRsw</property></sum></max></min>
+    </function>
+    <function name="daveml/F16_control/rdr">
+      <description>rudderDeflection [deg] (output)</description>
+      <sum><product><value>-30.0</value><property>daveml/F16_control/totPedal</property></product><product><value>0.008</value><property>daveml/F16_control/ail</property></product></sum>
     </function>
     <function name="daveml/F16_aero/rdr">
       <description>rudderDeflection [deg]</description>
-      <property>daveml/F16_aero/input/rdr</property>
+      <property>daveml/F16_control/rdr</property>
     </function>
     <function name="daveml/F16_aero/rtd">
       <description>rtd [deg_rad]</description>
@@ -539,13 +840,57 @@
       <description>aeroBodyMomentCoefficient_Yaw [nd] (output)</description>
       <sum><property>daveml/F16_aero/cn1</property><product><property>daveml/F16_aero/b2v</property><sum><product><property>daveml/F16_aero/cnp</property><property>daveml/F16_aero/p</property></product><product><property>daveml/F16_aero/cnr</property><property>daveml/F16_aero/r</property></product></sum></product></sum>
     </function>
+    <function name="daveml/F16_control/longLQR21">
+      <description>longLQR_gain_matrix_21 [h_nmi]</description>
+      <value>0.997260602961658</value>
+    </function>
+    <function name="daveml/F16_control/longLQR22">
+      <description>longLQR_gain_matrix_22 [_deg]</description>
+      <value>-0.025467711176391</value>
+    </function>
+    <function name="daveml/F16_control/longLQR23">
+      <description>longLQR_gain_matrix_23 [s_r]</description>
+      <value>1.213308488207827</value>
+    </function>
+    <function name="daveml/F16_control/longLQR24">
+      <description>longLQR_gain_matrix_24 [_deg]</description>
+      <value>0.208744369535208</value>
+    </function>
+    <function name="daveml/F16_control/throttleLQR">
+      <description>deltaThrottleLQR [frac]</description>
+      <product><value>-1.0</value><sum><product><property>daveml/F16_control/longLQR21</property><property>daveml/F16_control/deltaVequiv</property></product><product><property>daveml/F16_control/longLQR22</property><property>daveml/F16_control/deltaAlpha</property></product><product><property>daveml/F16_control/longLQR23</property><property>daveml/F16_control/qb</property></product><product><property>daveml/F16_control/longLQR24</property><property>daveml/F16_control/deltaTheta</property></product></sum></product>
+    </function>
+    <function name="daveml/F16_control/throttleLQRsw">
+      <description>switchedDeltaThrottleLQR [frac]</description>
+      <ifthen><gt><property>daveml/F16_control/fsasOn</property><value>0.5</value></gt><property>daveml/F16_control/throttleLQR</property><value>0.0</value></ifthen>
+    </function>
+    <function name="daveml/F16_control/throttle">
+      <description>pilotControl_throttle [frac]</description>
+      <min><value>1.0</value><max><value>0.0</value><property>daveml/F16_control/input/throttle</property></max></min>
+    </function>
+    <function name="daveml/F16_control/throttleSw">
+      <description>switchedPilotControl_throttle [frac]</description>
+      <ifthen><lt><property>daveml/F16_control/apOn</property><value>0.5</value></lt><property>daveml/F16_control/throttle</property><value>0.0</value></ifthen>
+    </function>
+    <function name="daveml/F16_control/throttleTrim">
+      <description>trimmedPilotControl_throttle [frac]</description>
+      <property>daveml/F16_control/input/throttleTrim</property>
+    </function>
+    <function name="daveml/F16_control/totThrottle">
+      <description>totalThrottle [frac]</description>
+      <min><value>1.0</value><max><value>0.0</value><sum><property>daveml/F16_control/throttleTrim</property><property>daveml/F16_control/throttleSw</property><property>daveml/F16_control/throttleLQRsw</property></sum></max></min>
+    </function>
+    <function name="daveml/F16_control/PWR">
+      <description>powerLeverAngle [pct] (output)</description>
+      <product><value>100.0</value><property>daveml/F16_control/totThrottle</property></product>
+    </function>
     <function name="daveml/F16_prop/PWR">
       <description>powerLeverAngle [pct]</description>
-      <property>daveml/F16_prop/input/PWR</property>
+      <property>daveml/F16_control/PWR</property>
     </function>
     <function name="daveml/F16_prop/ALT">
       <description>altitudeMSL [ft]</description>
-      <property>position/h-sl-ft</property>
+      <property>position/geod-alt-ft</property>
     </function>
     <function name="daveml/F16_prop/RMACH">
       <description>mach [nd]</description>

@@ -14,7 +14,7 @@ from harness.models import geodesy, rotations
 from harness.afrc import state as S
 from harness.afrc.derivc import Constants, Params, airmass, h_dot, rates
 from harness.jit import njit
-from harness.models.air_data import AirData
+from harness.models.air_data import N_AIR, AirData
 from harness.models.planet import Planet
 from harness.models.rotations import euler_from_quat_scalar, local_level_scalar, mat_t_vec, rot_z_scalar
 
@@ -102,7 +102,7 @@ def _physical_states(X, c: Constants):
     """`physical_states`, a row at a time, with T_ecef2b as its two factors."""
     n = X.shape[0]
     r_ecef, v_eci, v_rel, g_ecef = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
-    T_lv2b, T_ecef2lv, earth_angle, air, hdot, euler_dot = np.empty((n, 3, 3)), np.empty((n, 3, 3)), np.empty(n), np.empty((n, 14)), np.empty(n), np.empty((n, 3))
+    T_lv2b, T_ecef2lv, earth_angle, air, hdot, euler_dot = np.empty((n, 3, 3)), np.empty((n, 3, 3)), np.empty(n), np.empty((n, N_AIR)), np.empty(n), np.empty((n, 3))
     for i in range(n):
         x = X[i]
         a, geometry = airmass(x, c)
@@ -120,7 +120,7 @@ def _physical_states(X, c: Constants):
             r_ecef[i, j], v_eci[i, j], v_rel[i, j], g_ecef[i, j] = r[j], v_i[j], v_earth[j], g[j]
             for k in range(3):
                 T_lv2b[i, j, k], T_ecef2lv[i, j, k] = D[j][k], L[j][k]
-        for k in range(14):
+        for k in range(N_AIR):
             air[i, k] = a[k]
         earth_angle[i] = angle
         hdot[i] = h_dot(xdot[S.DR], geometry, c)

@@ -23,6 +23,7 @@ from typing import NamedTuple
 import numpy as np
 
 from harness.models.atmosphere import us1976
+from harness.models.attitude import euler_321_wrapped, wrap_pi
 from harness.models.geodesy import tp_geodetic_scalar
 from harness.models.gravity import gravity_lv_jsbsim, gravity_lv_kernel
 from harness.models.rotations import dcm_from_quat_scalar, mat_t_vec, mat_vec
@@ -55,6 +56,7 @@ class Params(NamedTuple):
     atmosphere_geodetic: int = 0  # 1: the atmosphere at the geodetic height, not the TP's h
     wind_geocentric: int = 0  # 1: the NED wind taken as lv components (the TP's simplification)
     hold_dt_s: float = 0.0  # > 0: the force model sees the time of the last multiple of it (held inputs)
+    attitude_air: int = 0  # 1: the air data carry the attitude and place (a closed-loop vehicle reads them)
 
     def constants(self) -> "Constants":
         """As the compiled kernel takes them: zonal a float array, the wind
@@ -129,7 +131,19 @@ def airmass(x, c: Constants):
     # held inputs: the force model's clock stops at the last multiple of
     # hold_dt_s (1e-6 of a step absorbs the round-off of the summed time)
     t_forces = c.hold_dt_s * math.floor(t / c.hold_dt_s + 1e-6) if c.hold_dt_s > 0.0 else t
-    air = (t_forces, qbar, alpha, beta, vt, mach, pb - we_b[0], qb - we_b[1], rb - we_b[2], rho, h_ft, temperature, pressure, sound)
+    phi = theta = psi = lat_gd = lon = alt_gd = math.nan
+    if c.attitude_air:
+        # the attitude relative to the geodetic NED frame (harness.models.attitude):
+        # [D] after NED -> lv, a rotation about east by lat_gd - lambda (rotations.T_ned2lv)
+        lat_gd, alt_gd, _ = tp_geodetic_scalar(r_ft, lam, c.semimajor_ft, c.semiminor_ft)
+        cd, sd = math.cos(lat_gd - lam), math.sin(lat_gd - lam)
+        T = ((D[0][0] * cd + D[0][2] * sd, D[0][1], D[0][2] * cd - D[0][0] * sd),
+             (D[1][0] * cd + D[1][2] * sd, D[1][1], D[1][2] * cd - D[1][0] * sd),
+             (D[2][0] * cd + D[2][2] * sd, D[2][1], D[2][2] * cd - D[2][0] * sd))
+        phi, theta, psi = euler_321_wrapped(T)
+        lon = wrap_pi(x[13])  # the state's longitude, S.LON
+    air = (t_forces, qbar, alpha, beta, vt, mach, pb - we_b[0], qb - we_b[1], rb - we_b[2], rho, h_ft, temperature, pressure, sound,
+           phi, theta, psi, lat_gd, lon, alt_gd)
     return air, (r_ft, r_local, cos_lam, sin_lam, u_h, cos_psih, sin_psih, u_lv, v_lv, w_lv, D)
 
 

@@ -6,8 +6,9 @@ side read from the one aircraft file): ECEF position, Earth-relative
 velocity, ECEF->body attitude, inertial body rates, mass, CG, inertia, and
 the aerodynamic and external forces and moments.  Limits (the issue): 1e-6 ft,
 1e-9 ft/s, 1e-12 rad (and rad/s), 1e-9 relative.  In a trimmed case
-([trim]) JSBSim's own accelerations at t = 0 are held to the trim's
-targets too (harness.models.steady: LEVEL_LIMITS).  A case excuses a
+([trim]) JSBSim's own accelerations at t = 0 are held to the truth's of the
+case as flown too (zero when the trim is what flies; harness.models.steady:
+LEVEL_LIMITS).  A case excuses a
 quantity with a reason in its [identity] table.
 """
 
@@ -61,12 +62,13 @@ def check(case: Case, vehicle, afrc_frame, jsbsim_frame) -> list[dict]:
         ("external_moment", _relative(_vec(a, "external_bodyMoment_ftlbf_", _LMN), _vec(j, "external_bodyMoment_ftlbf_", _LMN), moment_ftlbf), 1e-9, "relative"),
     ]
     trimmed = case.trim is not None and bool(case.trim.solved)
-    if trimmed:  # JSBSim's own accelerations at t = 0 against the trim's targets (zero)
+    if trimmed:  # JSBSim's own accelerations at t = 0 against the truth's (zero where the trim is what flies)
         ini, acc = case.initial, info["accelerations"]
         residuals = steady.level_residuals_body(rotations.dcm_from_euler(*ini.euler_ned_rad), acc["uvw_fps"], acc["uvw_dot_fps2"],
                                                 acc["pqr_eb_rad_s"], acc["pqr_dot_ib_rad_s2"][1], ini.lat_gd_rad, ini.alt_gd_ft, case.planet)
-        rows += [(name, abs(float(r)), limit, unit)
-                 for name, r, limit, (_n, unit) in zip(TRIM_QUANTITIES, residuals, steady.LEVEL_LIMITS, steady.LEVEL_RESIDUALS)]
+        rows += [(name, abs(float(r) - truth), limit, unit)
+                 for name, r, (_n, truth, _u), limit, (_n2, unit) in zip(TRIM_QUANTITIES, residuals, case.trim.start, steady.LEVEL_LIMITS,
+                                                                        steady.LEVEL_RESIDUALS)]
     out = []
     for name, diff, limit, unit in rows:
         reason = case.identity.get(name)

@@ -81,6 +81,8 @@ def direct_values(models: list[Model], shots: list[CheckShot]) -> list[dict]:
 
 
 def _check_build(models: list[Model], name: str, settings: dict, folder: Path) -> Path:
+    """The check build: every input a property the check sets, the constants
+    the file's (no --input: a check case holds the file as it is)."""
     (folder / "aircraft" / name).mkdir(parents=True, exist_ok=True)
     (folder / "aircraft" / name / f"{name}.xml").write_text(to_jsbsim(models, name, settings, bind=False))
     return folder

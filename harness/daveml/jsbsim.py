@@ -8,12 +8,14 @@ harness refuses a read before its evaluation).  What feeds an input
 variable, in this order:
   - a value the user fixes (`settings`: the F-16's CG at 25 % MAC);
   - an output of another of the files with the same AIAA name (a control
-    law's elevatorDeflection into the aerodynamics);
+    law's elevatorDeflection into the aerodynamics), when `bind`;
   - the JSBSim property of a standard AIAA input (`BINDINGS`: trueAirspeed
     -> velocities/vt-fps, ...), when `bind` (the flying file);
   - otherwise a declared property `daveml/<file>/input/<varID>` holding its
     initialValue (0 without one): what a case sets (control positions) and
     what the check cases set directly (`bind=False`).
+A constant the user names (`inputs`, `--input`) becomes such a declared
+input too, its initialValue the default.
 An input's minValue/maxValue limit it (JSBSim <max>/<min>), as they limit
 every other variable.
 
@@ -46,21 +48,39 @@ from harness.daveml.evaluate import evaluate
 from harness.daveml.model import DaveMLError, Function, Model, references
 from harness.models.units import JSBSIM_LBS_PER_SLUG
 
-# Standard AIAA input (name, units) -> the JSBSim property an engine supplies
-# (harness.models.air_data.AIR_PROPERTIES, or one JSBSim derives from them).
-# The body rates are JSBSim's relative to the air mass (p-aero: relative to
-# the Earth in still air); S-119 leaves the reference frame to the model.
+# Standard AIAA input (name, units) -> what the engines supply for it: a
+# JSBSim property (harness.models.air_data.AIR_PROPERTIES, or one JSBSim
+# derives from them) or a function of them, as JSBSim XML.  The body rates
+# are JSBSim's relative to the air mass (p-aero: relative to the Earth in
+# still air); S-119 leaves the reference frame to the model.  The Euler
+# angles are JSBSim's, from the geodetic NED frame, psi in [0, 360) deg.
+# Altitude above mean sea level is the height above the WGS-84 ellipsoid
+# (position/geod-alt-ft), not the TP's h along the radius (position/h-sl-ft,
+# 0.05 ft more at 36 deg N, 10,000 ft): what the NESC data log as altitudeMsl_ft.
+_DEG = "<todegrees><property>{}</property></todegrees>"
+# Equivalent airspeed, kt: V_T sqrt(rho / rho_SL), rho_SL = 0.0023768924 slug/ft^3 (US 1976 at sea level,
+# 1.225 kg/m^3), 1 ft/s = 0.3048 * 3600 / 1852 kt (international nautical mile): simupy-flight's reading of
+# the F-16 control laws' "Vequiv" (CASES_11_17 section 3)
+_KEAS = ("<product><property>velocities/vt-fps</property><sqrt><quotient><property>atmosphere/rho-slugs_ft3</property>"
+         "<value>0.0023768924</value></quotient></sqrt><value>0.5924838012958964</value></product>")
 BINDINGS = {
-    ("trueAirspeed", "ft_s"): "velocities/vt-fps",
-    ("angleOfAttack", "deg"): "aero/alpha-deg",
-    ("angleOfAttack", "rad"): "aero/alpha-rad",
-    ("angleOfSideslip", "deg"): "aero/beta-deg",
-    ("angleOfSideslip", "rad"): "aero/beta-rad",
-    ("bodyAngularRate_Roll", "rad_s"): "velocities/p-aero-rad_sec",
-    ("bodyAngularRate_Pitch", "rad_s"): "velocities/q-aero-rad_sec",
-    ("bodyAngularRate_Yaw", "rad_s"): "velocities/r-aero-rad_sec",
-    ("altitudeMSL", "ft"): "position/h-sl-ft",
-    ("mach", "nd"): "velocities/mach",
+    ("trueAirspeed", "ft_s"): "<property>velocities/vt-fps</property>",
+    ("angleOfAttack", "deg"): "<property>aero/alpha-deg</property>",
+    ("angleOfAttack", "rad"): "<property>aero/alpha-rad</property>",
+    ("angleOfSideslip", "deg"): "<property>aero/beta-deg</property>",
+    ("angleOfSideslip", "rad"): "<property>aero/beta-rad</property>",
+    ("bodyAngularRate_Roll", "rad_s"): "<property>velocities/p-aero-rad_sec</property>",
+    ("bodyAngularRate_Pitch", "rad_s"): "<property>velocities/q-aero-rad_sec</property>",
+    ("bodyAngularRate_Yaw", "rad_s"): "<property>velocities/r-aero-rad_sec</property>",
+    ("altitudeMSL", "ft"): "<property>position/geod-alt-ft</property>",
+    ("altitudeMsl", "ft"): "<property>position/geod-alt-ft</property>",
+    ("mach", "nd"): "<property>velocities/mach</property>",
+    ("eulerAngle_Roll", "deg"): _DEG.format("attitude/phi-rad"),
+    ("eulerAngle_Pitch", "deg"): _DEG.format("attitude/theta-rad"),
+    ("eulerAngle_Yaw", "deg"): _DEG.format("attitude/psi-rad"),
+    ("geLatitude", "deg"): _DEG.format("position/lat-geod-rad"),
+    ("geLongitude", "deg"): _DEG.format("position/long-gc-rad"),
+    ("equivalentAirspeed", "nmi_h"): _KEAS,
 }
 
 _METRICS = {"referenceWingArea": ("wingarea", "ft2"), "referenceWingSpan": ("wingspan", "ft"),
@@ -111,10 +131,11 @@ class Signal:
 
 
 class _Writer:
-    def __init__(self, models: list[Model], settings: dict, bind: bool):
+    def __init__(self, models: list[Model], settings: dict, bind: bool, inputs=()):
         self.models = models
         self.settings = dict(settings)
         self.bind = bind
+        self.promoted = _constants_named(models, inputs)
         self.outputs: dict[str, Signal] = {}  # AIAA name -> the output signal
         for m in models:
             for v in m.variables.values():
@@ -143,13 +164,19 @@ class _Writer:
 
     # -- one variable
 
+    def declared_input(self, m: Model, var_id: str) -> str:
+        v = m.variables[var_id]
+        sig = Signal(m, var_id)
+        self.declared.append((sig.input_prop, v.initial if v.initial is not None else 0.0, v.name))
+        return f"<property>{sig.input_prop}</property>"
+
     def source(self, m: Model, var_id: str) -> str:
         """The XML of what feeds input variable `var_id` of model `m`."""
         v = m.variables[var_id]
         key = (m.path.stem, var_id)
         if key in self.fixed:
             return f"<value>{_number(self.fixed[key])}</value>"
-        other = self.outputs.get(v.name)
+        other = self.outputs.get(v.name) if self.bind else None  # the check build takes each file alone
         if other is not None and other.model is not m:
             self.variable(other.model, other.var_id)
             ov = other.model.variables[other.var_id]
@@ -158,16 +185,14 @@ class _Writer:
                                   "variableDef", v.line)
             return f"<property>{other.prop}</property>"
         if self.bind:
-            prop = BINDINGS.get((v.name, v.units))
-            if prop is not None:
-                return f"<property>{prop}</property>"
+            bound = BINDINGS.get((v.name, v.units))
+            if bound is not None:
+                return bound
             if any(name == v.name for name, _u in BINDINGS):
                 known = ", ".join(u for name, u in BINDINGS if name == v.name)
                 raise DaveMLError(m.path, f"input {v.name!r} in {v.units!r}: the harness supplies it in {known}",
                                   "variableDef", v.line)
-        sig = Signal(m, var_id)
-        self.declared.append((sig.input_prop, v.initial if v.initial is not None else 0.0, v.name))
-        return f"<property>{sig.input_prop}</property>"
+        return self.declared_input(m, var_id)
 
     def variable(self, m: Model, var_id: str):
         key = (m.path.stem, var_id)
@@ -180,6 +205,8 @@ class _Writer:
         func = next((f for f in m.functions if f.output == var_id), None)
         if v.is_input:
             body = self.source(m, var_id)
+        elif key in self.promoted:  # a constant the user made an input (--input)
+            body = self.declared_input(m, var_id)
         elif v.calculation is not None:
             for ref in sorted(references(v.calculation)):
                 self.variable(m, ref)
@@ -272,6 +299,27 @@ class _Writer:
         return f"<table>\n        {axes}\n" + "\n".join(blocks) + "\n      </table>"
 
 
+def _constants_named(models: list[Model], names) -> set:
+    """The (file, varID) of each constant named (by name, varID or
+    file.varID) to become an input a case sets: the F-16 control laws'
+    trimmed references, which the NESC SIMs set to their own trim."""
+    out, used = set(), set()
+    for m in models:
+        for v in m.variables.values():
+            for key in (v.name, v.var_id, f"{m.path.stem}.{v.var_id}"):
+                if key in names:
+                    has_function = any(f.output == v.var_id for f in m.functions)
+                    if v.is_input or v.calculation is not None or has_function or v.initial is None:
+                        raise DaveMLError(m.path, f"--input {key!r}: {v.var_id!r} is not a constant (an initialValue, nothing computing it)",
+                                          "variableDef", v.line)
+                    out.add((m.path.stem, v.var_id))
+                    used.add(key)
+    unknown = sorted(set(names) - used)
+    if unknown:
+        raise DaveMLError(models[0].path, f"--input {unknown[0]!r} names no variable of these files")
+    return out
+
+
 def _mass_units(aiaa: str) -> str:
     if aiaa == "totalMass":
         return "slug"
@@ -310,14 +358,16 @@ def _comment(text: str) -> str:
     return text.replace("--", "- -")
 
 
-def to_jsbsim(models: list[Model], name: str, settings: dict | None = None, bind: bool = True) -> str:
-    """The text of the JSBSim aircraft file `name` of `models`."""
+def to_jsbsim(models: list[Model], name: str, settings: dict | None = None, bind: bool = True, inputs=()) -> str:
+    """The text of the JSBSim aircraft file `name` of `models`; `settings`
+    fix inputs to numbers, `inputs` make constants inputs (declared, their
+    initialValue the default)."""
     if not models:
         raise ValueError("no DAVE-ML model given")
     stems = [m.path.stem for m in models]
     if len(set(stems)) != len(stems):
         raise DaveMLError(models[0].path, "two model files of the same name: their properties would collide")
-    w = _Writer(models, settings or {}, bind)
+    w = _Writer(models, settings or {}, bind, tuple(inputs))
 
     for m in models:  # every variable, in dependency order
         for var_id in m.variables:
@@ -355,6 +405,7 @@ def to_jsbsim(models: list[Model], name: str, settings: dict | None = None, bind
     sources = "\n".join(f"    {m.path.name}: {_comment(m.name)}, {_comment(m.version)}, sha256 {hashlib.sha256(m.path.read_bytes()).hexdigest()}"
                         for m in models)
     fixed = ", ".join(f"{stem}.{var_id} = {_number(x)}" for (stem, var_id), x in sorted(w.fixed.items())) or "none"
+    promoted = ", ".join(f"{stem}.{var_id}" for stem, var_id in sorted(w.promoted)) or "none"
     declared = "\n".join(f'    <property value="{_number(value)}">{prop}</property>' for prop, value, _what in w.declared)
     inputs = "\n".join(f"    {prop}: {_comment(what)}" for prop, _v, what in w.declared) or "    none"
     return f"""<?xml version="1.0"?>
@@ -362,7 +413,7 @@ def to_jsbsim(models: list[Model], name: str, settings: dict | None = None, bind
   {name}: written by `harness import-daveml` (harness.daveml.jsbsim) from
   the DAVE-ML (ANSI/AIAA S-119) models
 {sources}
-  Inputs fixed: {fixed}.
+  Inputs fixed: {fixed}.  Constants made inputs: {promoted}.
   Each DAVE-ML variable is the property daveml/<file>/<varID>; inputs a case sets:
 {inputs}
   Do not edit: convert again (harness.daveml.jsbsim states the rules).

@@ -17,7 +17,7 @@ from harness.afrc import compiled, conversions, derivc, integrator, multistep
 from harness.afrc.state import DR, LAT, N_STATES, RATES, T
 from harness.case import Case
 from harness.engines.common import RowStream, Timing, reported_geodesy, require_finite
-from harness.models.air_data import AirData
+from harness.models.air_data import AirData, reads_attitude
 from harness.vehicle import Vehicle
 from harness.vehicle.forces import ForceModel
 
@@ -40,6 +40,7 @@ def afrc_params(case: Case, vehicle: Vehicle, force_model) -> derivc.Params:
         atmosphere_geodetic=int(models.atmosphere_height == "geodetic"),
         wind_geocentric=int(models.wind_frame == "geocentric"),
         hold_dt_s=case.dt_s if models.input_sampling == "held" else 0.0,
+        attitude_air=int(reads_attitude(vehicle.input_properties)),
     )
 
 

@@ -34,6 +34,7 @@ import numpy as np
 from harness.case import PointMass
 from harness.jit import njit, shared
 from harness.models.atmosphere import us1976
+from harness.models.attitude import euler_321_wrapped
 from harness.models.geodesy import local_radius_ft, tp_geodetic_scalar
 from harness.models.gravity import gravity_ecef_jsbsim_xyz, gravity_ecef_xyz, zonal_for
 from harness.models.planet import Planet
@@ -62,10 +63,11 @@ class Constants(NamedTuple):
     alpha_rad: float  # a point mass's angle of attack
     bank_deg: np.ndarray  # a point mass's bank schedule (harness.vehicle.tape.schedule_array)
     bank_step: int  # 1: the bank is held between breakpoints, 0: linear
+    attitude_air: int = 0  # 1: the air data carry the attitude and place (a closed-loop vehicle reads them)
 
 
 def constants(planet: Planet, gravity_model: str, mass_slug: float, inertia_slug_ft2, wind_ned_fps, wind_shear_ned_per_s,
-              point_mass: PointMass | None = None) -> Constants:
+              point_mass: PointMass | None = None, attitude_air: bool = False) -> Constants:
     """The constants of a vehicle on a planet.  gravity_model: one of
     harness.models.gravity.MODELS ("jsbsim": JSBSim's J2 formula)."""
     J = np.array(inertia_slug_ft2, dtype=float)
@@ -78,7 +80,7 @@ def constants(planet: Planet, gravity_model: str, mass_slug: float, inertia_slug
         float(mass_slug), J, np.linalg.inv(J),
         tuple(float(w) for w in wind_ned_fps), tuple(float(s) for s in wind_shear_ned_per_s),
         int(point_mass is not None), float(point_mass.alpha_rad) if point_mass is not None else 0.0,
-        bank_deg, bank_step,
+        bank_deg, bank_step, int(attitude_air),
     )
 
 
@@ -160,7 +162,12 @@ def frames(t, y, c: Constants):
     temperature, pressure, rho, sound = us1976(h_ft)
     alpha = math.atan2(wz, u) if uw2 > 0.0 else 0.0  # TP eq. (19)
     beta = math.atan2(v, math.sqrt(uw2)) if vt > 0.0 else 0.0  # TP eq. (199)
-    air = (t, 0.5 * rho * vt * vt, alpha, beta, vt, vt / sound, w_aero[0], w_aero[1], w_aero[2], rho, h_ft, temperature, pressure, sound)
+    phi = theta = psi = lat_gd = alt_gd = math.nan
+    if c.attitude_air and not c.point_mass:  # the attitude relative to the geodetic NED frame (harness.models.attitude)
+        lat_gd, alt_gd, _ = tp_geodetic_scalar(r_ft, lat_gc, c.semimajor_ft, c.semiminor_ft)
+        phi, theta, psi = euler_321_wrapped(_mmt(T_ecef2b, local_level_scalar(lat_gd, lon)))
+    air = (t, 0.5 * rho * vt * vt, alpha, beta, vt, vt / sound, w_aero[0], w_aero[1], w_aero[2], rho, h_ft, temperature, pressure, sound,
+           phi, theta, psi, lat_gd, lon if c.attitude_air else math.nan, alt_gd)
     return air, r_ecef, v_rel_ecef, T_eci2ecef, T_ecef2b, T_eci2b, w_ib_b
 
 

@@ -48,7 +48,7 @@ from typing import NamedTuple
 
 from harness.jit import njit, shared
 from harness.models import geodesy, gravity, rotations
-from harness.models.air_data import AirData
+from harness.models.air_data import ATTITUDE_PROPERTIES, AirData, reads_attitude
 from harness.models.atmosphere import us1976
 from harness.models.units import RAD_PER_DEG
 from harness.case import Case
@@ -124,6 +124,9 @@ class FlightPathModel:
     def __init__(self, case: Case, vehicle: Vehicle, forces: ForceModel | None = None):
         if any(case.wind.steady_fps) or any(case.wind.shear_fps_per_ft):
             raise FlightPathError(f"{case.path}: flightpath: seeds 001 and 002 take the atmosphere at rest relative to the Earth; this case has wind")
+        if reads_attitude(vehicle.input_properties):
+            raise FlightPathError(f"{case.path}: flightpath: {case.vehicle} reads the attitude or the place (a control law), "
+                                  f"which a point mass has not: {', '.join(p for p in vehicle.input_properties if p in ATTITUDE_PROPERTIES)}")
         self.case = case
         self.planet = case.planet
         self.forces = forces or ForceModel(case, vehicle)

@@ -24,7 +24,7 @@ from scipy.integrate import solve_ivp
 
 from harness.afrc import multistep
 from harness.models import geodesy, rotations
-from harness.models.air_data import AirData, ForceFunction
+from harness.models.air_data import AirData, ForceFunction, reads_attitude
 from harness.case import Case, PointMass
 from harness.engines import eci
 from harness.engines.common import Outputs, Timing, initial_physical, reported_geodesy, require_finite
@@ -41,11 +41,13 @@ class ReferenceModel:
     runs compiled around it, the outputs still from `force_model`."""
 
     def __init__(self, planet: Planet, gravity_model: str, mass_slug: float, inertia_slug_ft2, force_model: ForceFunction,
-                 wind_ned_fps, wind_shear_ned_per_s, point_mass: PointMass | None = None, tape: vehicle_tape.Tape | None = None):
+                 wind_ned_fps, wind_shear_ned_per_s, point_mass: PointMass | None = None, tape: vehicle_tape.Tape | None = None,
+                 attitude_air: bool = False):
         self.planet = planet
         self.point_mass = point_mass
         self.force_model = force_model
-        self.constants = eci.constants(planet, gravity_model, mass_slug, inertia_slug_ft2, wind_ned_fps, wind_shear_ned_per_s, point_mass)
+        self.constants = eci.constants(planet, gravity_model, mass_slug, inertia_slug_ft2, wind_ned_fps, wind_shear_ned_per_s, point_mass,
+                                       attitude_air)
         self.tape = tape
         self.compiled = eci.kernel(vehicle_tape.forces) if tape is not None else None
 
@@ -168,7 +170,7 @@ def case_model(case: Case, vehicle: Vehicle, compiled: bool = True) -> tuple[Ref
     gravity_model = "jsbsim" if case.models.gravity_formula == "jsbsim" and case.gravity != "point" else case.gravity
     compiled_vehicle = vehicle_tape.compile_vehicle(case, vehicle)
     model = ReferenceModel(case.planet, gravity_model, vehicle.mass_slug, vehicle.inertia_slug_ft2, ForceModel(case, vehicle), case.wind.steady_fps,
-                           case.wind.shear_fps_per_ft, pm, compiled_vehicle.tape if compiled else None)
+                           case.wind.shear_fps_per_ft, pm, compiled_vehicle.tape if compiled else None, reads_attitude(vehicle.input_properties))
     start = initial_physical(case)
     y0 = initial_state(start["r_ecef_ft"], start["v_ecef_rel_fps"], start["T_ecef2b"], start["w_ib_b_rad_s"], case.planet)
     if pm is not None:

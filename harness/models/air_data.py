@@ -7,6 +7,7 @@ or the case)."""
 
 from __future__ import annotations
 
+import math
 from typing import Callable, NamedTuple
 
 
@@ -28,6 +29,17 @@ class AirData(NamedTuple):
     temperature_R: float  # [atmosphere/T-R]
     pressure_psf: float  # [atmosphere/P-psf]
     sound_fps: float  # [atmosphere/a-fps]
+    # The attitude and place a closed-loop vehicle (a control law) reads, as
+    # JSBSim's properties hold them: 3-2-1 Euler angles from the geodetic NED
+    # frame to body, psi in [0, 2 pi); geodetic latitude, longitude in
+    # (-pi, pi], geodetic height.  An engine computes them only for a
+    # vehicle that reads them (ATTITUDE_PROPERTIES); NaN otherwise.
+    phi_rad: float = math.nan  # [attitude/phi-rad]
+    theta_rad: float = math.nan  # [attitude/theta-rad]
+    psi_rad: float = math.nan  # [attitude/psi-rad]
+    lat_gd_rad: float = math.nan  # [position/lat-geod-rad]
+    lon_rad: float = math.nan  # [position/long-gc-rad]
+    alt_gd_ft: float = math.nan  # [position/geod-alt-ft]: the height above the ellipsoid (h_ft is the TP's, along the radius)
 
 
 # A force model: the air data -> (Fx, Fy, Fz lbf, L, M, N ft lbf), body
@@ -51,4 +63,19 @@ AIR_PROPERTIES = {
     "atmosphere/P-psf": lambda a: a.pressure_psf,
     "atmosphere/a-fps": lambda a: a.sound_fps,
     "position/h-sl-ft": lambda a: a.h_ft,
+    "attitude/phi-rad": lambda a: a.phi_rad,
+    "attitude/theta-rad": lambda a: a.theta_rad,
+    "attitude/psi-rad": lambda a: a.psi_rad,
+    "position/lat-geod-rad": lambda a: a.lat_gd_rad,
+    "position/long-gc-rad": lambda a: a.lon_rad,
+    "position/geod-alt-ft": lambda a: a.alt_gd_ft,
 }
+N_AIR = len(AirData._fields)  # the fields an engine's compiled air data carry
+N_AIR_PLAIN = N_AIR - 6  # without the attitude and place, the last six (what a vehicle that does not read them is given)
+ATTITUDE_PROPERTIES = ("attitude/phi-rad", "attitude/theta-rad", "attitude/psi-rad", "position/lat-geod-rad", "position/long-gc-rad",
+                       "position/geod-alt-ft")
+
+
+def reads_attitude(input_properties) -> bool:
+    """Whether a vehicle reading these properties needs the attitude fields."""
+    return any(p in ATTITUDE_PROPERTIES for p in input_properties)

@@ -26,7 +26,7 @@ from typing import NamedTuple
 import numpy as np
 
 from harness.case import Case, InputSchedule
-from harness.models.air_data import AIR_PROPERTIES, AirData
+from harness.models.air_data import AIR_PROPERTIES, N_AIR_PLAIN, AirData, reads_attitude
 from harness.jit import njit
 from harness.vehicle.cmath import HUGE_VAL, INVLOG2
 from harness.vehicle.frames import IDENTITY, cross, matvec, native_to_body, stability_to_body, wind_to_body
@@ -273,6 +273,8 @@ def compile_vehicle(case: Case, vehicle: Vehicle) -> CompiledVehicle:
     air_slot = [0] * len(AirData._fields)
     for name, get in AIR_PROPERTIES.items():
         air_slot[get(probe)] = b.named(name)
+    if not reads_attitude(vehicle.input_properties):
+        air_slot = air_slot[:N_AIR_PLAIN]  # the engines leave the attitude NaN: nothing to copy each evaluation
     schedules, schedule_data = [], []
     for s in case.inputs:
         data, is_step = schedule_array(s)
@@ -579,7 +581,7 @@ def load_parts(air, tape):
     about the CG, from the air data: Vehicle.loads' four."""
     v = tape.init.copy()
     air_slot, schedules, schedule_data = tape.air_slot, tape.schedules, tape.schedule_data
-    for i in range(len(air)):
+    for i in range(len(air_slot)):
         v[air_slot[i]] = air[i]
     for j in range(schedules.shape[0]):
         slot, is_step, off, n = schedules[j, 0], schedules[j, 1], schedules[j, 2], schedules[j, 3]
