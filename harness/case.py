@@ -369,6 +369,7 @@ class Integrators:
     reference_rtol: float
     reference_atol_ft: float
     reference_method: str = "dop853"  # "jsbsim": JSBSim's integrators at dt_s on the ECI states (harness explain)
+    afrc_latitude_limit: str = "stop"  # "warn": afrc flies past the TP's +-89.9 deg (footnote 16) with a warning
 
 
 @dataclass(frozen=True)
@@ -603,7 +604,7 @@ _ENTRY_SPEC = {
     "nose_radius_ft": _Num(lo=0.0, lo_open=True),
     "rho0_slug_ft3": _Num(default=_RHO_SL_SLUG_FT3, lo=0.0, lo_open=True),
 }
-_AFRC_SPEC = {"method": _Text(default="tp_rk2", choices=AFRC_METHODS)}
+_AFRC_SPEC = {"method": _Text(default="tp_rk2", choices=AFRC_METHODS), "latitude_limit": _Text(default="stop", choices=("stop", "warn"))}
 _JSBSIM_SPEC = {k: _Text(default=v, choices=JSBSIM_INTEGRATORS) for k, v in JSBSIM_DEFAULT_INTEGRATORS.items()}
 _MODELS_SPEC = {k: _Text(default=getattr(Models(), k), choices=v) for k, v in MODEL_CHOICES.items()}
 _REFERENCE_SPEC = {
@@ -812,7 +813,7 @@ def _resolve_integrators(raw, where: _Where) -> Integrators:
         if name in JSBSIM_ATTITUDE_ONLY and key != "position_rotational":
             jsb_where.child(key).fail(f"{name!r} is only available for position_rotational (the attitude integrator)")
     reference = _fields(raw.get("reference", {}), where.child("reference"), _REFERENCE_SPEC)
-    return Integrators(afrc["method"], jsbsim, reference["rtol"], reference["atol_ft"], reference["method"])
+    return Integrators(afrc["method"], jsbsim, reference["rtol"], reference["atol_ft"], reference["method"], afrc["latitude_limit"])
 
 
 def _string_table(raw, where: _Where) -> dict:
@@ -1052,10 +1053,6 @@ def parse_tables(raw: dict, path: Path, root: Path | None = None) -> Case:
         where_case.child("output_dt_s").fail(f"{_num(duration)} s every {_num(out_dt)} s is {outputs + 1:.3g} output rows, over the limit of {MAX_OUTPUT_ROWS:.0e}")
     planet, gravity = _resolve_planet(raw["planet"], top.child("planet"))
     initial = _resolve_initial(raw["initial"], top.child("initial"))
-    if "afrc" in meta["engines"] and abs(initial.lat_gd_deg) > AFRC_LATITUDE_LIMIT_DEG:
-        top.child("initial").child("lat_gd_deg").fail(
-            f"{_num(initial.lat_gd_deg)} deg: afrc's states are singular at the poles (TP footnote 16 limits the latitude to "
-            f"+-{AFRC_LATITUDE_LIMIT_DEG:g} deg); start below it or fly without afrc")
     wind_fields = _fields(raw.get("wind", {}), top.child("wind"), _WIND_SPEC)
     wind = Wind(
         tuple(wind_fields[f"{c}_fps"] for c in _WIND_COMPONENTS),
@@ -1063,6 +1060,10 @@ def parse_tables(raw: dict, path: Path, root: Path | None = None) -> Case:
     )
     inputs = _resolve_inputs(raw.get("inputs", []), top.child("inputs"), duration)
     integrators = _resolve_integrators(raw.get("integrator", {}), top.child("integrator"))
+    if "afrc" in meta["engines"] and abs(initial.lat_gd_deg) > AFRC_LATITUDE_LIMIT_DEG and integrators.afrc_latitude_limit == "stop":
+        top.child("initial").child("lat_gd_deg").fail(
+            f"{_num(initial.lat_gd_deg)} deg: afrc's states are singular at the poles (TP footnote 16 limits the latitude to "
+            f"+-{AFRC_LATITUDE_LIMIT_DEG:g} deg); start below it, fly without afrc, or fly past it on warning ([integrator.afrc] latitude_limit = \"warn\")")
     recorded = _resolve_recorded(raw.get("recorded", []), top.child("recorded"), Path(path), meta["engines"])
     band = _resolve_band(raw["band"], top.child("band"), recorded, meta["engines"]) if "band" in raw else None
     tolerances = _resolve_tolerances(raw.get("tolerances", {}), top.child("tolerances"), meta["engines"], recorded, band)
@@ -1248,7 +1249,8 @@ def render_case(case: Case) -> str:
             ("rho0_slug_ft3", case.entry.rho0_slug_ft3, "Chapman's reference density"),
         ])
     ints = case.integrators
-    lines += _toml_table("integrator.afrc", [("method", ints.afrc_method, "")])
+    lines += _toml_table("integrator.afrc", [("method", ints.afrc_method, ""),
+                                             ("latitude_limit", ints.afrc_latitude_limit, "past the TP's +-89.9 deg: stop, or fly on warning")])
     lines += _toml_table("integrator.jsbsim", [
         (k, v, "JSBSim default" if JSBSIM_DEFAULT_INTEGRATORS[k] == v else "") for k, v in ints.jsbsim.items()
     ])

@@ -385,6 +385,9 @@ def _run_locked(args, loaded, out: Path) -> int:
             _error("run", f"{case.name}: {exc}")
             status = EXIT_RUN_FAILED
     print(f"{case.name}: wrote {', '.join(files)} and manifest.json in {out}")
+    for engine, notes in result.warnings.items():
+        for note in notes:
+            _error("run", f"warning: {case.name}: {engine}: {note}")
     if _verbosity == QUIET:
         if bad:
             _error("run", f"{case.name}: the t=0 identity check fails ({identity.describe(bad)}): AFRC and JSBSim do not start from the same state and vehicle")
@@ -1075,17 +1078,21 @@ def _import_daveml(args) -> int:
         _error("import-daveml", str(exc))
         return EXIT_BAD_INPUT
     try:
-        (folder / "daveml").mkdir(parents=True, exist_ok=True)
-        for m in models:  # the sources beside the file made from them (its header names their sha256)
+        aircraft = (Path(root) / "aircraft").resolve()
+        for m in models:  # the sources beside the file made from them (its header names their sha256), unless another aircraft of
+            if aircraft in m.path.resolve().parents:  # the project keeps them already (the F-16's two control laws share its airframe)
+                continue
+            (folder / "daveml").mkdir(parents=True, exist_ok=True)
             target = folder / "daveml" / m.path.name
             if not target.exists() or not target.samefile(m.path):
                 shutil.copyfile(m.path, target)
+        folder.mkdir(parents=True, exist_ok=True)
         (folder / f"{args.name}.xml").write_text(text)
         (folder / "checkdata.json").write_text(checks.to_json(shots))
     except OSError as exc:
         _error("import-daveml", f"cannot write {folder}: {exc.strerror or exc}")
         return EXIT_BAD_INPUT
-    _say(f"# wrote {folder / (args.name + '.xml')}, {folder / 'checkdata.json'} ({len(shots)} check cases) and the sources in {folder / 'daveml'}")
+    _say(f"# wrote {folder / (args.name + '.xml')} and {folder / 'checkdata.json'} ({len(shots)} check cases)")
     if not shots:
         return EXIT_OK
     try:

@@ -75,6 +75,7 @@ class Result:
     band: pd.DataFrame | None = None  # the case's [band]: min, median, max of its members (harness.compare.band)
     timings: dict[str, Timing] = field(default_factory=dict)
     failures: dict[str, str] = field(default_factory=dict)  # engine -> its error
+    warnings: dict[str, list] = field(default_factory=dict)  # engine -> what it flew on past (afrc past the TP's latitude limit)
     differences: dict[str, pd.DataFrame] = field(default_factory=dict)  # "a-b" -> a - b
     model_engine: str | None = None  # the trajectory the model differences are evaluated along
     model: pd.DataFrame | None = None  # same-point model differences
@@ -121,6 +122,8 @@ class Result:
         """metrics.json: each engine's status, the pairs' and the model
         differences' metrics and the identity rows."""
         out = {"case": self.name, "engines": self.engine_status(), "metric_definitions": METRIC_DEFINITIONS, "pairs": {}, "model": {}}
+        if self.warnings:
+            out["warnings"] = self.warnings
         if self.model is not None:
             out.update(model_engine=self.model_engine, model=self.model_metrics, pairs=self.metrics)
         if self.recordings:
@@ -193,6 +196,8 @@ def fly(case: Case, vehicle: Vehicle, names, on_engine=None, on_rows=None, resul
                 on_engine(name, None, timing, result.failures[name])
             continue
         interrupts.check()
+        if frame.attrs.get("warnings"):
+            result.warnings[name] = list(frame.attrs["warnings"])
         frame = with_entry_columns(frame, case, vehicle.mass_slug)
         result.frames[name] = frame
         result.timings[name] = timing

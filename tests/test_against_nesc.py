@@ -26,8 +26,8 @@ from harness.pipeline import fly_cases
 pytestmark = pytest.mark.jsbsim
 
 ROOT = Path(__file__).resolve().parent.parent
-CASES = (*range(1, 13), "13p1", "13p2")
-F16 = (11, 12, "13p1", "13p2")  # the trimmed F-16 of aircraft/f16 (harness import-daveml); 13.x with its autopilot on
+CASES = (*range(1, 13), "13p1", "13p2", "15")
+F16 = (11, 12, "13p1", "13p2", "15")  # the trimmed F-16 of aircraft/f16 (harness import-daveml); 13.x and 15 with an autopilot on
 
 _GAS = ("the harness's US 1976 atmosphere uses JSBSim 1.3's gas constant (R* / M_air = 8314.32 / 28.9645, harness.models.atmosphere), "
         "so that afrc and jsbsim share one atmosphere; at 30,000 ft at t = 0, with the temperature of SIMs 05/06 to 1e-10 relative, "
@@ -45,6 +45,12 @@ OUTSIDE = {  # (case, engine, quantity) -> (lowest, highest band_ratio measured,
     **{("13p2", e, "density_slug_ft3"): (1.3, 1.6, "the band's density spread is 5.1e-9 slug/ft^3 and the harness's US 1976 "
                                           "(JSBSim's gas constant) is 5.1e-9 and 9.6e-9 slug/ft^3 (2.9e-6, 5.5e-6 relative) below SIMs 05 "
                                           "and 04 already at t = 0, at the same 10,013 ft: the atmosphere, not the flight") for e in ("afrc", "jsbsim")},
+    **{("15", e, q): (1.5, 2.3, "case 15's first 3 s: as the autopilot banks onto the circle afrc and JSBSim (4.8e-3 ft apart) pitch "
+                                 "less than SIMs 04 and 05 (2.674 against 2.644 deg at 1 s) and settle 0.69 ft above SIM 05, 1.17 ft "
+                                 "above SIM 04, then fly as SIM 05 (roll and pitch within 0.001 deg from 40 s); the transient's cause is "
+                                 "not found (tests/test_against_nesc.py::test_the_pole_circle_past_the_tp_limit)")
+       for e in ("afrc", "jsbsim") for q in ("altitude_ft", "velocity_ned_fps_D", "euler_deg_Pitch", "rates_deg_s_Pitch",
+                                             "gravity_magnitude_ftps2", "density_slug_ft3")},
     ("13p2", "jsbsim", "rates_deg_s_Roll"): (1.0, 1.2, "JSBSim's first-order rect-Euler rates in the autopilot's response at "
                                              "dt = 0.005 s: 2.5e-3 deg/s against a spread of 2.2e-3; afrc 0.21"),
     (9, "jsbsim", "euler_deg_Roll"): (5.0, 50.0, "round-off: the cannonball's roll is 0 and JSBSim's 30,000 rect-Euler quaternion steps "
@@ -130,6 +136,18 @@ def test_the_f16_flies_as_sim05_to_a_centimetre(number):
         assert m["altitude_ft"]["max"] < 0.01, (engine, m["altitude_ft"]["max"])
         assert max(m["latitude_ft"]["max"], m["longitude_ft"]["max"]) < 0.03, engine
         assert m["euler_deg_Pitch"]["max"] < 5e-5, (engine, m["euler_deg_Pitch"]["max"])
+
+
+def test_the_pole_circle_past_the_tp_limit():
+    """Case 15 at 89.95 deg N, past the TP's 89.9 deg: afrc flies on with a
+    warning, within 4.8e-3 ft of JSBSim over 180 s (its limit: 0.02 ft) and
+    steady on the circle as SIM 05 (roll -28.078 against -28.077 deg)."""
+    result = flown("15", FAST)
+    assert result.warnings["afrc"][0].startswith("geocentric latitude 89.9496") and "flown on" in result.warnings["afrc"][0]
+    assert result.metrics["afrc-jsbsim"]["position_error_ft"]["max"] < 0.02
+    afrc, sim05 = result.frames["afrc"], result.recorded["sim05"]
+    assert abs(afrc["eulerAngle_deg_Roll"].iloc[-1] - sim05["eulerAngle_deg_Roll"].iloc[-1]) < 0.01
+    assert abs(afrc["eulerAngle_deg_Pitch"].iloc[-1] - sim05["eulerAngle_deg_Pitch"].iloc[-1]) < 0.01
 
 
 @pytest.mark.slow

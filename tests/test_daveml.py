@@ -102,11 +102,14 @@ def test_the_two_mid_envelope_thrust_shots_carry_single_precision_values(f16_mod
 
 
 def test_the_shipped_f16_is_the_converters_output(f16_models, f16_shots):
-    """aircraft/f16/f16.xml and its checkdata.json are what the converter
-    writes from aircraft/f16/daveml today: nothing edited by hand, nothing
-    stale."""
+    """aircraft/f16/f16.xml and its checkdata.json, and aircraft/f16_gnc
+    (the same airframe with F16_gnc, the circling autopilot of cases 15 and
+    16), are what the converter writes from aircraft/f16/daveml today:
+    nothing edited by hand, nothing stale."""
     assert (F16 / "f16.xml").read_text() == to_jsbsim(f16_models, "f16", F16_SETTINGS, inputs=F16_INPUTS)
     assert checks.from_json((F16 / "checkdata.json").read_text()) == f16_shots
+    gnc = [read_model(F16 / "daveml" / f) for f in (*F16_FILES[:3], "F16_gnc.dml")]
+    assert (ROOT / "aircraft" / "f16_gnc" / "f16_gnc.xml").read_text() == to_jsbsim(gnc, "f16_gnc", F16_SETTINGS, inputs=F16_INPUTS)
 
 
 def test_the_f16s_mass_properties_are_the_files(f16_models):

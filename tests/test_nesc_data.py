@@ -369,7 +369,7 @@ F16_DIR = ROOT / "harness" / "nesc_data" / "f16"
 def test_the_f16_manifest_names_every_shipped_file():
     lines = [ln.split() for ln in (F16_DIR / "SOURCE.sha256").read_text().splitlines() if ln and not ln.startswith("#")]
     assert sorted(Path(name).name + ".gz" for _digest, name in lines) == sorted(p.name for p in F16_DIR.glob("*.csv.gz"))
-    assert sorted(p.name for p in F16_DIR.glob("*.csv.gz")) == [f"Atmos_{c}_sim_{s:02d}.csv.gz" for c in ("11", "12", "13p1", "13p2") for s in (2, 4, 5)]
+    assert sorted(p.name for p in F16_DIR.glob("*.csv.gz")) == [f"Atmos_{c}_sim_{s:02d}.csv.gz" for c in ("11", "12", "13p1", "13p2", "15") for s in (2, 4, 5)]
 
 
 def test_the_f16_copies_are_the_published_files_trimmed(source, tmp_path):
@@ -377,14 +377,15 @@ def test_the_f16_copies_are_the_published_files_trimmed(source, tmp_path):
     import subprocess
     import sys
 
-    subprocess.run([sys.executable, str(ROOT / "tools" / "nesc_trim.py"), "--whole", str(source), str(tmp_path), "11", "12", "13p1", "13p2"],
+    subprocess.run([sys.executable, str(ROOT / "tools" / "nesc_trim.py"), "--whole", str(source), str(tmp_path), "11", "12", "13p1", "13p2", "15"],
                    check=True, capture_output=True)
     for p in F16_DIR.iterdir():
         assert (tmp_path / p.name).read_bytes() == p.read_bytes(), p.name
 
 
 @pytest.mark.parametrize("number, rows", [(11, {2: 2001, 4: 1801, 5: 1801}), (12, {2: 2001, 4: 1801, 5: 1801}),
-                                          ("13p1", {2: 201, 4: 201, 5: 601}), ("13p2", {2: 201, 4: 201, 5: 601})])
+                                          ("13p1", {2: 201, 4: 201, 5: 601}), ("13p2", {2: 201, 4: 201, 5: 601}),
+                                          ("15", {2: 1801, 4: 1801, 5: 1801})])
 def test_every_f16_file_holds_every_grid_row_to_its_end(number, rows):
     for sim, n in rows.items():
         with gzip.open(F16_DIR / f"Atmos_{number}_sim_{sim:02d}.csv.gz", "rt", encoding="ascii", newline="") as f:

@@ -93,6 +93,11 @@ SETTINGS = {
     "daveml/F16_control/input/altCmd": (10013.0, 30000.0, 500.0),
     "daveml/F16_control/input/baseChiCmd": (45.0, -170.0, 179.0, 300.0),
     "daveml/F16_control/input/latOffset": (0.0, 2000.0, -5000.0),
+    "daveml/F16_gnc/input/sasOn": (1.0, 0.0, 1.0),
+    "daveml/F16_gnc/input/apOn": (1.0, 0.0, 1.0, 0.0),
+    "daveml/F16_gnc/input/circlePoleSW": (1.0, 0.0),
+    "daveml/F16_gnc/input/keasCmd": (287.0, 320.0),
+    "daveml/F16_gnc/input/altCmd": (10000.0, 40000.0, 0.0),
 }
 
 
@@ -189,7 +194,7 @@ def variant_root(tmp_path_factory) -> Path:
     return root
 
 
-CASES = [("root", n) for n in (*NESC, "f16")] + [("data", "lifting_body")] + [("variants", n) for n in AXIS_VARIANTS]
+CASES = [("root", n) for n in (*NESC, "f16", "f16_gnc")] + [("data", "lifting_body")] + [("variants", n) for n in AXIS_VARIANTS]
 
 
 def _root(kind, variant_root):

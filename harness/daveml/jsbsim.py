@@ -352,6 +352,15 @@ def _constant(w: _Writer, name: str, units: str) -> float:
                           "variableDef", v.line) from None
 
 
+def _source_name(path) -> str:
+    """A source as the header names it: from its aircraft/ folder when it
+    lives in one (another aircraft's sources), else its file name."""
+    parts = path.resolve().parts
+    if "aircraft" in parts:
+        return "/".join(parts[len(parts) - parts[::-1].index("aircraft") - 1:])
+    return path.name
+
+
 def _comment(text: str) -> str:
     """Text inside an XML comment: as it is (no entities there), without the
     '--' a comment may not hold."""
@@ -402,7 +411,7 @@ def to_jsbsim(models: list[Model], name: str, settings: dict | None = None, bind
                         f"{location}      <direction> <x> {direction[0]} </x> <y> {direction[1]} </y> <z> {direction[2]} </z> </direction>\n"
                         f"    </{kind}>")
 
-    sources = "\n".join(f"    {m.path.name}: {_comment(m.name)}, {_comment(m.version)}, sha256 {hashlib.sha256(m.path.read_bytes()).hexdigest()}"
+    sources = "\n".join(f"    {_source_name(m.path)}: {_comment(m.name)}, {_comment(m.version)}, sha256 {hashlib.sha256(m.path.read_bytes()).hexdigest()}"
                         for m in models)
     fixed = ", ".join(f"{stem}.{var_id} = {_number(x)}" for (stem, var_id), x in sorted(w.fixed.items())) or "none"
     promoted = ", ".join(f"{stem}.{var_id}" for stem, var_id in sorted(w.promoted)) or "none"

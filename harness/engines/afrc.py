@@ -72,6 +72,7 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows
     # a second of flight at a time for a live viewer (on_rows); stepped from
     # Python, one, as it always was
     chunk = 1 if stepped else max(1, round(1.0 / case.output_dt_s)) if on_rows else len(case.output_times())
+    warned = ""  # the first crossing of the latitude limit, flown past on warning
     try:
         while outputs.n < len(outputs.X):
             t0 = Timing.now()
@@ -79,15 +80,20 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows
             timing.add(t0)
             timing.steps += every * filled
             timing.evaluations += n
-            if not math.isnan(beyond):
-                raise integrator.LatitudeLimitError(integrator.latitude_message(beyond))
+            if not math.isnan(beyond) and not warned:
+                if case.integrators.afrc_latitude_limit == "stop":
+                    raise integrator.LatitudeLimitError(integrator.latitude_message(beyond))
+                warned = f"{integrator.latitude_message(beyond)}; flown on ([integrator.afrc] latitude_limit = \"warn\")"
             outputs.filled(filled)
         frame, tp = outputs.frames()
     except vehicle_tape.MalformedConditional as exc:
         raise compiled_vehicle.error(exc) from None
     frame["time"] = case.output_times()
     reported_geodesy(frame, case)
-    return pd.concat([frame, tp], axis=1)
+    out = pd.concat([frame, tp], axis=1)
+    if warned:
+        out.attrs["warnings"] = [warned]
+    return out
 
 
 class CompiledOutputs:
@@ -156,10 +162,11 @@ def _compiled(case: Case, kernel, model, x):
     tp_rk2 = method == integrator.TP_RK2
     state = {"f_n": kernel.derivative(x, model) if tp_rk2 else np.zeros_like(x), "seed": int(tp_rk2)}
     every = case.steps_per_output
-    kernel.fly(x, state["f_n"], every, case.dt_s, method, model, False, np.empty((0, len(x))))
+    warn = case.integrators.afrc_latitude_limit == "warn"
+    kernel.fly(x, state["f_n"], every, case.dt_s, method, model, warn, np.empty((0, len(x))))
 
     def advance(x, rows):
-        x, state["f_n"], evaluations, beyond, filled = kernel.fly(x, state["f_n"], every, case.dt_s, method, model, False, rows)
+        x, state["f_n"], evaluations, beyond, filled = kernel.fly(x, state["f_n"], every, case.dt_s, method, model, warn, rows)
         seed, state["seed"] = state["seed"], 0
         return x, evaluations + seed, beyond, filled
 
@@ -198,6 +205,7 @@ def _stepped(case: Case, kernel, model):
     emulate = case.integrators.afrc_method == "jsbsim"
     multi = multistep.Multistep(case.integrators.jsbsim, multistep.TP_GROUPS, time_index=T) if emulate else None
     method = None if emulate else integrator.method_code(case.integrators.afrc_method)
+    warn = case.integrators.afrc_latitude_limit == "warn"
     wind = case.wind
     state = {"f_n": None, "height_ft": None}
 
@@ -220,15 +228,15 @@ def _stepped(case: Case, kernel, model):
                 f = kernel.derivative(x, m)
                 x_next = multi.step(x, f, case.dt_s)
                 evaluations += 1
-                if integrator.range_limits(x_next, False):
+                if integrator.range_limits(x_next, warn) and not warn:
                     return x_next, evaluations, x_next[LAT]
             else:
                 if state["f_n"] is None:
                     state["f_n"] = kernel.derivative(x, m) if method == integrator.TP_RK2 else np.zeros_like(x)
                     evaluations += int(method == integrator.TP_RK2)
-                x_next, state["f_n"], k, beyond = kernel.advance(x, state["f_n"], 1, case.dt_s, method, m, False)
+                x_next, state["f_n"], k, beyond = kernel.advance(x, state["f_n"], 1, case.dt_s, method, m, warn)
                 evaluations += k
-                if not math.isnan(beyond):
+                if not math.isnan(beyond) and not warn:
                     return x_next, evaluations, beyond
             state["height_ft"] = start_ft  # the next multistep derivative's wind
             x = x_next

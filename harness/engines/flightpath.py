@@ -258,7 +258,9 @@ def kernel(forces):
             return np.full(6, np.nan), False
         h_ft = r - geodesy.local_radius_ft(dec, c.semimajor_ft, c.semiminor_ft)  # TP eqs. (6), (8), as FlightPathModel.air_data
         temperature, pressure, rho, sound = us1976(h_ft)
-        air = (t, 0.5 * rho * v * v, c.alpha_rad, 0.0, v, v / sound, 0.0, 0.0, 0.0, rho, h_ft, temperature, pressure, sound)
+        nan = math.nan  # no attitude or place: a point mass (the vehicle reads none, FlightPathModel)
+        air = (t, 0.5 * rho * v * v, c.alpha_rad, 0.0, v, v / sound, 0.0, 0.0, 0.0, rho, h_ft, temperature, pressure, sound,
+               nan, nan, nan, nan, nan, nan)
         fx, fy, fz = forces(air, vehicle)[:3]
         # body_to_wind, zero sideslip
         x_w, y_w, z_w = matvec_t(wind_to_body(math.cos(c.alpha_rad), math.sin(c.alpha_rad), math.cos(0.0), math.sin(0.0)), fx, fy, fz)
