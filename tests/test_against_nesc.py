@@ -44,7 +44,7 @@ OUTSIDE = {  # (case, engine, quantity) -> (lowest, highest band_ratio measured,
                                           "2.7e-7 ft/s against a spread of 2.2e-7"),
     **{("13p2", e, "density_slug_ft3"): (1.3, 1.6, "the band's density spread is 5.1e-9 slug/ft^3 and the harness's US 1976 "
                                           "(JSBSim's gas constant) is 5.1e-9 and 9.6e-9 slug/ft^3 (2.9e-6, 5.5e-6 relative) below SIMs 05 "
-                                          "and 04 already at t = 0, at the same 10,013 ft: the atmosphere, not the flight") for e in ("afrc", "jsbsim")},
+                                          "and 04 already at t = 0, at the same 10,013 ft: the atmosphere, not the flight") for e in ("afrc", "reference", "jsbsim")},
     **{("15", e, q): (1.5, 2.3, "case 15's first 3 s: as the autopilot banks onto the circle afrc and JSBSim (4.8e-3 ft apart) pitch "
                                  "less than SIMs 04 and 05 (2.674 against 2.644 deg at 1 s) and settle 0.69 ft above SIM 05, 1.17 ft "
                                  "above SIM 04, then fly as SIM 05 (roll and pitch within 0.001 deg from 40 s); the transient's cause is "
