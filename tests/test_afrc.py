@@ -372,3 +372,43 @@ def test_the_attitude_air_data_are_the_states_euler_angles_from_the_geodetic_ned
     plain = derivc.AirData(*derivc.airmass(x, params(WGS84).constants())[0])
     assert math.isnan(plain.phi_rad) and math.isnan(plain.alt_gd_ft)  # not asked for: not computed
     assert plain[:14] == air[:14]  # and nothing else changes
+
+
+@pytest.mark.parametrize("lat_deg, heading_deg", [(36.0, 45.0), (-60.0, 200.0), (80.0, 0.0)])
+def test_h_dot_is_the_radius_rate_less_the_local_radius_rate(lat_deg, heading_deg):
+    """Eqs. (182), (184) against the local radius differentiated by central
+    differences (1e-5 rad, TP eq. (6)) times the latitude rate of the
+    derivative, at mid-latitudes where the local radius moves (it does not
+    on the equator or straight up, where the slow test of these rates flies):
+    measured 2e-11 to 4e-9 ft/s (the difference's round-off, and eq. (184)'s
+    simplification of eq. (183)); limit 1e-7 ft/s, far below the 0.6-1.5
+    ft/s the local radius moves."""
+    p = params(WGS84)
+    x = conversions.initial_state(math.radians(lat_deg), 0.3, 10000.0, (0.0, 0.05, math.radians(heading_deg)), "ned",
+                                  (565.0 * math.cos(math.radians(heading_deg)), 565.0 * math.sin(math.radians(heading_deg)), -20.0),
+                                  "ecef", (0.0, 0.0, 0.0), WGS84, p)
+    c = p.constants()
+    _air, geometry = derivc.airmass(x, c)
+    xdot = derivc.derivc(x, p)
+    lam, eps = x[S.LAT], 1e-5
+    d_local = (geodesy.local_radius(lam + eps, WGS84) - geodesy.local_radius(lam - eps, WGS84)) / (2 * eps)
+    expected = xdot[S.DR] - float(d_local) * xdot[S.LAT]
+    got = derivc.h_dot(xdot[S.DR], geometry, c)
+    assert abs(got - expected) < 1e-7
+    assert abs(float(d_local) * xdot[S.LAT]) > 0.1  # the local radius moves by more than 0.1 ft/s here
+
+
+@pytest.mark.parametrize("lat_deg", [36.0, -71.0])
+def test_the_wind_in_the_lv_frame_is_the_ned_wind_rotated_by_the_latitude_difference(lat_deg):
+    """derivc.wind_lv against rotations.T_ned2lv (lv = R_y(lat_gd - lat_gc)
+    ned), at the geodetic latitude and height of the point (TP exact
+    conversion): 1e-12 ft/s."""
+    wind, shear = (12.0, -7.0, 2.5), (1e-3, -2e-3, 5e-4)
+    p = derivc.Params(WGS84.semimajor_ft, WGS84.semiminor_ft, WGS84.gm_ft3_s2, WGS84.rotation_rad_s, (), 1.0, 1.0, 2.0, 3.0, 0.0, 0.0, 0.0,
+                      wind, shear, no_forces)
+    r_ecef = geodesy.geodetic_to_ecef(math.radians(lat_deg), 0.2, 20000.0, WGS84)
+    r_ft, lat_gc, _lon = (float(v) for v in geodesy.geocentric(r_ecef))
+    lat_gd, _lon2, alt = (float(v) for v in geodesy.ecef_to_geodetic(r_ecef, WGS84))
+    ned = np.array(wind) + np.array(shear) * alt
+    expected = rotations.T_ned2lv(lat_gd, lat_gc) @ ned
+    assert np.max(np.abs(np.array(derivc.wind_lv(lat_gc, r_ft, p.constants())) - expected)) < 1e-12

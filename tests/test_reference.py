@@ -230,3 +230,42 @@ def test_the_attitude_air_data_of_the_truth_are_the_states_euler_angles(lat, lon
     assert abs(lat_gd - lat_r) < 1e-12 and abs(lon_out - lon_r) < 1e-12 and abs(alt_gd - alt) < 1e-8
     plain = eci.frames(0.0, y0, c._replace(attitude_air=0))[0]
     assert all(math.isnan(v) for v in plain[14:]) and plain[:14] == air[:14]
+
+
+def test_the_reference_with_jsbsims_integrators_flies_beside_the_truth():
+    """reference_method = "jsbsim" (JSBSim's integrators on the truth's
+    equations, harness explain's emulation) against DOP853 on hl10_boost's
+    first second at dt 0.005 s, its elevator ramping and its rocket lit:
+    first order, measured 4.0e-3 ft and 0.013 deg; limits 0.02 ft and 0.05
+    deg.  Each step's clock matters: the inputs are read at it (a clock
+    that runs ahead cuts the rocket and moves the elevator: feet and
+    degrees)."""
+    case = dataclasses.replace(load_case(ROOT / "cases" / "hl10_boost.toml"), duration_s=1.0, recorded=(), band=None, tolerances=())
+    vehicle = pipeline.vehicle_for(case)
+    truth = reference.run_reference(case, vehicle)
+    emulated = reference.run_reference(dataclasses.replace(case, integrators=dataclasses.replace(case.integrators, reference_method="jsbsim")),
+                                       vehicle)
+    columns = ["gePosition_ft_X", "gePosition_ft_Y", "gePosition_ft_Z"]
+    gap = np.max(np.linalg.norm(truth[columns].to_numpy() - emulated[columns].to_numpy(), axis=1))
+    assert 0 < gap < 0.02, gap
+    assert np.max(np.abs(truth["eulerAngle_deg_Pitch"] - emulated["eulerAngle_deg_Pitch"])) < 0.05
+
+
+def test_the_quaternion_alone_is_renormalised_between_outputs():
+    """integrate() divides the quaternion (y[6:10]) by its norm at every
+    output, nothing else: a right-hand side that grows the quaternion
+    (q' = q) at a constant velocity leaves the velocity exactly as it was
+    and the quaternion of norm 1."""
+
+    class Growing:
+        def rhs(self, t, y):
+            ydot = np.zeros_like(y)
+            ydot[0:3] = y[3:6]
+            ydot[6:10] = y[6:10]
+            return ydot
+
+    y0 = np.array([0.0, 0.0, 0.0, 100.0, -50.0, 25.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    states = reference.integrate(Growing(), y0, [0.0, 0.5, 1.0], 1e-12, 1e-9)
+    for y in states[1:]:
+        np.testing.assert_array_equal(y[3:6], y0[3:6])
+        assert abs(np.linalg.norm(y[6:10]) - 1.0) < 1e-15
