@@ -15,18 +15,17 @@ shots on stdin, the values JSBSim computed on stdout."""
 from __future__ import annotations
 
 import json
-import subprocess
 import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from harness.childio import child_environment, die_with_parent, last_words, stdout_to_stderr
+from harness.childio import die_with_parent, stdout_to_stderr
 from harness.daveml.evaluate import evaluate
 from harness.daveml.jsbsim import Signal, to_jsbsim
 from harness.daveml.model import DaveMLError, Model
+from harness.vehicle.check import load_model, run_child
 
-_TIMEOUT_S = 120.0
 
 
 @dataclass(frozen=True)
@@ -102,18 +101,10 @@ def harness_values(models: list[Model], settings: dict, shots: list[CheckShot]) 
 def jsbsim_values(models: list[Model], settings: dict, shots: list[CheckShot]) -> list[dict]:
     """Each shot's properties from the check build in JSBSim, in a child process
     (JSBSim can abort the interpreter on a file it rejects)."""
-    env = child_environment()
     with tempfile.TemporaryDirectory() as tmp:
         root = _check_build(models, "daveml_check", settings, Path(tmp))
         request = json.dumps([{"inputs": s.inputs, "read": sorted({*s.outputs, *s.internal})} for s in shots])
-        try:
-            proc = subprocess.run([sys.executable, "-m", "harness.daveml.checks", str(root), "daveml_check"], input=request,
-                                  capture_output=True, text=True, timeout=_TIMEOUT_S, env=env)
-        except subprocess.TimeoutExpired:
-            raise RuntimeError(f"JSBSim did not finish the check cases within {_TIMEOUT_S:.0f} s") from None
-    if proc.returncode != 0:
-        raise RuntimeError(f"JSBSim failed the check build (exit {proc.returncode}): {last_words(proc.stderr + proc.stdout)}")
-    return json.loads(proc.stdout.strip().splitlines()[-1])
+        return run_child("harness.daveml.checks", root, "daveml_check", "running the check cases", stdin=request, timeout_s=120.0)
 
 
 @dataclass(frozen=True)
@@ -148,12 +139,8 @@ def _child(root: str, name: str) -> int:
     die_with_parent()
     request = json.loads(sys.stdin.read())
     with stdout_to_stderr():
-        import jsbsim
-
-        fdm = jsbsim.FGFDMExec(root, None)
-        fdm.set_debug_level(0)
-        if not fdm.load_model(name):
-            print(f"JSBSim could not load model {name!r}", file=sys.stderr)
+        fdm = load_model(root, name)
+        if fdm is None:
             return 1
         out = []
         for shot in request:

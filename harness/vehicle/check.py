@@ -34,23 +34,38 @@ class LoadedVehicle:
     inertia_slug_ft2: tuple[tuple[float, float, float], ...]
 
 
-def check_loads(root: Path, name: str) -> LoadedVehicle:
-    """Load aircraft/<name>/<name>.xml under `root` in JSBSim, in a child process."""
-    env = child_environment()
+def run_child(module: str, root: Path, name: str, doing: str, stdin: str | None = None, timeout_s: float = _TIMEOUT_S) -> dict:
+    """`python -m module ROOT NAME` (a child that loads aircraft NAME in
+    JSBSim, `load_model`), `stdin` on its standard input: the JSON of its
+    last line.  VehicleError, saying what it was `doing`, if it times out,
+    fails or crashes."""
     try:
-        proc = subprocess.run(
-            [sys.executable, "-m", "harness.vehicle.check", str(root), name],
-            capture_output=True,
-            text=True,
-            timeout=_TIMEOUT_S,
-            env=env,
-        )
+        proc = subprocess.run([sys.executable, "-m", module, str(root), name], input=stdin, capture_output=True, text=True,
+                              timeout=timeout_s, env=child_environment())
     except subprocess.TimeoutExpired:
-        raise VehicleError(f"JSBSim did not finish loading {name!r} within {_TIMEOUT_S:.0f} s") from None
+        raise VehicleError(f"JSBSim did not finish {doing} within {timeout_s:.0f} s") from None
     if proc.returncode != 0:
         how = f"crashed (signal {-proc.returncode})" if proc.returncode < 0 else f"failed (exit {proc.returncode})"
-        raise VehicleError(f"JSBSim {how} loading aircraft/{name}/{name}.xml: {last_words(proc.stderr + proc.stdout)}")
-    result = json.loads(proc.stdout.strip().splitlines()[-1])
+        raise VehicleError(f"JSBSim {how} {doing}: {last_words(proc.stderr + proc.stdout)}")
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def load_model(root: str, name: str):
+    """In a child (stdout already on stderr): JSBSim with aircraft `name`
+    of `root` loaded, or None, said on stderr."""
+    import jsbsim
+
+    fdm = jsbsim.FGFDMExec(root, None)
+    fdm.set_debug_level(0)
+    if not fdm.load_model(name):
+        print(f"JSBSim could not load model {name!r}", file=sys.stderr)
+        return None
+    return fdm
+
+
+def check_loads(root: Path, name: str) -> LoadedVehicle:
+    """Load aircraft/<name>/<name>.xml under `root` in JSBSim, in a child process."""
+    result = run_child("harness.vehicle.check", root, name, f"loading aircraft/{name}/{name}.xml")
     return LoadedVehicle(
         jsbsim_version=result["jsbsim_version"],
         model_name=result["model_name"],
@@ -64,10 +79,8 @@ def _child(root: str, name: str) -> int:
     with stdout_to_stderr():
         import jsbsim
 
-        fdm = jsbsim.FGFDMExec(root, None)
-        fdm.set_debug_level(0)
-        if not fdm.load_model(name):
-            print(f"JSBSim could not load model {name!r}", file=sys.stderr)
+        fdm = load_model(root, name)
+        if fdm is None:
             return 1
         fdm.run_ic()
         result = {
