@@ -144,19 +144,11 @@ class _Writer:
                         raise DaveMLError(m.path, f"output {v.name!r} is also an output of {self.outputs[v.name].model.path.name}",
                                           "variableDef", v.line)
                     self.outputs[v.name] = Signal(m, v.var_id)
-        used = set()
         self.fixed: dict[tuple, float] = {}
-        for m in models:
-            for v in m.variables.values():
-                for key in (v.name, v.var_id, f"{m.path.stem}.{v.var_id}"):
-                    if key in self.settings:
-                        if not v.is_input:
-                            raise DaveMLError(m.path, f"setting {key!r}: {v.var_id!r} is not an input (isInput)", "variableDef", v.line)
-                        self.fixed[(m.path.stem, v.var_id)] = float(self.settings[key])
-                        used.add(key)
-        unknown = sorted(set(self.settings) - used)
-        if unknown:
-            raise DaveMLError(models[0].path, f"setting {unknown[0]!r} names no input of these files")
+        for key, m, v in _named(models, self.settings, "setting", "input"):
+            if not v.is_input:
+                raise DaveMLError(m.path, f"setting {key!r}: {v.var_id!r} is not an input (isInput)", "variableDef", v.line)
+            self.fixed[(m.path.stem, v.var_id)] = float(self.settings[key])
         self.declared: list[tuple[str, float, str]] = []  # (property, value, what)
         self.functions: list[str] = []
         self.done: set[tuple] = set()
@@ -299,24 +291,29 @@ class _Writer:
         return f"<table>\n        {axes}\n" + "\n".join(blocks) + "\n      </table>"
 
 
+def _named(models: list[Model], names, option: str, what: str) -> list:
+    """(key, model, variable) of every variable one of `names` names (by
+    its name, varID or file.varID); DaveMLError for a name that names
+    nothing."""
+    out = [(key, m, v) for m in models for v in m.variables.values()
+           for key in (v.name, v.var_id, f"{m.path.stem}.{v.var_id}") if key in names]
+    unknown = sorted(set(names) - {key for key, _m, _v in out})
+    if unknown:
+        raise DaveMLError(models[0].path, f"{option} {unknown[0]!r} names no {what} of these files")
+    return out
+
+
 def _constants_named(models: list[Model], names) -> set:
     """The (file, varID) of each constant named (by name, varID or
     file.varID) to become an input a case sets: the F-16 control laws'
     trimmed references, which the NESC SIMs set to their own trim."""
-    out, used = set(), set()
-    for m in models:
-        for v in m.variables.values():
-            for key in (v.name, v.var_id, f"{m.path.stem}.{v.var_id}"):
-                if key in names:
-                    has_function = any(f.output == v.var_id for f in m.functions)
-                    if v.is_input or v.calculation is not None or has_function or v.initial is None:
-                        raise DaveMLError(m.path, f"--input {key!r}: {v.var_id!r} is not a constant (an initialValue, nothing computing it)",
-                                          "variableDef", v.line)
-                    out.add((m.path.stem, v.var_id))
-                    used.add(key)
-    unknown = sorted(set(names) - used)
-    if unknown:
-        raise DaveMLError(models[0].path, f"--input {unknown[0]!r} names no variable of these files")
+    out = set()
+    for key, m, v in _named(models, names, "--input", "variable"):
+        has_function = any(f.output == v.var_id for f in m.functions)
+        if v.is_input or v.calculation is not None or has_function or v.initial is None:
+            raise DaveMLError(m.path, f"--input {key!r}: {v.var_id!r} is not a constant (an initialValue, nothing computing it)",
+                              "variableDef", v.line)
+        out.add((m.path.stem, v.var_id))
     return out
 
 
