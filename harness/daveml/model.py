@@ -18,7 +18,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from harness.vehicle.xml import El, VehicleError, parse_xml
+from harness.vehicle.xml import El, Reader, VehicleError, parse_xml
 
 
 class DaveMLError(VehicleError):
@@ -38,7 +38,6 @@ OPERATORS = {
 }
 _RELATIONS = ("lt", "leq", "gt", "geq", "eq", "neq", "and", "or", "not")
 _ATAN2_URL = "http://daveml.org/function_spaces.html#atan2"  # S-119 section 5.1.3.1
-_NUMBER = re.compile(r"^[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?$")
 _SEPARATOR = re.compile(r"[,\s]+")
 
 
@@ -119,12 +118,13 @@ class Model:
         return self.by_name[name]
 
 
-class _Reader:
-    def __init__(self, path: Path):
-        self.path = path
+class _Reader(Reader):
+    """harness.vehicle.xml's strict element access, failing with
+    DaveMLError; attributes with the required ones named, namespace
+    declarations allowed; numbers as S-119 lists them (comma or space
+    separated)."""
 
-    def fail(self, el: El, message: str):
-        raise DaveMLError(self.path, message, el.tag, el.line)
+    error = DaveMLError
 
     def attrs(self, el: El, allowed, required=()):
         for key in el.attrib:
@@ -134,26 +134,12 @@ class _Reader:
             if key not in el.attrib:
                 self.fail(el, f"attribute {key!r} is missing (required)")
 
-    def children(self, el: El, allowed):
-        for child in el.children:
-            if child.tag not in allowed:
-                self.fail(child, f"element not supported inside <{el.tag}> (known here: {', '.join(allowed) or 'none'})")
-
-    def number(self, el: El, text: str, what: str) -> float:
-        text = text.strip()
-        if not _NUMBER.match(text):
-            self.fail(el, f"{what} {text!r} is not a number")
-        value = float(text)
-        if math.isinf(value):
-            self.fail(el, f"{what} {text!r} is too large")
-        return value
-
     def optional_number(self, el: El, key: str) -> float | None:
-        return self.number(el, el.attrib[key], key) if key in el.attrib else None
+        return self.number_text(el, el.attrib[key], key) if key in el.attrib else None
 
     def numbers(self, el: El) -> tuple:
         text = " ".join(el.lines)
-        return tuple(self.number(el, tok, "value") for tok in _SEPARATOR.split(text.strip()) if tok)
+        return tuple(self.number_text(el, tok, "value") for tok in _SEPARATOR.split(text.strip()) if tok)
 
     def text(self, el: El) -> str:
         self.children(el, ())
@@ -293,7 +279,7 @@ def _expr(r: _Reader, el: El) -> tuple:
         r.attrs(el, ("type",))
         if el.attrib.get("type", "real") not in ("real", "integer"):
             r.fail(el, f"a <cn> of type {el.attrib['type']!r} is not supported (real, integer)")
-        return ("cn", r.number(el, r.text(el), "number"))
+        return ("cn", r.number_text(el, r.text(el), "number"))
     if el.tag == "pi":
         r.children(el, ())
         return ("cn", math.pi)
@@ -492,7 +478,7 @@ def _signal(r: _Reader, el: El, part: str, variables: dict, by_name: dict):
         got[c.tag] = c
     if "signalValue" not in got:
         r.fail(el, "<signalValue> is missing")
-    value = r.number(got["signalValue"], r.text(got["signalValue"]), "signalValue")
+    value = r.number_text(got["signalValue"], r.text(got["signalValue"]), "signalValue")
     if part == "internalValues":
         key_el = got.get("varID") or got.get("signalID")
         if key_el is None:
@@ -514,7 +500,7 @@ def _signal(r: _Reader, el: El, part: str, variables: dict, by_name: dict):
     if part == "checkOutputs":
         if "tol" not in got:
             r.fail(el, "a check output needs its <tol>")
-        tol = r.number(got["tol"], r.text(got["tol"]), "tol")
+        tol = r.number_text(got["tol"], r.text(got["tol"]), "tol")
         if not tol >= 0.0:
             r.fail(got["tol"], "a tolerance must not be negative")
     return key, value, tol

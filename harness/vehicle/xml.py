@@ -166,13 +166,16 @@ def parse_xml(path: Path, external_doctype: bool = False) -> El:
 
 
 class Reader:
-    """Element access that fails with the file, the element and its line."""
+    """Element access that fails with the file, the element and its line
+    (as `error`, VehicleError or a subclass)."""
+
+    error = VehicleError
 
     def __init__(self, path: Path):
         self.path = path
 
     def fail(self, el: El, message: str):
-        raise VehicleError(self.path, message, el.tag, el.line)
+        raise self.error(self.path, message, el.tag, el.line)
 
     def attrs(self, el: El, allowed: Iterable[str]):
         allowed = tuple(allowed)
