@@ -725,22 +725,8 @@ def _resolve_trim(raw, where: _Where, inputs, point_mass) -> Trim:
     if not isinstance(raw, dict):
         where.fail(f"expected a table, got {_show(raw)}")
     raw = dict(raw)
-    settings = raw.pop("settings", {})
-    copied = raw.pop("set", {})
-    if not isinstance(copied, dict):
-        where.child("set").fail(f"expected a table of property = \"pitch_deg\" or \"alpha_deg\", got {_show(copied)}")
-    for key, value in copied.items():
-        if not _PROPERTY_RE.fullmatch(key):
-            where.child("set").child(key).fail("not a property name")
-        if value not in TRIM_VALUES:
-            where.child("set").child(key).fail(f"{_show(value)}: one of {', '.join(TRIM_VALUES)}")
-    if not isinstance(settings, dict):
-        where.child("settings").fail(f"expected a table of property = number, got {_show(settings)}")
-    for key, value in settings.items():
-        if not _PROPERTY_RE.fullmatch(key):
-            where.child("settings").child(key).fail("not a property name")
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            where.child("settings").child(key).fail(f"expected a finite number, got {_show(value)}")
+    settings = _property_table(raw.pop("settings", {}), where.child("settings"), _Num())
+    copied = _property_table(raw.pop("set", {}), where.child("set"), _Text(choices=TRIM_VALUES))
     fields = _fields(raw, where, _TRIM_SPEC)
     if point_mass is not None:
         where.fail("a point-mass case prescribes its attitude: there is nothing to trim")
@@ -755,15 +741,26 @@ def _resolve_trim(raw, where: _Where, inputs, point_mass) -> Trim:
     for i, (lo, hi) in enumerate(zip(low, high)):
         if not lo < hi:
             where.child("high").index(i).fail(f"{_num(hi)} is not above low = {_num(lo)}")
-    for name in settings:
+    for name, _value in settings:
         if name in fields["free"]:
             where.child("settings").child(name).fail("is also free: the trim solves it")
-    scheduled = {s.property for s in inputs}
-    for name in copied:
+    for name, _source in copied:
         if name in fields["free"] or name in scheduled:
             where.child("set").child(name).fail("is also free or scheduled: the trim sets it")
-    return Trim(fields["target"], fields["free"], tuple(low), tuple(high), tuple((k, float(v)) for k, v in settings.items()),
-                tuple(copied.items()))
+    return Trim(fields["target"], fields["free"], tuple(low), tuple(high), settings, copied)
+
+
+def _property_table(raw, where: _Where, item) -> tuple:
+    """A table of property = value ([trim.settings], [trim.set]), each value
+    checked by `item` (a _Num, a _Text): ((property, value), ...)."""
+    if not isinstance(raw, dict):
+        where.fail(f"expected a table of property = value, got {_show(raw)}")
+    out = []
+    for key, value in raw.items():
+        if not _PROPERTY_RE.fullmatch(key):
+            where.child(key).fail("not a property name")
+        out.append((key, item.check(value, where.child(key))))
+    return tuple(out)
 
 
 def _resolve_inputs(raw, where: _Where, duration_s: float) -> tuple[InputSchedule, ...]:

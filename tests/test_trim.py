@@ -89,9 +89,9 @@ def test_a_free_control_the_vehicle_does_not_declare_is_refused(tmp_path):
     (CASE_11, "\n[trim]\n", '\n[[inputs]]\nproperty = "daveml/F16_control/input/longStkTrim"\ntime_s = [0.0]\nvalue = [0.1]\n\n[trim]\n',
      "also has an [[inputs]] schedule"),
     (CASE_11, "low = [-10.0, -1.0, 0.0]", "low = [-10.0, 1.0, 0.0]", "is not above low = 1"),
-    (CASE_13P1, '"daveml/F16_control/input/sasOn" = 0.0', '"daveml/F16_control/input/sasOn" = "off"', "expected a finite number"),
+    (CASE_13P1, '"daveml/F16_control/input/sasOn" = 0.0', '"daveml/F16_control/input/sasOn" = "off"', "expected a number, got str 'off'"),
     (CASE_13P1, '"daveml/F16_control/input/trimmedTheta" = "pitch_deg"', '"daveml/F16_control/input/trimmedTheta" = "theta_deg"',
-     "one of pitch_deg, alpha_deg"),
+     "'theta_deg' is not one of 'pitch_deg', 'alpha_deg'"),
     (CASE_13P1, '"daveml/F16_control/input/trimmedTheta" = "pitch_deg"', '"daveml/F16_control/input/apOn" = "pitch_deg"',
      "is also free or scheduled"),
 ], ids=lambda v: v.name if isinstance(v, Path) else None)
