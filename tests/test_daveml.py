@@ -30,6 +30,7 @@ F16_FILES = ("F16_aero.dml", "F16_prop.dml", "F16_inertia.dml", "F16_control.dml
 F16_SETTINGS = {"vrsPositionOfCM": 25.0}
 # and the control laws' trim references made inputs (the cases set them to their own trim: cases/nesc_atmos_13p1.toml)
 F16_INPUTS = ("trimmedTheta", "trimmedAlpha")
+F16_GNC_INPUTS = (*F16_INPUTS, "circleRadius_ft")  # the circle's radius too: the pole family (tools/pole_family.py) sets it
 
 
 @pytest.fixture(scope="module")
@@ -109,7 +110,7 @@ def test_the_shipped_f16_is_the_converters_output(f16_models, f16_shots):
     assert (F16 / "f16.xml").read_text() == to_jsbsim(f16_models, "f16", F16_SETTINGS, inputs=F16_INPUTS)
     assert checks.from_json((F16 / "checkdata.json").read_text()) == f16_shots
     gnc = [read_model(F16 / "daveml" / f) for f in (*F16_FILES[:3], "F16_gnc.dml")]
-    assert (ROOT / "aircraft" / "f16_gnc" / "f16_gnc.xml").read_text() == to_jsbsim(gnc, "f16_gnc", F16_SETTINGS, inputs=F16_INPUTS)
+    assert (ROOT / "aircraft" / "f16_gnc" / "f16_gnc.xml").read_text() == to_jsbsim(gnc, "f16_gnc", F16_SETTINGS, inputs=F16_GNC_INPUTS)
 
 
 def test_the_f16s_mass_properties_are_the_files(f16_models):
@@ -307,6 +308,21 @@ def test_a_constant_made_an_input_is_declared_with_its_value(f16_models):
         to_jsbsim(f16_models, "x", F16_SETTINGS, inputs=("thetaCmd",))
     with pytest.raises(DaveMLError, match="names no variable"):
         to_jsbsim(f16_models, "x", F16_SETTINGS, inputs=("trimmedPhi",))
+
+
+def test_a_calculation_of_numbers_alone_made_an_input_defaults_to_its_value():
+    """F16_gnc's circleRadius_ft is 3.0 * 6076.12 ft (3 nmi) as MathML: a
+    constant, which --input makes an input whose default is that product
+    (18,228.36 ft, the NESC case-15 circle); its deg_to_ft (60 * 6076.12)
+    likewise, and the navigator's latOffsetPolar, computed from the
+    latitude, cannot be one."""
+    gnc = [read_model(F16 / "daveml" / f) for f in (*F16_FILES[:3], "F16_gnc.dml")]
+    text = to_jsbsim(gnc, "x", F16_SETTINGS, inputs=("circleRadius_ft", "deg_to_ft"))
+    assert f'<property value="{3.0 * 6076.12!r}">daveml/F16_gnc/input/circleRadius_ft</property>' in text
+    assert f'<property value="{60.0 * 6076.12!r}">daveml/F16_gnc/input/deg_to_ft</property>' in text
+    assert "<value>6076.12</value>" not in text  # both products replaced by their inputs
+    with pytest.raises(DaveMLError, match="'latOffsetPolar' is not a constant"):
+        to_jsbsim(gnc, "x", F16_SETTINGS, inputs=("latOffsetPolar",))
 
 
 def test_the_control_laws_feed_the_airframe_and_read_the_attitude(f16_models):

@@ -6,7 +6,7 @@
     aircraft/f16/daveml/F16_prop.dml: F-16 propulsion model (a la Stevens & Lewis), Initial version, sha256 e5fd7772e5c05cdac666c94febbe4cb50139418b26045affd92dbd198f2215c6
     aircraft/f16/daveml/F16_inertia.dml: F-16 inertia model (a la Stevens & Lewis), Initial version, sha256 e11d4eba5b158d24db7034bd85682ad0b896dd2f3172f007ca3d6d6d4e693c4a
     aircraft/f16/daveml/F16_gnc.dml: Example F-16 guidance, navigation and control system, Revision C, 2013-10-22, sha256 fc1dbff00cc14b0228973c43cfc17797fd48d2e36950ec039ff4e77d8577827c
-  Inputs fixed: F16_inertia.CG_PCT_MAC = 25.0.  Constants made inputs: F16_gnc.trimmedAlpha, F16_gnc.trimmedTheta.
+  Inputs fixed: F16_inertia.CG_PCT_MAC = 25.0.  Constants made inputs: F16_gnc.circleRadius_ft, F16_gnc.trimmedAlpha, F16_gnc.trimmedTheta.
   Each DAVE-ML variable is the property daveml/<file>/<varID>; inputs a case sets:
     daveml/F16_gnc/input/apOn: autopilotOn_disc
     daveml/F16_gnc/input/sasOn: stabilityAugmentationOn_disc
@@ -17,6 +17,7 @@
     daveml/F16_gnc/input/longStk: pilotControl_long
     daveml/F16_gnc/input/longStkTrim: trimmedPilotControl_long
     daveml/F16_gnc/input/circlePoleSW: selectCircumnavigator_disc
+    daveml/F16_gnc/input/circleRadius_ft: circleRadius_ft
     daveml/F16_gnc/input/latStk: pilotControl_lat
     daveml/F16_gnc/input/pedal: pilotControl_yaw
     daveml/F16_gnc/input/throttle: pilotControl_throttle
@@ -94,6 +95,7 @@
     <property value="0.0">daveml/F16_gnc/input/longStk</property>
     <property value="0.1296382327486013">daveml/F16_gnc/input/longStkTrim</property>
     <property value="0.0">daveml/F16_gnc/input/circlePoleSW</property>
+    <property value="18228.36">daveml/F16_gnc/input/circleRadius_ft</property>
     <property value="0.0">daveml/F16_gnc/input/latStk</property>
     <property value="0.0">daveml/F16_gnc/input/pedal</property>
     <property value="0.0">daveml/F16_gnc/input/throttle</property>
@@ -312,7 +314,7 @@
     </function>
     <function name="daveml/F16_gnc/circleRadius_ft">
       <description>circleRadius_ft [ft]</description>
-      <product><value>3.0</value><value>6076.12</value></product>
+      <property>daveml/F16_gnc/input/circleRadius_ft</property>
     </function>
     <function name="daveml/F16_gnc/ftFromTgt">
       <description>radiusFromTgt [ft]</description>

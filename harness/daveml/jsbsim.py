@@ -14,8 +14,9 @@ variable, in this order:
   - otherwise a declared property `daveml/<file>/input/<varID>` holding its
     initialValue (0 without one): what a case sets (control positions) and
     what the check cases set directly (`bind=False`).
-A constant the user names (`inputs`, `--input`) becomes such a declared
-input too, its initialValue the default.
+A constant the user names (`inputs`, `--input`: an initialValue, or a
+calculation of numbers alone) becomes such a declared input too, that
+value the default.
 An input's minValue/maxValue limit it (JSBSim <max>/<min>), as they limit
 every other variable.
 
@@ -159,7 +160,8 @@ class _Writer:
     def declared_input(self, m: Model, var_id: str) -> str:
         v = m.variables[var_id]
         sig = Signal(m, var_id)
-        self.declared.append((sig.input_prop, v.initial if v.initial is not None else 0.0, v.name))
+        default = self.promoted.get((m.path.stem, var_id), v.initial if v.initial is not None else 0.0)
+        self.declared.append((sig.input_prop, default, v.name))
         return f"<property>{sig.input_prop}</property>"
 
     def source(self, m: Model, var_id: str) -> str:
@@ -303,17 +305,21 @@ def _named(models: list[Model], names, option: str, what: str) -> list:
     return out
 
 
-def _constants_named(models: list[Model], names) -> set:
+def _constants_named(models: list[Model], names) -> dict:
     """The (file, varID) of each constant named (by name, varID or
-    file.varID) to become an input a case sets: the F-16 control laws'
-    trimmed references, which the NESC SIMs set to their own trim."""
-    out = set()
+    file.varID) to become an input a case sets, with its value, the
+    input's default: the F-16 control laws' trimmed references, which the
+    NESC SIMs set to their own trim, and F16_gnc's circle radius (a
+    calculation of numbers alone, 3 nmi as 3.0 * 6076.12 ft), which the
+    pole family of circles sets."""
+    out = {}
     for key, m, v in _named(models, names, "--input", "variable"):
         has_function = any(f.output == v.var_id for f in m.functions)
-        if v.is_input or v.calculation is not None or has_function or v.initial is None:
-            raise DaveMLError(m.path, f"--input {key!r}: {v.var_id!r} is not a constant (an initialValue, nothing computing it)",
-                              "variableDef", v.line)
-        out.add((m.path.stem, v.var_id))
+        computed = v.calculation is not None and references(v.calculation)
+        if v.is_input or computed or has_function or (v.calculation is None and v.initial is None):
+            raise DaveMLError(m.path, f"--input {key!r}: {v.var_id!r} is not a constant (an initialValue or a calculation "
+                                      "of numbers alone, nothing computing it from other variables)", "variableDef", v.line)
+        out[(m.path.stem, v.var_id)] = evaluate(m, {}, wanted=(v.var_id,))[v.var_id]
     return out
 
 
