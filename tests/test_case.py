@@ -34,7 +34,7 @@ def run_cli(*args, cwd=ROOT):
 
 
 def test_the_nesc_cases_ship():
-    assert [p.stem for p in CASES] == [f"nesc_atmos_{n:02d}" for n in range(1, 13)] + ["nesc_atmos_13p1", "nesc_atmos_13p2", "nesc_atmos_13p3", "nesc_atmos_15", "nesc_atmos_16"]
+    assert [p.stem for p in CASES] == [f"nesc_atmos_{n:02d}" for n in range(1, 13)] + ["nesc_atmos_13p1", "nesc_atmos_13p2", "nesc_atmos_13p3", "nesc_atmos_13p4", "nesc_atmos_15", "nesc_atmos_16"]
 
 
 @pytest.mark.parametrize("path", ALL_CASES, ids=lambda p: p.stem)

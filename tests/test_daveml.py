@@ -8,6 +8,7 @@ shipped aircraft/f16 is what the converter writes from its sources today."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import subprocess
@@ -30,6 +31,7 @@ F16_FILES = ("F16_aero.dml", "F16_prop.dml", "F16_inertia.dml", "F16_control.dml
 F16_SETTINGS = {"vrsPositionOfCM": 25.0}
 # and the control laws' trim references made inputs (the cases set them to their own trim: cases/nesc_atmos_13p1.toml)
 F16_INPUTS = ("trimmedTheta", "trimmedAlpha")
+COURSELINE = ROOT / "aircraft" / "f16_courseline"  # the F-16 with the harness's courseline navigator (case 13.4)
 F16_GNC_INPUTS = (*F16_INPUTS, "circleRadius_ft")  # the circle's radius too: the pole family (tools/pole_family.py) sets it
 
 
@@ -111,6 +113,9 @@ def test_the_shipped_f16_is_the_converters_output(f16_models, f16_shots):
     assert checks.from_json((F16 / "checkdata.json").read_text()) == f16_shots
     gnc = [read_model(F16 / "daveml" / f) for f in (*F16_FILES[:3], "F16_gnc.dml")]
     assert (ROOT / "aircraft" / "f16_gnc" / "f16_gnc.xml").read_text() == to_jsbsim(gnc, "f16_gnc", F16_SETTINGS, inputs=F16_GNC_INPUTS)
+    courseline = [*f16_models, read_model(COURSELINE / "F16_courseline.dml")]
+    assert (COURSELINE / "f16_courseline.xml").read_text() == to_jsbsim(courseline, "f16_courseline", F16_SETTINGS, inputs=F16_INPUTS)
+    assert checks.from_json((COURSELINE / "checkdata.json").read_text()) == checks.check_shots(courseline)
 
 
 def test_the_f16s_mass_properties_are_the_files(f16_models):
@@ -370,3 +375,96 @@ def test_import_daveml_refuses_a_bad_file_in_one_line(tmp_path):
                           capture_output=True, text=True, cwd=tmp_path)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr
     assert "attribute 'name' is missing" in proc.stderr and not (tmp_path / "aircraft").exists()
+
+
+# --------------------------------------------------------------------------
+# The courseline navigator of case 13.4 (aircraft/f16_courseline/F16_courseline.dml),
+# the harness's own DAVE-ML file: its check cases, and its cross-track
+# distance against an independent construction of the paths it measures.
+
+@pytest.mark.jsbsim
+def test_the_courseline_navigators_check_cases_pass_three_ways():
+    model = [read_model(COURSELINE / "F16_courseline.dml")]
+    shots = checks.check_shots(model)
+    assert len(shots) == 5
+    for values in (checks.direct_values(model, shots), checks.harness_values(model, {}, shots), checks.jsbsim_values(model, {}, shots)):
+        _assert_within_stated_tolerances(shots, values)
+
+
+WGS84_A_FT, WGS84_E2 = 20925646.325459, 0.00669437999014
+
+
+def _rhumb(lat_deg, lon_deg, alt_ft, course_deg, length_ft):
+    """The end of a rhumb line (constant true course) of `length_ft` at a
+    constant height, integrated on the ellipsoid: (R_M + h) dphi = cos(c) ds,
+    (R_N + h) cos(phi) dlambda = sin(c) ds: the path along which simupy's
+    integral of V_h sin(track - course) is exactly constant."""
+    from scipy.integrate import quad
+    from scipy.optimize import brentq
+
+    def r_m(p):
+        return WGS84_A_FT * (1 - WGS84_E2) / (1 - WGS84_E2 * math.sin(p) ** 2) ** 1.5 + alt_ft
+
+    def r_n(p):
+        return WGS84_A_FT / (1 - WGS84_E2 * math.sin(p) ** 2) ** 0.5 + alt_ft
+
+    c, p0 = math.radians(course_deg), math.radians(lat_deg)
+    p1 = brentq(lambda p: quad(r_m, p0, p, epsabs=1e-9)[0] - length_ft * math.cos(c), p0 - 0.1, p0 + 0.1, xtol=1e-15)
+    dlon = math.tan(c) * quad(lambda p: r_m(p) / (r_n(p) * math.cos(p)), p0, p1, epsabs=1e-14)[0]
+    return math.degrees(p1), lon_deg + math.degrees(dlon)
+
+
+def test_the_courseline_cross_track_distance_against_rhumb_lines():
+    """Case 13.4's start, its 45-deg line, 10,013 ft.  On the line itself
+    (a rhumb of course 45 deg) the navigator reads 0 to the third order of
+    its mid-latitude tangent plane: measured 1.9e-3 ft 34,000 ft out (case
+    13.4's 60 s), held to 0.01 ft.  On the parallel rhumb 2000 ft right
+    (reached along the perpendicular course 135 deg), where simupy's
+    integral stays 2000 ft, it reads less by the meridians' convergence
+    across the offset, the tangent plane's cos(lat) taken at the mean
+    latitude of the reference and the vehicle rather than along the path:
+    2000 ft * sin(lat) * dlon / 2 (dlon the longitude run along the
+    parallel; 0.83 ft at 34,000 ft):
+    held to that figure within 2 %, so the definition's one known departure
+    from simupy's is pinned by its size."""
+    model = read_model(COURSELINE / "F16_courseline.dml")
+    lat0, lon0, alt = 36.0191666667, -75.6744444444, 10013.0
+
+    def cross_track(lat, lon):
+        ins = {"lat_deg": lat, "lon_deg": lon, "alt_ft": alt, "refLat_deg": lat0, "refLon_deg": lon0, "course_deg": 45.0, "bias_ft": 0.0}
+        return evaluate(model, ins)["latOffset"]
+
+    for s in (5000.0, 34000.0):
+        assert abs(cross_track(*_rhumb(lat0, lon0, alt, 45.0, s))) <= 0.01
+    lat1, lon1 = _rhumb(lat0, lon0, alt, 135.0, 2000.0)
+    assert cross_track(lat1, lon1) == pytest.approx(2000.0, abs=1e-3)
+    for s in (5000.0, 34000.0):
+        lat, lon = _rhumb(lat1, lon1, alt, 45.0, s)
+        convergence_ft = 0.5 * 2000.0 * math.sin(math.radians(0.5 * (lat + lat0))) * math.radians(lon - lon1)
+        assert cross_track(lat, lon) - 2000.0 == pytest.approx(-convergence_ft, rel=0.02)
+
+
+def test_case_13p4s_side_step_moves_the_f16_right_of_its_line():
+    """The navigator's sign, end to end (navigator -> F16_control's course
+    loop -> airframe): the bias of -2000 ft from t = 20 s, "2000 ft left of
+    course", turns the F-16 right, and it settles 2000 ft right of the line
+    (afrc alone; the engines agree to 2.7 ft: the case's tolerances).
+    Measured: 1.34 ft off the line at 20 s (the trim's residual drift), roll
+    +30 deg (right, the autopilot's limit) at 25 s, 1990.6 ft at 60 s;
+    held to 5 ft, a right bank, and 1 % of 2000 ft.  With the sign
+    reversed the F-16 would bank left and run away from the line."""
+    from harness import pipeline
+
+    case, vehicle, _ = pipeline.load(ROOT / "cases" / "nesc_atmos_13p4.toml")
+    frame = pipeline.fly_loaded(dataclasses.replace(case, band=None, tolerances=()), vehicle, ["afrc"]).frames["afrc"]
+    model = read_model(COURSELINE / "F16_courseline.dml")
+
+    def cross_track(row):
+        ins = {"lat_deg": row.latitude_deg, "lon_deg": row.longitude_deg, "alt_ft": row.altitudeMsl_ft,
+               "refLat_deg": case.initial.lat_gd_deg, "refLon_deg": case.initial.lon_deg, "course_deg": 45.0, "bias_ft": 0.0}
+        return evaluate(model, ins)["latOffset"]
+
+    at = {t: frame.iloc[int(abs(frame["time"] - t).idxmin())] for t in (20.0, 25.0, 60.0)}
+    assert abs(cross_track(at[20.0])) < 5.0
+    assert at[25.0].eulerAngle_deg_Roll > 20.0
+    assert cross_track(at[60.0]) == pytest.approx(2000.0, rel=0.01)

@@ -194,7 +194,7 @@ def variant_root(tmp_path_factory) -> Path:
     return root
 
 
-CASES = [("root", n) for n in (*NESC, "f16", "f16_gnc")] + [("data", "lifting_body")] + [("variants", n) for n in AXIS_VARIANTS]
+CASES = [("root", n) for n in (*NESC, "f16", "f16_gnc", "f16_courseline")] + [("data", "lifting_body")] + [("variants", n) for n in AXIS_VARIANTS]
 
 
 def _root(kind, variant_root):
