@@ -13,10 +13,11 @@ as flown by the t = 0 identity check (harness.compare.identity).  `settings`
 hold properties while solving (the controllers off, as the NESC F-16 is
 trimmed before its autopilot engages); the case then flies with its own
 schedules, and `start` records its accelerations at t = 0.  `set` holds
-properties at a trimmed value in flight: the NESC F-16's control laws
-regulate to trim references that the SIMs set to their own trim (SIM 05:
-no transient when the autopilot engages; the file's constants, a trim in
-constant gravity, pitch the aircraft up 0.015 deg and 0.3 ft).  Solved by scipy's
+properties at a trimmed value in flight: F16_control's trim references,
+which the SIMs set to their own trim in cases 13.x (SIM 05: no transient
+when the autopilot engages; the file's constants, a trim in constant
+gravity, pitch the aircraft up 0.015 deg and 0.3 ft); in cases 15 and 16
+they fly F16_gnc with the file's constants (cases/nesc_atmos_15.toml).  Solved by scipy's
 least_squares (Levenberg-Marquardt, tolerances at round-off): three
 equations, three unknowns; the lateral equations are left as they are
 (roll is not freed), as in the NESC F-16 cases' trim.

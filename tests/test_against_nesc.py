@@ -45,12 +45,6 @@ OUTSIDE = {  # (case, engine, quantity) -> (lowest, highest band_ratio measured,
     **{("13p2", e, "density_slug_ft3"): (1.3, 1.6, "the band's density spread is 5.1e-9 slug/ft^3 and the harness's US 1976 "
                                           "(JSBSim's gas constant) is 5.1e-9 and 9.6e-9 slug/ft^3 (2.9e-6, 5.5e-6 relative) below SIMs 05 "
                                           "and 04 already at t = 0, at the same 10,013 ft: the atmosphere, not the flight") for e in ("afrc", "reference", "jsbsim")},
-    **{("15", e, q): (1.5, 2.3, "case 15's first 3 s: as the autopilot banks onto the circle afrc and JSBSim (4.8e-3 ft apart) pitch "
-                                 "less than SIMs 04 and 05 (2.674 against 2.644 deg at 1 s) and settle 0.69 ft above SIM 05, 1.17 ft "
-                                 "above SIM 04, then fly as SIM 05 (roll and pitch within 0.001 deg from 40 s); the transient's cause is "
-                                 "not found (tests/test_against_nesc.py::test_the_pole_circle_past_the_tp_limit)")
-       for e in ("afrc", "jsbsim") for q in ("altitude_ft", "velocity_ned_fps_D", "euler_deg_Pitch", "rates_deg_s_Pitch",
-                                             "gravity_magnitude_ftps2", "density_slug_ft3")},
     ("13p2", "jsbsim", "rates_deg_s_Roll"): (1.0, 1.2, "JSBSim's first-order rect-Euler rates in the autopilot's response at "
                                              "dt = 0.005 s: 2.5e-3 deg/s against a spread of 2.2e-3; afrc 0.21"),
     (9, "jsbsim", "euler_deg_Roll"): (5.0, 50.0, "round-off: the cannonball's roll is 0 and JSBSim's 30,000 rect-Euler quaternion steps "
@@ -140,14 +134,20 @@ def test_the_f16_flies_as_sim05_to_a_centimetre(number):
 
 def test_the_pole_circle_past_the_tp_limit():
     """Case 15 at 89.95 deg N, past the TP's 89.9 deg: afrc flies on with a
-    warning, within 4.8e-3 ft of JSBSim over 180 s (its limit: 0.02 ft) and
-    steady on the circle as SIM 05 (roll -28.078 against -28.077 deg)."""
+    warning, within 1.0e-2 ft of JSBSim over 180 s (its limit: 0.02 ft),
+    and as SIM 05 through the roll-in and around the circle, once F16_gnc
+    keeps its own trim references as the SIMs do (cases/nesc_atmos_15.toml):
+    measured afrc 0.0012 ft and 0.0045 deg of roll, JSBSim 0.0074 ft and
+    0.0082 deg (its first-order integrators); held to 0.01 and 0.02 ft,
+    0.02 deg.  With the references at the case's trim they were 0.74 ft
+    and 0.059 deg off."""
     result = flown("15", FAST)
     assert result.warnings["afrc"][0].startswith("geocentric latitude 89.9496") and "flown on" in result.warnings["afrc"][0]
     assert result.metrics["afrc-jsbsim"]["position_error_ft"]["max"] < 0.02
-    afrc, sim05 = result.frames["afrc"], result.recorded["sim05"]
-    assert abs(afrc["eulerAngle_deg_Roll"].iloc[-1] - sim05["eulerAngle_deg_Roll"].iloc[-1]) < 0.01
-    assert abs(afrc["eulerAngle_deg_Pitch"].iloc[-1] - sim05["eulerAngle_deg_Pitch"].iloc[-1]) < 0.01
+    for engine, altitude_ft in (("afrc", 0.01), ("jsbsim", 0.02)):
+        m = result.metrics[f"{engine}-sim05"]
+        assert m["altitude_ft"]["max"] < altitude_ft, (engine, m["altitude_ft"]["max"])
+        assert m["euler_deg_Roll"]["max"] < 0.02, (engine, m["euler_deg_Roll"]["max"])
 
 
 @pytest.mark.slow
