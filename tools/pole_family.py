@@ -132,6 +132,16 @@ def table(rows) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _finite(x):
+    """NaN and infinities (an order or a limit the ladder could not
+    estimate) as null: strict JSON."""
+    if isinstance(x, dict):
+        return {k: _finite(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_finite(v) for v in x]
+    return None if isinstance(x, float) and not math.isfinite(x) else x
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--latitudes", default=",".join(f"{x:g}" for x in LATITUDES_DEG), help="geodetic start latitudes, deg")
@@ -146,7 +156,7 @@ def main(argv=None) -> int:
         ap.error("--duration: a positive number of seconds")
     args.out.mkdir(parents=True, exist_ok=True)
     rows = study(latitudes, args.duration, args.out, args.workers)
-    (args.out / "pole_family.json").write_text(json.dumps(rows, indent=1) + "\n")
+    (args.out / "pole_family.json").write_text(json.dumps(_finite(rows), indent=1, allow_nan=False) + "\n")
     text = summary(rows) + "\n" + table(rows)
     (args.out / "pole_family.md").write_text(text)
     print(text)
