@@ -136,3 +136,25 @@ def test_the_compiled_advance_with_warn_reports_the_limit_and_flies_on():
     x, _f_n, _n, beyond = kernel.advance(x, kernel.derivative(x, model), 2000, 0.001, integrator.TP_RK2, model, True)
     assert 89.9 < math.degrees(beyond) < 89.901
     assert 89.92 < math.degrees(x[S.LAT]) < 90.0
+
+
+@pytest.mark.parametrize("name,method", [("nesc_atmos_06", "tp_rk2"), ("hl10_boost", "rk4")])
+def test_a_flight_split_into_calls_of_the_compiled_loop_is_bit_for_bit_the_flight_in_one(name, method, monkeypatch):
+    """STEPS_PER_CALL bounds a call of the compiled loop so a wall-time
+    limit is heard between calls; the state and the tp_rk2 derivative
+    carry across a call, so the split changes no bit: here one output
+    interval a call (100 and 20 steps) against the whole flight in one."""
+    from harness.engines import afrc
+
+    case = load_case(ROOT / "cases" / f"{name}.toml")
+    case = dataclasses.replace(case, duration_s=3.0, integrators=dataclasses.replace(case.integrators, afrc_method=method))
+    vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
+    whole, whole_timing = afrc.run_afrc(case, vehicle), Timing()
+    afrc.run_afrc(case, vehicle, whole_timing)
+    monkeypatch.setattr(afrc, "STEPS_PER_CALL", case.steps_per_output)
+    split_timing = Timing()
+    split = afrc.run_afrc(case, vehicle, split_timing)
+    assert split.shape == whole.shape
+    for column in whole.columns:
+        assert np.array_equal(split[column].to_numpy(), whole[column].to_numpy(), equal_nan=True), column
+    assert (split_timing.steps, split_timing.evaluations) == (whole_timing.steps, whole_timing.evaluations)

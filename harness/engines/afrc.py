@@ -44,6 +44,14 @@ def afrc_params(case: Case, vehicle: Vehicle, force_model) -> derivc.Params:
     )
 
 
+# The most steps one call of the compiled loop flies (about 0.2 s of the
+# sphere, 2 s of the F-16): Python's signal handlers run only between calls,
+# and a case's wall-time limit is a SIGALRM (harness.pipeline), so a typo'd
+# dt of a million steps an output is heard within an output interval, not
+# after the whole flight.  The dispatch of a call costs 14 us.
+STEPS_PER_CALL = 200_000
+
+
 def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows=None) -> pd.DataFrame:
     """The TP's equations flown compiled (harness.afrc.compiled, the vehicle
     as harness.vehicle.tape compiles it), the states at the output times
@@ -69,9 +77,10 @@ def run_afrc(case: Case, vehicle: Vehicle, timing: Timing | None = None, on_rows
     stepped = case.integrators.afrc_method == "jsbsim" or case.models.wind_sampling == "held"
     advance = _by_output(_stepped(case, kernel, model), every) if stepped else _compiled(case, kernel, model, x)
     # output intervals a call: the compiled loop flies them all at once, or
-    # a second of flight at a time for a live viewer (on_rows); stepped from
-    # Python, one, as it always was
-    chunk = 1 if stepped else max(1, round(1.0 / case.output_dt_s)) if on_rows else len(case.output_times())
+    # a second of flight at a time for a live viewer (on_rows), and never
+    # more than STEPS_PER_CALL steps; stepped from Python, one, as it always was
+    chunk = 1 if stepped else max(1, min(round(1.0 / case.output_dt_s) if on_rows else len(case.output_times()),
+                                         STEPS_PER_CALL // every))
     warned = ""  # the first crossing of the latitude limit, flown past on warning
     try:
         while outputs.n < len(outputs.X):
