@@ -139,11 +139,13 @@ def test_the_compiled_advance_with_warn_reports_the_limit_and_flies_on():
 
 
 @pytest.mark.parametrize("name,method", [("nesc_atmos_06", "tp_rk2"), ("hl10_boost", "rk4")])
-def test_a_flight_split_into_calls_of_the_compiled_loop_is_bit_for_bit_the_flight_in_one(name, method, monkeypatch):
+@pytest.mark.parametrize("per_interval", [1, 3])
+def test_a_flight_split_into_calls_of_the_compiled_loop_is_bit_for_bit_the_flight_in_one(name, method, per_interval, monkeypatch):
     """STEPS_PER_CALL bounds a call of the compiled loop so a wall-time
     limit is heard between calls; the state and the tp_rk2 derivative
     carry across a call, so the split changes no bit: here one output
-    interval a call (100 and 20 steps) against the whole flight in one."""
+    interval a call (100 and 20 steps), and an interval in three calls and
+    a remainder (33 + 33 + 33 + 1, 6 + 6 + 6 + 2), against the whole flight in one."""
     from harness.engines import afrc
 
     case = load_case(ROOT / "cases" / f"{name}.toml")
@@ -151,7 +153,7 @@ def test_a_flight_split_into_calls_of_the_compiled_loop_is_bit_for_bit_the_fligh
     vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs])
     whole, whole_timing = afrc.run_afrc(case, vehicle), Timing()
     afrc.run_afrc(case, vehicle, whole_timing)
-    monkeypatch.setattr(afrc, "STEPS_PER_CALL", case.steps_per_output)
+    monkeypatch.setattr(afrc, "STEPS_PER_CALL", case.steps_per_output // per_interval)
     split_timing = Timing()
     split = afrc.run_afrc(case, vehicle, split_timing)
     assert split.shape == whole.shape

@@ -47,8 +47,8 @@ def afrc_params(case: Case, vehicle: Vehicle, force_model) -> derivc.Params:
 # The most steps one call of the compiled loop flies (about 0.2 s of the
 # sphere, 2 s of the F-16): Python's signal handlers run only between calls,
 # and a case's wall-time limit is a SIGALRM (harness.pipeline), so a typo'd
-# dt of a million steps an output is heard within an output interval, not
-# after the whole flight.  The dispatch of a call costs 14 us.
+# dt is heard within STEPS_PER_CALL steps, not after the whole flight (an
+# output interval of more steps flies in pieces).  A call's dispatch costs 14 us.
 STEPS_PER_CALL = 200_000
 
 
@@ -174,8 +174,27 @@ def _compiled(case: Case, kernel, model, x):
     warn = case.integrators.afrc_latitude_limit == "warn"
     kernel.fly(x, state["f_n"], every, case.dt_s, method, model, warn, np.empty((0, len(x))))
 
+    def pieces(x):
+        """One output interval of more than STEPS_PER_CALL steps, in calls
+        of at most that many (kernel.advance: fly's own step), stopping
+        where fly would."""
+        evaluations, beyond, left = 0, math.nan, every
+        while left:
+            n = min(left, STEPS_PER_CALL)
+            x, state["f_n"], k, beyond_k = kernel.advance(x, state["f_n"], n, case.dt_s, method, model, warn)
+            evaluations, left = evaluations + k, left - n
+            if math.isnan(beyond):
+                beyond = beyond_k
+            if (not warn and not math.isnan(beyond)) or not np.isfinite(x).all():
+                break
+        return x, evaluations, beyond
+
     def advance(x, rows):
-        x, state["f_n"], evaluations, beyond, filled = kernel.fly(x, state["f_n"], every, case.dt_s, method, model, warn, rows)
+        if every > STEPS_PER_CALL:  # then a row a call (run_afrc's chunk)
+            x, evaluations, beyond = pieces(x)
+            rows[0], filled = x, 1
+        else:
+            x, state["f_n"], evaluations, beyond, filled = kernel.fly(x, state["f_n"], every, case.dt_s, method, model, warn, rows)
         seed, state["seed"] = state["seed"], 0
         return x, evaluations + seed, beyond, filled
 
