@@ -137,7 +137,7 @@ class FlightPathModel:
         self.bank = pm.bank_rad if pm is not None else (lambda _t: 0.0)
 
     def air_data(self, t: float, y) -> AirData:
-        r, _lon, dec, v = y[0], y[1], y[2], y[3]
+        r, dec, v = y[0], y[2], y[3]  # y[1], the longitude, does not enter the air data
         h_ft = r - float(geodesy.local_radius(dec, self.planet))  # TP eq. (8), as every engine's atmosphere
         temperature, pressure, rho, sound = us1976(h_ft)
         # zero sideslip; a point mass does not rotate relative to the air
