@@ -60,12 +60,19 @@ RADIUS = "daveml/F16_gnc/input/circleRadius_ft"
 FT_PER_DEG = 60.0 * 6076.12  # F16_gnc's deg_to_ft: its navigator's distance to the pole is deg_to_ft * (90 - latitude)
 
 
+# The truth's absolute tolerance: case 15's atol_ft = 1e-3 moves its truth
+# 1.6e-6 ft from this one, which is a third of the family's smallest
+# errors (4e-6 ft); at 1e-4 its own error (rtol x100) is 1-6e-7 ft.
+TRUTH_ATOL_FT = 1e-4
+
+
 def member(case, lat_gd_deg: float, duration_s: float):
     """Case 15 started at `lat_gd_deg` on its own circle."""
     radius = InputSchedule(RADIUS, (0.0,), (FT_PER_DEG * (90.0 - lat_gd_deg),), "linear")
     inputs = tuple(s for s in case.inputs if s.property != RADIUS) + (radius,)
     return dataclasses.replace(case, name=f"{case.name}_lat{lat_gd_deg:g}", duration_s=duration_s, inputs=inputs,
-                               engines=("afrc", "reference", "jsbsim"), initial=dataclasses.replace(case.initial, lat_gd_deg=lat_gd_deg))
+                               engines=("afrc", "reference", "jsbsim"), initial=dataclasses.replace(case.initial, lat_gd_deg=lat_gd_deg),
+                               integrators=dataclasses.replace(case.integrators, reference_atol_ft=TRUTH_ATOL_FT))
 
 
 def axis_distance_ft(frame) -> tuple[float, float]:
