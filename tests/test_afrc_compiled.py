@@ -160,3 +160,30 @@ def test_a_flight_split_into_calls_of_the_compiled_loop_is_bit_for_bit_the_fligh
     for column in whole.columns:
         assert np.array_equal(split[column].to_numpy(), whole[column].to_numpy(), equal_nan=True), column
     assert (split_timing.steps, split_timing.evaluations) == (whole_timing.steps, whole_timing.evaluations)
+
+
+def test_an_interval_flown_in_pieces_stops_and_warns_where_the_whole_one_does(monkeypatch):
+    """The pieces of an output interval stop at the latitude limit as
+    kernel.fly does, and with warn fly on bit for bit: north at 30,000 ft/s
+    from 89.8 deg, past 89.9 deg in 1.2 s, case 6's 100 steps an output in
+    pieces of 33."""
+    from harness.engines import afrc
+
+    case = load_case(ROOT / "cases" / "nesc_atmos_06.toml")
+    case = dataclasses.replace(case, duration_s=2.0, initial=dataclasses.replace(case.initial, lat_gd_deg=89.8, velocity_fps=(30000.0, 0.0, 0.0)))
+    warned = dataclasses.replace(case, integrators=dataclasses.replace(case.integrators, afrc_latitude_limit="warn"))
+    vehicle = load_vehicle(case.root, case.vehicle)
+
+    def flown(c):
+        try:
+            return afrc.run_afrc(c, vehicle)
+        except integrator.LatitudeLimitError as exc:
+            return str(exc)
+
+    whole = [flown(case), flown(warned)]
+    monkeypatch.setattr(afrc, "STEPS_PER_CALL", 33)
+    pieces = [flown(case), flown(warned)]
+    assert isinstance(whole[0], str) and "beyond the TP's" in whole[0] and pieces[0] == whole[0]
+    assert pieces[1].attrs["warnings"] == whole[1].attrs["warnings"] and len(whole[1].attrs["warnings"]) == 1
+    for column in whole[1].columns:
+        assert np.array_equal(pieces[1][column].to_numpy(), whole[1][column].to_numpy(), equal_nan=True), column

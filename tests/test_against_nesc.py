@@ -47,10 +47,10 @@ OUTSIDE = {  # (case, engine, quantity) -> (lowest, highest band_ratio measured,
                                           "and 04 already at t = 0, at the same 10,013 ft: the atmosphere, not the flight") for e in ("afrc", "reference", "jsbsim")},
     ("13p2", "jsbsim", "rates_deg_s_Roll"): (1.0, 1.2, "JSBSim evaluates the converted control laws once a frame (top-level "
                                              "<aerodynamics> functions, harness/daveml/jsbsim.py) and integrates with them held over "
-                                             "the step, where afrc evaluates them at every stage: its response to the "
-                                             "5-KEAS step at t = 5 s is 3.3e-3 deg/s from afrc at 5.1 s at dt = 0.005 s, against a "
-                                             "spread of 2.2e-3 (afrc 0.21); not its integrators' order: with AB4 in every group the "
-                                             "ratio is 1.6, at dt = 0.001 s 0.29 (measured 2026-12-22)"),
+                                             "the step, where afrc evaluates them at every stage: at dt = 0.005 s its roll "
+                                             "rate at 5.1 s, just after the 5-KEAS step, is 3.3e-3 deg/s from afrc's and 1.03 of the "
+                                             "spread (2.2e-3 deg/s) from the band's median (afrc 0.21); not its integrators' order: "
+                                             "with AB4 in every group the ratio is 1.6, at dt = 0.001 s 0.29 (measured 2026-12-22)"),
     (9, "jsbsim", "euler_deg_Roll"): (5.0, 50.0, "round-off: the cannonball's roll is 0 and JSBSim's 30,000 rect-Euler quaternion steps "
                                       "leave 6e-13 deg (1e-14 rad, 50 ulp of a unit quaternion); the SIMs agree to 2.8e-14 deg"),
     (9, "jsbsim", "euler_deg_Yaw"): (3e3, 3e4, "rect-Euler truncation: the yaw of the eastward cannonball drifts 1.1e-9 deg in 30 s "

@@ -29,7 +29,7 @@ F16 = ROOT / "aircraft" / "f16"
 # the CG at 25 % MAC, the NESC cases' (CASES 11-16 set-up; the file's own default is 35).
 F16_FILES = ("F16_aero.dml", "F16_prop.dml", "F16_inertia.dml", "F16_control.dml")
 F16_SETTINGS = {"vrsPositionOfCM": 25.0}
-# and the control laws' trim references made inputs (the cases set them to their own trim: cases/nesc_atmos_13p1.toml)
+# and the control laws' trim references made inputs (cases 13.x set F16_control's to their own trim: cases/nesc_atmos_13p1.toml)
 F16_INPUTS = ("trimmedTheta", "trimmedAlpha")
 COURSELINE = ROOT / "aircraft" / "f16_courseline"  # the F-16 with the harness's courseline navigator (case 13.4)
 F16_GNC_INPUTS = (*F16_INPUTS, "circleRadius_ft")  # the circle's radius too: the pole family (tools/pole_family.py) sets it
@@ -414,34 +414,35 @@ def _rhumb(lat_deg, lon_deg, alt_ft, course_deg, length_ft):
     return math.degrees(p1), lon_deg + math.degrees(dlon)
 
 
-def test_the_courseline_cross_track_distance_against_rhumb_lines():
-    """Case 13.4's start, its 45-deg line, 10,013 ft.  On the line itself
-    (a rhumb of course 45 deg) the navigator reads 0 to the third order of
-    its mid-latitude tangent plane: measured 1.9e-3 ft 34,000 ft out (case
-    13.4's 60 s), held to 0.01 ft.  On the parallel rhumb 2000 ft right
-    (reached along the perpendicular course 135 deg), where simupy's
-    integral stays 2000 ft, it reads less by the meridians' convergence
-    across the offset, the tangent plane's cos(lat) taken at the mean
-    latitude of the reference and the vehicle rather than along the path:
-    2000 ft * sin(lat) * dlon / 2 (dlon the longitude run along the
-    parallel; 0.83 ft at 34,000 ft):
-    held to that figure within 2 %, so the definition's one known departure
-    from simupy's is pinned by its size."""
+@pytest.mark.parametrize("course_deg", [10.0, 45.0, 80.0])
+def test_the_courseline_cross_track_distance_against_rhumb_lines(course_deg):
+    """Case 13.4's start, 10,013 ft, lines of course 10, 45 (case 13.4's)
+    and 80 deg.  On the line itself (a rhumb) the navigator reads 0 to the
+    third order of its mid-latitude tangent plane: measured 1.9e-3 ft
+    34,000 ft out at 45 deg, held to 0.01 ft.  On the parallel rhumb 2000 ft
+    right (reached along the perpendicular course), where simupy's integral
+    of V_h sin(track - course) stays 2000 ft, it reads less by
+    2000 ft * tan(lat) * dlat / 2, dlat the latitude run along the
+    parallel: the tangent plane's cos(lat), taken at the mean latitude of
+    the reference and the vehicle, serves both the offset and the run
+    (0.83 ft at 34,000 ft on case 13.4's line, 1.16 and 0.21 ft at 10 and
+    80 deg); held to that figure within 2 %, so the definition's one known
+    departure from simupy's is pinned by its size, at any course."""
     model = read_model(COURSELINE / "F16_courseline.dml")
     lat0, lon0, alt = 36.0191666667, -75.6744444444, 10013.0
 
     def cross_track(lat, lon):
-        ins = {"lat_deg": lat, "lon_deg": lon, "alt_ft": alt, "refLat_deg": lat0, "refLon_deg": lon0, "course_deg": 45.0, "bias_ft": 0.0}
+        ins = {"lat_deg": lat, "lon_deg": lon, "alt_ft": alt, "refLat_deg": lat0, "refLon_deg": lon0, "course_deg": course_deg, "bias_ft": 0.0}
         return evaluate(model, ins)["latOffset"]
 
     for s in (5000.0, 34000.0):
-        assert abs(cross_track(*_rhumb(lat0, lon0, alt, 45.0, s))) <= 0.01
-    lat1, lon1 = _rhumb(lat0, lon0, alt, 135.0, 2000.0)
+        assert abs(cross_track(*_rhumb(lat0, lon0, alt, course_deg, s))) <= 0.01
+    lat1, lon1 = _rhumb(lat0, lon0, alt, course_deg + 90.0, 2000.0)
     assert cross_track(lat1, lon1) == pytest.approx(2000.0, abs=1e-3)
     for s in (5000.0, 34000.0):
-        lat, lon = _rhumb(lat1, lon1, alt, 45.0, s)
-        convergence_ft = 0.5 * 2000.0 * math.sin(math.radians(0.5 * (lat + lat0))) * math.radians(lon - lon1)
-        assert cross_track(lat, lon) - 2000.0 == pytest.approx(-convergence_ft, rel=0.02)
+        lat, lon = _rhumb(lat1, lon1, alt, course_deg, s)
+        departure_ft = 0.5 * 2000.0 * math.tan(math.radians(0.5 * (lat + lat0))) * math.radians(lat - lat1)
+        assert cross_track(lat, lon) - 2000.0 == pytest.approx(-departure_ft, rel=0.02)
 
 
 def test_case_13p4s_side_step_moves_the_f16_right_of_its_line():

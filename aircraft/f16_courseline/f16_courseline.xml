@@ -6,7 +6,7 @@
     aircraft/f16/daveml/F16_prop.dml: F-16 propulsion model (a la Stevens & Lewis), Initial version, sha256 e5fd7772e5c05cdac666c94febbe4cb50139418b26045affd92dbd198f2215c6
     aircraft/f16/daveml/F16_inertia.dml: F-16 inertia model (a la Stevens & Lewis), Initial version, sha256 e11d4eba5b158d24db7034bd85682ad0b896dd2f3172f007ca3d6d6d4e693c4a
     aircraft/f16/daveml/F16_control.dml: F-16 simple control system, Revision F, 2013-10-22, sha256 bca7789dde61b741de69f697ce8799ee666214d0e1fa203973523774fc3a969b
-    aircraft/f16_courseline/F16_courseline.dml: Courseline navigator for the NESC F-16, 1, sha256 bf668f02b3647927309d02868260d054ae869fbebba4fd413e697dface77fc64
+    aircraft/f16_courseline/F16_courseline.dml: Courseline navigator for the NESC F-16, 1, sha256 b065e2f86c76e8d8b74de44a4f3b732d27ae4c337b3edd65fbc830336ac6d703
   Inputs fixed: F16_inertia.CG_PCT_MAC = 25.0.  Constants made inputs: F16_control.trimmedAlpha, F16_control.trimmedTheta.
   Each DAVE-ML variable is the property daveml/<file>/<varID>; inputs a case sets:
     daveml/F16_control/input/apOn: autopilotOn_disc
