@@ -29,7 +29,8 @@ What the F-16 can fly: its autopilot banks at most 30 deg, and at case
 V^2 / (g tan 30 deg) = 17,100 ft.  The circles of 89.0-89.95 deg (364,567
 to 18,228 ft) it holds; at 89.99 deg (3,646 ft) it flies its tightest turn
 from the start point, a circle of about 17,100 ft that encloses the pole
-and comes within 3,646 ft of it where it starts.  The table gives the
+and comes within 3,666 ft of the axis where it starts (3,646 ft by
+F16_gnc's arcminute of 6076.12 ft).  The table gives the
 distance from the Earth's axis each flight keeps (min and max), measured
 on the truth's ECEF position.
 
@@ -98,23 +99,23 @@ def study(latitudes, duration_s: float, out: Path, workers=None) -> list[dict]:
 
 
 def summary(rows) -> str:
-    """One line a member: the worst position and attitude error against the
-    truth of afrc's TP RK2 and of JSBSim's AB4 at the case's dt and at dt/8,
-    so the growth toward the pole reads down a column and the TP
-    formulation sits beside a formulation without its singularity."""
+    """One line a member: the worst position error against the truth of
+    afrc's TP RK2 and RK4 and of JSBSim's AB4, and the attitude error of
+    the TP RK2 and the AB4, at the case's dt and at dt/8: the growth toward
+    the pole reads down a column, and the TP's equations at fourth order
+    sit beside JSBSim's, which have no singularity at the pole."""
     def worst(r, engine, q, rung):
         e = next(x for x in r["convergence"] if x["engine"] == engine)
         return e["quantities"][q]["vs_truth"][rung]
 
-    lines = ["| start lat (deg) | circle radius (ft) | axis distance (ft) | afrc tp_rk2 pos (ft) dt, dt/8 | JSBSim AB4 pos (ft) dt, dt/8 "
-             "| afrc tp_rk2 att (rad) dt, dt/8 | JSBSim AB4 att (rad) dt, dt/8 | truth's own (ft) |",
-             "|---|---|---|---|---|---|---|---|"]
+    columns = (("position_error_ft", "afrc tp_rk2", "afrc tp_rk2 pos (ft)"), ("position_error_ft", "afrc rk4", "afrc rk4 pos (ft)"),
+               ("position_error_ft", "jsbsim (all AB4)", "JSBSim AB4 pos (ft)"), ("attitude_error_rad", "afrc tp_rk2", "afrc tp_rk2 att (rad)"),
+               ("attitude_error_rad", "jsbsim (all AB4)", "JSBSim AB4 att (rad)"))
+    lines = ["| start lat (deg) | circle radius (ft) | axis distance (ft) | " + " | ".join(f"{title} dt, dt/8" for _q, _e, title in columns)
+             + " | truth's own (ft) |", "|---" * (4 + len(columns)) + "|"]
     for r in rows:
         near, far = r["axis_distance_ft"]
-        cells = []
-        for q in ("position_error_ft", "attitude_error_rad"):
-            for engine in ("afrc tp_rk2", "jsbsim (all AB4)"):
-                cells.append(f"{worst(r, engine, q, 0):.2e}, {worst(r, engine, q, -1):.2e}")
+        cells = [f"{worst(r, engine, q, 0):.2e}, {worst(r, engine, q, -1):.2e}" for q, engine, _title in columns]
         lines.append(f"| {r['lat_gd_deg']:g} | {r['circle_radius_ft']:,.0f} | {near:,.0f}-{far:,.0f} | " + " | ".join(cells)
                      + f" | {r['truth_error']['position_error_ft']:.1e} |")
     return "\n".join(lines) + "\n"
