@@ -122,11 +122,15 @@ def _check(args) -> int:
         return EXIT_BAD_INPUT
     if _duplicate_names("check", paths) is None:
         status = EXIT_BAD_INPUT
+    loaded = {}  # one JSBSim child a vehicle file (its bytes) a check, however many cases fly it
     for path in paths:
         try:
             case = load_case(Path(path))
             tolerances.check_quantities(case)
-            vehicle = check_loads(case.root, case.vehicle)
+            key = (case.root, case.vehicle, Path(case.vehicle_xml).read_bytes())
+            if key not in loaded:
+                loaded[key] = check_loads(case.root, case.vehicle)
+            vehicle = loaded[key]
             from harness.vehicle.loader import vehicle_for
 
             vehicle_for(case)  # and the harness's own reader, as run has it
