@@ -1090,9 +1090,11 @@ def _import_daveml(args) -> int:
             target = folder / "daveml" / m.path.name
             if not target.exists() or not target.samefile(m.path):
                 shutil.copyfile(m.path, target)
-        folder.mkdir(parents=True, exist_ok=True)
-        (folder / f"{args.name}.xml").write_text(text)
-        (folder / "checkdata.json").write_text(checks.to_json(shots))
+        from harness.sinks.files import atomic_write
+
+        atomic_write(folder / f"{args.name}.xml", lambda tmp: Path(tmp).write_text(text))  # a cut-off import leaves the old
+        check_json = checks.to_json(shots)
+        atomic_write(folder / "checkdata.json", lambda tmp: Path(tmp).write_text(check_json))  # files, never half a file
     except OSError as exc:
         _error("import-daveml", f"cannot write {folder}: {exc.strerror or exc}")
         return EXIT_BAD_INPUT

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from harness.case import load_case
+from harness.compare import trajectory_differences
 from harness.explain import JSBSIM_BEST, Flight, fly_all, variant
 
 pytestmark = [pytest.mark.slow, pytest.mark.jsbsim]
@@ -26,10 +27,6 @@ _spec.loader.exec_module(pole_family)
 DURATION_S = 30.0
 LATITUDES = (89.9, 89.95)
 STEADY_S = (10.0, 25.0)  # on the circle: after the roll-in (89.9's worst, at 3 s), before 89.95's worst at 32 s
-
-
-def _position_ft(frame):
-    return np.stack([frame[f"gePosition_ft_{a}"].to_numpy() for a in "XYZ"], axis=1)
 
 
 @pytest.fixture(scope="module")
@@ -46,7 +43,8 @@ def errors_ft():
     for lat in LATITUDES:
         truth = frames[f"{lat} truth"]
         for name in ("tp_rk2", "rk4", "jsbsim ab4"):
-            out[(lat, name)] = (truth["time"].to_numpy(), np.linalg.norm(_position_ft(frames[f"{lat} {name}"]) - _position_ft(truth), axis=1))
+            d = trajectory_differences(frames[f"{lat} {name}"], truth, base.planet)
+            out[(lat, name)] = (d["time"].to_numpy(), d["position_error_ft"].to_numpy())
     return out
 
 
@@ -79,3 +77,11 @@ def test_past_the_limit_the_tp_equations_at_rk4_beat_jsbsims_at_ab4(errors_ft):
     ft (the 180-s family: 5.3e-6 against 3.0e-5; at 89.99 deg 1.7e-3
     against 0.10).  Held to: closer."""
     assert np.max(errors_ft[(89.95, "rk4")][1]) < np.max(errors_ft[(89.95, "jsbsim ab4")][1])
+
+
+@pytest.mark.parametrize("argv", [["--latitudes", "abc"], ["--latitudes", "89.9,"], ["--latitudes", "90"], ["--latitudes", "nan"], ["--duration", "0"]])
+def test_bad_arguments_are_one_line_and_exit_2(argv, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        pole_family.main(argv)
+    assert exit_.value.code == 2
+    assert ": error: --" in capsys.readouterr().err.strip().splitlines()[-1]

@@ -53,6 +53,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # the harness o
 
 from harness.case import InputSchedule, load_case  # noqa: E402
 from harness.explain import QUANTITIES, convergence, convergence_flights, fly_all  # noqa: E402
+from harness.sinks.files import atomic_write  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 CASE = ROOT / "cases" / "nesc_atmos_15.toml"
@@ -157,16 +158,20 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=Path("pole_family"))
     ap.add_argument("--workers", type=int, default=None)
     args = ap.parse_args(argv)
-    latitudes = [float(x) for x in args.latitudes.split(",")]
+    try:
+        latitudes = [float(x) for x in args.latitudes.split(",")]
+    except ValueError:
+        ap.error(f"--latitudes: comma-separated numbers of degrees, not {args.latitudes!r}")
     if not all(0.0 < x < 90.0 for x in latitudes):
         ap.error("--latitudes: each strictly between 0 and 90 deg")
     if not args.duration > 0.0:
         ap.error("--duration: a positive number of seconds")
     args.out.mkdir(parents=True, exist_ok=True)
     rows = study(latitudes, args.duration, args.out, args.workers)
-    (args.out / "pole_family.json").write_text(json.dumps(_finite(rows), indent=1, allow_nan=False) + "\n")
+    strict = json.dumps(_finite(rows), indent=1, allow_nan=False) + "\n"
+    atomic_write(args.out / "pole_family.json", lambda tmp: Path(tmp).write_text(strict))
     text = summary(rows) + "\n" + table(rows)
-    (args.out / "pole_family.md").write_text(text)
+    atomic_write(args.out / "pole_family.md", lambda tmp: Path(tmp).write_text(text))
     print(text)
     return 0
 
