@@ -138,6 +138,12 @@ def test_the_compiled_advance_with_warn_reports_the_limit_and_flies_on():
     assert 89.92 < math.degrees(x[S.LAT]) < 90.0
 
 
+def _assert_bit_for_bit(got, want):
+    assert list(got.columns) == list(want.columns) and got.shape == want.shape
+    for column in want.columns:
+        assert np.array_equal(got[column].to_numpy(), want[column].to_numpy(), equal_nan=True), column
+
+
 @pytest.mark.parametrize("name,method", [("nesc_atmos_06", "tp_rk2"), ("hl10_boost", "rk4")])
 @pytest.mark.parametrize("per_interval", [1, 3])
 def test_a_flight_split_into_calls_of_the_compiled_loop_is_bit_for_bit_the_flight_in_one(name, method, per_interval, monkeypatch):
@@ -156,9 +162,7 @@ def test_a_flight_split_into_calls_of_the_compiled_loop_is_bit_for_bit_the_fligh
     monkeypatch.setattr(afrc, "STEPS_PER_CALL", case.steps_per_output // per_interval)
     split_timing = Timing()
     split = afrc.run_afrc(case, vehicle, split_timing)
-    assert split.shape == whole.shape
-    for column in whole.columns:
-        assert np.array_equal(split[column].to_numpy(), whole[column].to_numpy(), equal_nan=True), column
+    _assert_bit_for_bit(split, whole)
     assert (split_timing.steps, split_timing.evaluations) == (whole_timing.steps, whole_timing.evaluations)
 
 
@@ -185,5 +189,4 @@ def test_an_interval_flown_in_pieces_stops_and_warns_where_the_whole_one_does(mo
     pieces = [flown(case), flown(warned)]
     assert isinstance(whole[0], str) and "beyond the TP's" in whole[0] and pieces[0] == whole[0]
     assert pieces[1].attrs["warnings"] == whole[1].attrs["warnings"] and len(whole[1].attrs["warnings"]) == 1
-    for column in whole[1].columns:
-        assert np.array_equal(pieces[1][column].to_numpy(), whole[1][column].to_numpy(), equal_nan=True), column
+    _assert_bit_for_bit(pieces[1], whole[1])

@@ -414,6 +414,13 @@ def _rhumb(lat_deg, lon_deg, alt_ft, course_deg, length_ft):
     return math.degrees(p1), lon_deg + math.degrees(dlon)
 
 
+def _cross_track_ft(model, lat_deg, lon_deg, alt_ft, ref_lat_deg, ref_lon_deg, course_deg):
+    """The courseline navigator's latOffset (ft right of the line) with no bias."""
+    ins = {"lat_deg": lat_deg, "lon_deg": lon_deg, "alt_ft": alt_ft, "refLat_deg": ref_lat_deg, "refLon_deg": ref_lon_deg,
+           "course_deg": course_deg, "bias_ft": 0.0}
+    return evaluate(model, ins)["latOffset"]
+
+
 @pytest.mark.parametrize("course_deg", [10.0, 45.0, 80.0])
 def test_the_courseline_cross_track_distance_against_rhumb_lines(course_deg):
     """Case 13.4's start, 10,013 ft, lines of course 10, 45 (case 13.4's)
@@ -432,8 +439,7 @@ def test_the_courseline_cross_track_distance_against_rhumb_lines(course_deg):
     lat0, lon0, alt = 36.0191666667, -75.6744444444, 10013.0
 
     def cross_track(lat, lon):
-        ins = {"lat_deg": lat, "lon_deg": lon, "alt_ft": alt, "refLat_deg": lat0, "refLon_deg": lon0, "course_deg": course_deg, "bias_ft": 0.0}
-        return evaluate(model, ins)["latOffset"]
+        return _cross_track_ft(model, lat, lon, alt, lat0, lon0, course_deg)
 
     for s in (5000.0, 34000.0):
         assert abs(cross_track(*_rhumb(lat0, lon0, alt, course_deg, s))) <= 0.01
@@ -461,9 +467,7 @@ def test_case_13p4s_side_step_moves_the_f16_right_of_its_line():
     model = read_model(COURSELINE / "F16_courseline.dml")
 
     def cross_track(row):
-        ins = {"lat_deg": row.latitude_deg, "lon_deg": row.longitude_deg, "alt_ft": row.altitudeMsl_ft,
-               "refLat_deg": case.initial.lat_gd_deg, "refLon_deg": case.initial.lon_deg, "course_deg": 45.0, "bias_ft": 0.0}
-        return evaluate(model, ins)["latOffset"]
+        return _cross_track_ft(model, row.latitude_deg, row.longitude_deg, row.altitudeMsl_ft, case.initial.lat_gd_deg, case.initial.lon_deg, 45.0)
 
     at = {t: frame.iloc[int(abs(frame["time"] - t).idxmin())] for t in (20.0, 25.0, 60.0)}
     assert abs(cross_track(at[20.0])) < 5.0
