@@ -51,6 +51,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # the harness of this checkout
 
+from harness import interrupts  # noqa: E402
 from harness.case import InputSchedule, load_case  # noqa: E402
 from harness.explain import QUANTITIES, convergence, convergence_flights, fly_all  # noqa: E402
 from harness.sinks.files import atomic_write  # noqa: E402
@@ -167,7 +168,13 @@ def main(argv=None) -> int:
     if not args.duration > 0.0:
         ap.error("--duration: a positive number of seconds")
     args.out.mkdir(parents=True, exist_ok=True)
-    rows = study(latitudes, args.duration, args.out, args.workers)
+    try:
+        with interrupts.handled():
+            rows = study(latitudes, args.duration, args.out, args.workers)
+    except KeyboardInterrupt:  # the flights done are in OUT/cache: a second run flies only the rest
+        kept = len(list((args.out / "cache").glob("*.parquet")))
+        print(f"pole_family: interrupted; {kept} flights finished are kept in {args.out / 'cache'}", file=sys.stderr)
+        return interrupts.EXIT_INTERRUPTED
     strict = json.dumps(_finite(rows), indent=1, allow_nan=False) + "\n"
     atomic_write(args.out / "pole_family.json", lambda tmp: Path(tmp).write_text(strict))
     text = summary(rows) + "\n" + table(rows)
