@@ -2,7 +2,9 @@
 changed nothing: each shipped case is flown with its engines through the
 command line (`harness run CASE --no-recording`), and every column of every
 trajectory, difference and model-difference file, and metrics.json, is
-hashed bit for bit (sha256 of the column's raw bytes).
+hashed bit for bit (sha256 of the column's raw bytes; metrics.json with
+the checkout's path taken out, so a worktree of the commit before a change
+can be digested beside it).
 
     python tools/trajectory_digest.py --write before.json
     python tools/trajectory_digest.py --compare before.json
@@ -43,8 +45,8 @@ def digest_folder(folder: Path) -> dict:
         frame = pd.read_parquet(path)
         out[path.name] = {name: _column_digest(frame[name]) for name in frame.columns}
     metrics = folder / "metrics.json"
-    if metrics.is_file():
-        out["metrics.json"] = hashlib.sha256(metrics.read_bytes()).hexdigest()
+    if metrics.is_file():  # its file paths name the checkout: the same tree in another folder digests the same
+        out["metrics.json"] = hashlib.sha256(metrics.read_text().replace(str(ROOT), "<checkout>").encode()).hexdigest()
     return out
 
 
