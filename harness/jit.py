@@ -163,6 +163,33 @@ def njit(fn):
         numba.config.CACHE_DIR = saved
 
 
+def vector_call(dispatcher, y_sample, model_sample):
+    """call(t, y, model) = dispatcher(t, y, model) for a float t, a float64
+    vector y and a `model` of model_sample's types, running the machine
+    code compiled for those types without numba's dispatch, which types
+    every argument again on every call: on the reference's right-hand
+    side, whose model is a namedtuple of arrays and the vehicle tape, 4 us
+    of a 7-us call (NESC case 6), 7,800 calls a case from scipy's
+    integrator.  A y of another kind (a strided, read-only or float32
+    array, which that code would misread) goes through the dispatcher; the
+    caller keeps the model's types (harness.engines.reference.
+    ReferenceModel: floats replaced by floats).  y_sample: a state the
+    function can be called at (it is, once, to compile or load it)."""
+    import numpy as np
+
+    sample = (0.0, np.array(y_sample, dtype=np.float64), model_sample)  # a fresh C-contiguous, writeable float64 vector
+    dispatcher(*sample)
+    entry = dispatcher.overloads[tuple(dispatcher.typeof_pyval(a) for a in sample)].entry_point
+    float64 = np.dtype(np.float64)
+
+    def call(t, y, model):
+        if type(y) is np.ndarray and y.dtype is float64 and y.ndim == 1 and y.flags.c_contiguous and y.flags.writeable:
+            return entry(t, y, model)
+        return dispatcher(t, y, model)
+
+    return call
+
+
 _PENDING: list = []  # `shared` functions marked before numba was imported
 
 

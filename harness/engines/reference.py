@@ -11,17 +11,21 @@ velocity (harness.engines.common.T_lv2b_point_mass), with no body rates.
 Why scipy's DOP853 around a compiled right-hand side, not a compiled
 integrator: on NESC case 6 scipy's own work is 11 us an evaluation
 (measured with a right-hand side of no work), 2.9 us a step of the case;
-the one compiled DOP853 on PyPI (numbakit-ode 0.5, 2022) fails on its
-first call with numba 0.68.
+numbakit-ode's compiled DOP853 (0.5, 2022) fails on its first call with
+numba 0.68.  What the harness adds around scipy is kept
+small: the compiled right-hand side is called past numba's dispatch
+(harness.jit.vector_call) and checked for a NaN with one dot product.
 """
 
 from __future__ import annotations
 
+import math
 
 import numpy as np
 import pandas as pd
-from scipy.integrate import solve_ivp
+from scipy.integrate import DOP853
 
+from harness import jit
 from harness.afrc import multistep
 from harness.models import geodesy, rotations
 from harness.models.air_data import AirData, ForceFunction, reads_attitude
@@ -50,6 +54,7 @@ class ReferenceModel:
                                        attitude_air)
         self.tape = tape
         self.compiled = eci.kernel(vehicle_tape.forces) if tape is not None else None
+        self._call = None  # the compiled right-hand side without numba's dispatch (jit.vector_call), from the first call
 
     def set_wind(self, wind_ned_fps, wind_shear_ned_per_s) -> None:
         self.constants = self.constants._replace(wind_ned_fps=tuple(float(w) for w in wind_ned_fps),
@@ -79,10 +84,15 @@ class ReferenceModel:
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
         if self.compiled is not None:
-            ydot = self.compiled(t, y, (self.constants, self.tape))
+            if self._call is None:
+                self._call = jit.vector_call(self.compiled, y, (self.constants, self.tape))
+            ydot = self._call(t, y, (self.constants, self.tape))
         else:
             ydot = self.evaluate(t, y)["ydot"]
-        if not np.isfinite(ydot).all():  # scipy's solve_ivp would shrink its step for ever
+        # scipy's integrator would shrink its step for ever on a NaN: a
+        # non-finite ydot (or one past 1e154, whose square overflows) makes
+        # ydot . ydot non-finite, 0.5 us against np.isfinite(ydot).all()'s 3.6
+        if not math.isfinite(ydot.dot(ydot)):
             for name, part in _STATE_PARTS:
                 require_finite(t, "the derivative of the ", **{name: ydot[part]})
         return ydot
@@ -115,10 +125,14 @@ def integrate(model: ReferenceModel, y0: np.ndarray, times_s, rtol: float, atol_
         on_state(float(times_s[0]), y0.copy())
     y = y0.copy()
     for t0, t1 in zip(stops, stops[1:]):
-        sol = solve_ivp(model.rhs, (t0, t1), y, method="DOP853", rtol=rtol, atol=atol)
-        if not sol.success:
-            raise RuntimeError(f"reference integration failed between {t0} and {t1} s: {sol.message}")
-        y = sol.y[:, -1].copy()
+        # scipy's DOP853 stepped to t1 as solve_ivp steps it (the same steps,
+        # bit for bit), without solve_ivp's per-call work: 11 ms of case 6's 0.13 s
+        solver = DOP853(model.rhs, t0, y, t1, rtol=rtol, atol=atol)
+        while solver.status == "running":
+            message = solver.step()
+        if solver.status == "failed":
+            raise RuntimeError(f"reference integration failed between {t0} and {t1} s: {message}")
+        y = solver.y.copy()
         if len(y) > 6:
             y[6:10] /= np.linalg.norm(y[6:10])
         states[t1] = y.copy()
