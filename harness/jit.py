@@ -175,6 +175,8 @@ def vector_call(dispatcher, y_sample, model_sample):
     caller keeps the model's types (harness.engines.reference.
     ReferenceModel: floats replaced by floats).  y_sample: a state the
     function can be called at (it is, once, to compile or load it)."""
+    if not hasattr(dispatcher, "overloads"):  # NUMBA_DISABLE_JIT (the mutation check): njit gave the Python function
+        return dispatcher
     import numpy as np
 
     sample = (0.0, np.array(y_sample, dtype=np.float64), model_sample)  # a fresh C-contiguous, writeable float64 vector

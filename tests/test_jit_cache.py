@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 import numba
+import numpy as np
 import pytest
 
 from harness import jit
@@ -113,3 +114,22 @@ def test_a_new_process_loads_the_compiled_loop_instead_of_compiling_it():
     first = fly()
     again = fly()
     assert again[1:] == (0, 1) and again[0] == first[0]
+
+
+def test_a_vector_the_machine_code_would_misread_goes_through_numbas_dispatch():
+    """A strided or read-only y (not the C-contiguous, writeable float64
+    vector the bound code was compiled for) is dispatched: its own
+    specialisation is compiled, and the values are right."""
+
+    @numba.njit
+    def f(t, y, model):
+        return y * model[0] + t
+
+    call = jit.vector_call(f, np.ones(3), (2.0,))
+    assert len(f.signatures) == 1
+    wide = np.arange(6.0)
+    read_only = np.arange(3.0)
+    read_only.flags.writeable = False
+    for y, want in ((wide[::2], [1.0, 5.0, 9.0]), (read_only, [1.0, 3.0, 5.0]), (np.arange(3.0), [1.0, 3.0, 5.0])):
+        np.testing.assert_array_equal(call(1.0, y, (2.0,)), want)
+    assert len(f.signatures) == 3  # the strided and the read-only one, each compiled by the dispatcher

@@ -284,22 +284,3 @@ def test_the_right_hand_side_past_numbas_dispatch_is_the_dispatched_one():
     for t, y in zip(times, reference.integrate(model, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft)):
         np.testing.assert_array_equal(call(t + 0.3 * case.dt_s, y, fixed), model.compiled(t + 0.3 * case.dt_s, y, fixed))
 
-
-def test_a_vector_the_machine_code_would_misread_goes_through_numbas_dispatch():
-    """A strided or read-only y (not the C-contiguous, writeable float64
-    vector the bound code was compiled for) is dispatched: its own
-    specialisation is compiled, and the values are right."""
-    import numba
-
-    @numba.njit
-    def f(t, y, model):
-        return y * model[0] + t
-
-    call = jit.vector_call(f, np.ones(3), (2.0,))
-    assert len(f.signatures) == 1
-    wide = np.arange(6.0)
-    read_only = np.arange(3.0)
-    read_only.flags.writeable = False
-    for y, want in ((wide[::2], [1.0, 5.0, 9.0]), (read_only, [1.0, 3.0, 5.0]), (np.arange(3.0), [1.0, 3.0, 5.0])):
-        np.testing.assert_array_equal(call(1.0, y, (2.0,)), want)
-    assert len(f.signatures) == 3  # the strided and the read-only one, each compiled by the dispatcher
