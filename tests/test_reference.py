@@ -25,7 +25,7 @@ import pytest
 from harness import jit, pipeline
 from harness.case import load_case
 from harness.engines import reference
-from harness.engines.common import NonFiniteState, Timing
+from harness.engines.common import NonFiniteState, Outputs, Timing
 from harness.models import planet
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -284,3 +284,23 @@ def test_the_right_hand_side_past_numbas_dispatch_is_the_dispatched_one():
     for t, y in zip(times, reference.integrate(model, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft)):
         np.testing.assert_array_equal(call(t + 0.3 * case.dt_s, y, fixed), model.compiled(t + 0.3 * case.dt_s, y, fixed))
 
+
+
+@pytest.mark.parametrize("name", ["hl10_boost", "nesc_atmos_13p1"])
+def test_the_output_rows_with_the_compiled_loads_are_the_python_models(name):
+    """The output rows take the vehicle's loads from its compiled tape
+    (0.43 ms a row less on the F-16): at the states of a flight with lift,
+    thrust and step inputs (hl10) and through the F-16's control laws
+    (13.1), every column is the one the Python model gives, bit for bit."""
+    case, vehicle, _ = pipeline.load(ROOT / "cases" / f"{name}.toml")
+    model, y0, _ = reference.case_model(case, vehicle)
+    times = case.output_times()[:6]
+    compiled, python = Outputs(case, model.force_model, tape=model.tape), Outputs(case, model.force_model)
+    for t, y in zip(times, reference.integrate(model, y0, times, case.integrators.reference_rtol, case.integrators.reference_atol_ft)):
+        for outputs in (compiled, python):
+            outputs.add(model.evaluate(t + 0.3 * case.dt_s, y))
+    got, want = compiled.frame(), python.frame()
+    assert list(got.columns) == list(want.columns)
+    for column in want.columns:
+        assert np.array_equal(got[column].to_numpy(), want[column].to_numpy(), equal_nan=True), column
+    assert (got["aero_bodyForce_lbf_Z"].abs() > 1000.0).all()  # loads to compare: the lift

@@ -115,18 +115,31 @@ class Outputs:
     sweep's run).  `add` raises NonFiniteState for a state that is not
     finite (the body rates only where the engine flies them, `rotation`: a
     point mass has none, NaN), before its loads are evaluated; `on_rows`
-    receives the rows while the engine flies (RowStream)."""
+    receives the rows while the engine flies (RowStream).  Given the
+    vehicle's `tape` (harness.vehicle.tape, the Python model's loads bit
+    for bit) the loads are evaluated compiled, all rows at once: the Python
+    model's 0.43 ms a row was 0.8 s of the reference's F-16 case 12."""
 
-    def __init__(self, case: Case, forces: ForceModel, rotation: bool = True, on_rows=None):
-        self.case, self.forces, self.rotation = case, forces, rotation
+    def __init__(self, case: Case, forces: ForceModel, rotation: bool = True, on_rows=None, tape=None):
+        self.case, self.forces, self.rotation, self.tape = case, forces, rotation, tape
         self.states: list[tuple[dict, object]] = []
         self.stream = RowStream(on_rows)
 
     def add(self, ps: dict) -> None:
         require_finite(ps["t_s"], position_ecef_ft=ps["r_ecef_ft"], velocity_eci_fps=ps["v_eci_fps"], attitude_T_ecef2b=ps["T_ecef2b"],
                        body_rates_rad_s=ps["w_ib_b_rad_s"] if self.rotation else None)
-        self.states.append((ps, self.forces.loads(ps["air"])))
+        self.states.append((ps, self.forces.loads(ps["air"]) if self.tape is None else None))
         self.stream.offer(len(self.states), lambda first: pd.DataFrame(self.columns(first)).to_dict("records"))
+
+    def _loads(self, states) -> tuple:
+        """(F_aero, M_aero, F_external, M_external), (n, 3) each."""
+        if self.tape is not None:
+            from harness.vehicle.tape import loads_at
+
+            loads = loads_at(np.array([tuple(s["air"]) for s, _ in states], dtype=float), self.tape)
+            return loads[:, 0:3], loads[:, 3:6], loads[:, 6:9], loads[:, 9:12]
+        names = ("F_aero_body_lbf", "M_aero_body_ftlbf", "F_external_body_lbf", "M_external_body_ftlbf")
+        return tuple(np.array([getattr(x, key) for _, x in states], dtype=float) for key in names)
 
     def columns(self, first: int = 0) -> dict:
         """The columns of the states from `first` on."""
@@ -135,11 +148,10 @@ class Outputs:
         stack = lambda key: np.array([p[key] for p in ps], dtype=float)  # noqa: E731
         T = None if ps[0]["T_ecef2b"] is None else stack("T_ecef2b")
         air = {k: np.array([getattr(p["air"], k) for p in ps], dtype=float) for k in _AIR_FIELDS}
-        loads = lambda key: np.array([getattr(x, key) for _, x in states], dtype=float)  # noqa: E731
+        F_aero, M_aero, F_external, M_external = self._loads(states)
         return trajectory.rows(
             stack("t_s"), stack("r_ecef_ft"), stack("v_eci_fps"), stack("v_ecef_rel_fps"), T, stack("w_ib_b_rad_s"),
-            stack("g_ecef_ftps2"), stack("earth_angle_rad"), air, loads("F_aero_body_lbf"), loads("M_aero_body_ftlbf"),
-            self.case.planet, loads("F_external_body_lbf"), loads("M_external_body_ftlbf"),
+            stack("g_ecef_ftps2"), stack("earth_angle_rad"), air, F_aero, M_aero, self.case.planet, F_external, M_external,
         )
 
     def frame(self) -> pd.DataFrame:

@@ -303,9 +303,9 @@ def run_flightpath(case: Case, vehicle: Vehicle, timing=None, on_rows=None) -> p
     every = case.steps_per_output
     times = case.output_times()
     timing = timing or Timing()
-    outputs = Outputs(case, forces, rotation=False, on_rows=on_rows)
-    outputs.add(model.physical(0.0, y))
     compiled_vehicle = vehicle_tape.compile_vehicle(case, vehicle)
+    outputs = Outputs(case, forces, rotation=False, on_rows=on_rows, tape=compiled_vehicle.tape)
+    outputs.add(model.physical(0.0, y))
     advance = kernel(vehicle_tape.forces)
     compiled_model = (constants(model), compiled_vehicle.tape)
     step = 0

@@ -42,7 +42,7 @@ class ReferenceModel:
     """Right-hand side of the ECI equations (harness.engines.eci) for one
     case, around a Python force model; given the vehicle's `tape`
     (harness.vehicle.tape, the same forces bit for bit) the right-hand side
-    runs compiled around it, the outputs still from `force_model`."""
+    and the output states' loads run compiled around it."""
 
     def __init__(self, planet: Planet, gravity_model: str, mass_slug: float, inertia_slug_ft2, force_model: ForceFunction,
                  wind_ned_fps, wind_shear_ned_per_s, point_mass: PointMass | None = None, tape: vehicle_tape.Tape | None = None,
@@ -64,7 +64,10 @@ class ReferenceModel:
         """Everything at (t, y): the derivative and the physical state."""
         state_frames = eci.frames(t, y, self.constants)
         air = AirData(*state_frames[0])
-        loads = tuple(float(f) for f in self.force_model(air))
+        if self.tape is not None:  # the Python model's loads bit for bit, 0.43 ms less on the F-16
+            loads = vehicle_tape.forces(state_frames[0], self.tape)
+        else:
+            loads = tuple(float(f) for f in self.force_model(air))
         ydot, g_ecef = eci.derivative(y, self.constants, state_frames, loads)
         _, r_ecef, v_rel_ecef, _, T_ecef2b, _, w = state_frames
         return {
@@ -199,7 +202,7 @@ def run_reference(case: Case, vehicle: Vehicle, timing: Timing | None = None, on
     schedules = list(case.inputs) + ([pm.bank_deg] if pm is not None else [])
     breaks = sorted({t for s in schedules for t in s.time_s})
     counting = _Counting(model)
-    outputs = Outputs(case, forces, rotation=case.point_mass is None, on_rows=on_rows)
+    outputs = Outputs(case, forces, rotation=case.point_mass is None, on_rows=on_rows, tape=model.tape)
     output_s = [0.0, 0.0]  # wall, CPU
 
     def on_state(t, y):  # each output row as soon as it is reached; not timed
