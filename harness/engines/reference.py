@@ -179,15 +179,17 @@ def integrate_multistep(model: ReferenceModel, rhs, y0: np.ndarray, case: Case, 
             on_state((n + 1) // every * case.output_dt_s, y.copy())
 
 
-def case_model(case: Case, vehicle: Vehicle, compiled: bool = True) -> tuple[ReferenceModel, np.ndarray, vehicle_tape.CompiledVehicle]:
+def case_model(case: Case, vehicle: Vehicle, compiled: bool = True) -> tuple[ReferenceModel, np.ndarray, vehicle_tape.CompiledVehicle | None]:
     """The case's ReferenceModel (compiled around the vehicle tape, or
-    around the Python force model alone), its y at t = 0 and the tape."""
+    around the Python force model alone), its y at t = 0 and the tape
+    (None for the Python model: the trim's residuals, 46 of them on case 12,
+    no longer build a tape each, 70 % of their time)."""
     pm = case.point_mass
     # [models] gravity_formula = "jsbsim": JSBSim's J2 formula (J2 alone, as JSBSim has it)
     gravity_model = "jsbsim" if case.models.gravity_formula == "jsbsim" and case.gravity != "point" else case.gravity
-    compiled_vehicle = vehicle_tape.compile_vehicle(case, vehicle)
+    compiled_vehicle = vehicle_tape.compile_vehicle(case, vehicle) if compiled else None
     model = ReferenceModel(case.planet, gravity_model, vehicle.mass_slug, vehicle.inertia_slug_ft2, ForceModel(case, vehicle), case.wind.steady_fps,
-                           case.wind.shear_fps_per_ft, pm, compiled_vehicle.tape if compiled else None, reads_attitude(vehicle.input_properties))
+                           case.wind.shear_fps_per_ft, pm, compiled_vehicle.tape if compiled_vehicle is not None else None, reads_attitude(vehicle.input_properties))
     start = initial_physical(case)
     y0 = initial_state(start["r_ecef_ft"], start["v_ecef_rel_fps"], start["T_ecef2b"], start["w_ib_b_rad_s"], case.planet)
     if pm is not None:
