@@ -251,6 +251,25 @@ def test_the_reference_with_jsbsims_integrators_flies_beside_the_truth():
     assert np.max(np.abs(truth["eulerAngle_deg_Pitch"] - emulated["eulerAngle_deg_Pitch"])) < 0.05
 
 
+
+def test_a_point_mass_with_jsbsims_integrators_flies_beside_the_truth():
+    """The emulation on a point mass (afe_entry, y of 6: position and
+    velocity alone, the attitude prescribed): JSBSim's AB2 on the
+    velocity and AB3 on the position at dt 0.05 s, against DOP853 over
+    20 s of the entry at 33,000 ft/s: measured 6.7e-3 ft and 9.4e-5 ft/s,
+    limits 0.03 ft and 4e-4 ft/s (a velocity left unstepped is off by
+    hundreds of feet: gravity and drag over 20 s)."""
+    case = dataclasses.replace(load_case(ROOT / "cases" / "afe_entry.toml"), duration_s=20.0, recorded=(), band=None, tolerances=())
+    vehicle = pipeline.vehicle_for(case)
+    truth = reference.run_reference(case, vehicle)
+    emulated = reference.run_reference(dataclasses.replace(case, integrators=dataclasses.replace(case.integrators, reference_method="jsbsim")),
+                                       vehicle)
+    position = ["gePosition_ft_X", "gePosition_ft_Y", "gePosition_ft_Z"]
+    velocity = ["feVelocity_ft_s_X", "feVelocity_ft_s_Y", "feVelocity_ft_s_Z"]
+    gap = np.max(np.linalg.norm(truth[position].to_numpy() - emulated[position].to_numpy(), axis=1))
+    assert 0 < gap < 0.03, gap
+    assert np.max(np.abs(truth[velocity].to_numpy() - emulated[velocity].to_numpy())) < 4e-4
+
 def test_the_quaternion_alone_is_renormalised_between_outputs():
     """integrate() divides the quaternion (y[6:10]) by its norm at every
     output, nothing else: a right-hand side that grows the quaternion

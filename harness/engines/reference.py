@@ -81,8 +81,6 @@ class ReferenceModel:
             "g_ecef_ftps2": np.array(g_ecef),
             "earth_angle_rad": self.planet.rotation_rad_s * t,
             "air": air,
-            "force_body_lbf": loads[:3],
-            "moment_body_ftlbf": loads[3:],
         }
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
