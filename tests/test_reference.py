@@ -107,24 +107,28 @@ def test_the_reference_with_jsbsims_integrators_reports_the_output_times():
 
 
 def test_the_reference_counts_its_steps_and_times_only_its_integration(monkeypatch):
-    # Writing a row is not timed: made to take 50 ms a row, the 6 rows'
-    # 0.3 s must be outside timing.seconds.
+    # Writing a row is not timed: made to take 50 ms of this thread's CPU a
+    # row, the 6 rows' 0.3 s must be outside timing.seconds and
+    # timing.cpu_seconds (what a sweep's ideal is computed from) alike.
     case = dataclasses.replace(load_case(ROOT / "cases" / "nesc_atmos_06.toml"), duration_s=0.5)
     add = reference.Outputs.add
 
     def slow_add(*args, **kwargs):
-        time.sleep(0.05)
+        until = time.thread_time() + 0.05
+        while time.thread_time() < until:
+            pass
         return add(*args, **kwargs)
 
     monkeypatch.setattr(reference.Outputs, "add", slow_add)
     timing = Timing()
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     frame = reference.run_reference(case, pipeline.vehicle_for(case), timing)
-    wall_s = time.perf_counter() - t0
+    wall_s, cpu_s = time.perf_counter() - t0, time.thread_time() - c0
     assert len(frame) == len(case.output_times()) == 6
     assert timing.steps == round(case.duration_s / case.dt_s) == 500
     assert timing.evaluations > 0
     assert 0.0 < timing.seconds < wall_s - 6 * 0.05, (timing.seconds, wall_s)
+    assert 0.0 < timing.cpu_seconds < cpu_s - 6 * 0.05, (timing.cpu_seconds, cpu_s)
 
 
 def test_the_reference_stops_at_an_input_breakpoint():
