@@ -236,6 +236,15 @@ def test_the_attitude_air_data_of_the_truth_are_the_states_euler_angles(lat, lon
     assert all(math.isnan(v) for v in plain[14:]) and plain[:14] == air[:14]
 
 
+def _truth_and_jsbsim_integrators(name: str, duration_s: float):
+    """The case's first duration_s flown by the reference with DOP853 and
+    with JSBSim's integrators (reference_method = "jsbsim")."""
+    case = dataclasses.replace(load_case(ROOT / "cases" / f"{name}.toml"), duration_s=duration_s, recorded=(), band=None, tolerances=())
+    vehicle = pipeline.vehicle_for(case)
+    emulation = dataclasses.replace(case, integrators=dataclasses.replace(case.integrators, reference_method="jsbsim"))
+    return reference.run_reference(case, vehicle), reference.run_reference(emulation, vehicle)
+
+
 def test_the_reference_with_jsbsims_integrators_flies_beside_the_truth():
     """reference_method = "jsbsim" (JSBSim's integrators on the truth's
     equations, harness explain's emulation) against DOP853 on hl10_boost's
@@ -244,16 +253,11 @@ def test_the_reference_with_jsbsims_integrators_flies_beside_the_truth():
     deg.  Each step's clock matters: the inputs are read at it (a clock
     that runs ahead cuts the rocket and moves the elevator: feet and
     degrees)."""
-    case = dataclasses.replace(load_case(ROOT / "cases" / "hl10_boost.toml"), duration_s=1.0, recorded=(), band=None, tolerances=())
-    vehicle = pipeline.vehicle_for(case)
-    truth = reference.run_reference(case, vehicle)
-    emulated = reference.run_reference(dataclasses.replace(case, integrators=dataclasses.replace(case.integrators, reference_method="jsbsim")),
-                                       vehicle)
+    truth, emulated = _truth_and_jsbsim_integrators("hl10_boost", 1.0)
     columns = ["gePosition_ft_X", "gePosition_ft_Y", "gePosition_ft_Z"]
     gap = np.max(np.linalg.norm(truth[columns].to_numpy() - emulated[columns].to_numpy(), axis=1))
     assert 0 < gap < 0.02, gap
     assert np.max(np.abs(truth["eulerAngle_deg_Pitch"] - emulated["eulerAngle_deg_Pitch"])) < 0.05
-
 
 
 def test_a_point_mass_with_jsbsims_integrators_flies_beside_the_truth():
@@ -263,11 +267,7 @@ def test_a_point_mass_with_jsbsims_integrators_flies_beside_the_truth():
     20 s of the entry at 33,000 ft/s: measured 6.7e-3 ft and 9.4e-5 ft/s,
     limits 0.03 ft and 4e-4 ft/s (a velocity left unstepped is off by
     hundreds of feet: gravity and drag over 20 s)."""
-    case = dataclasses.replace(load_case(ROOT / "cases" / "afe_entry.toml"), duration_s=20.0, recorded=(), band=None, tolerances=())
-    vehicle = pipeline.vehicle_for(case)
-    truth = reference.run_reference(case, vehicle)
-    emulated = reference.run_reference(dataclasses.replace(case, integrators=dataclasses.replace(case.integrators, reference_method="jsbsim")),
-                                       vehicle)
+    truth, emulated = _truth_and_jsbsim_integrators("afe_entry", 20.0)
     position = ["gePosition_ft_X", "gePosition_ft_Y", "gePosition_ft_Z"]
     velocity = ["feVelocity_ft_s_X", "feVelocity_ft_s_Y", "feVelocity_ft_s_Z"]
     gap = np.max(np.linalg.norm(truth[position].to_numpy() - emulated[position].to_numpy(), axis=1))
