@@ -94,6 +94,7 @@ def _always_dies_on_run_1(spec, run):
     return sweeps.fly_run(spec, run)
 
 
+@pytest.mark.slow  # 9-13 s of a LocalCluster; the default run keeps the determinism and gate sweeps
 def test_a_worker_that_dies_is_replaced_and_its_run_flown_once_more(tmp_path):
     import cloudpickle
 
@@ -145,6 +146,7 @@ def test_a_killed_sweep_resumes_without_flying_its_finished_runs_again(tmp_path)
     pd.testing.assert_frame_equal(values(after[after["run"] < 20]), values(fresh.runs))
 
 
+@pytest.mark.slow  # 9-13 s of a LocalCluster; the default run keeps the determinism and gate sweeps
 def test_resume_refuses_another_sweeps_folder_and_leaves_it_as_it_was(tmp_path):
     case = short_case(tmp_path / "case", runs=2, seconds=0.5)
     sweeps.sweep(case, tmp_path / "out", engines=["afrc"], workers=1)
@@ -164,6 +166,7 @@ def test_resume_refuses_another_sweeps_folder_and_leaves_it_as_it_was(tmp_path):
     assert mine.read_text() == "keep"
 
 
+@pytest.mark.slow  # 9-13 s of a LocalCluster; the default run keeps the determinism and gate sweeps
 def test_the_worst_runs_fly_again_from_their_own_case_files_to_the_same_metrics(tmp_path):
     case = short_case(tmp_path / "case", runs=5, seconds=1.0)
     out = tmp_path / "out"
