@@ -3,8 +3,8 @@ changed nothing: each shipped case is flown with its engines through the
 command line (`harness run CASE --no-recording`), and every column of every
 trajectory, difference and model-difference file, and metrics.json, is
 hashed bit for bit (sha256 of the column's raw bytes; metrics.json with
-the checkout's path taken out, so a worktree of the commit before a change
-can be digested beside it).
+the checkout's path and git revision taken out, so a worktree of the
+commit before a change can be digested beside it).
 
     python tools/trajectory_digest.py --write before.json
     python tools/trajectory_digest.py --compare before.json
@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import re
 import subprocess
 import sys
 import tempfile
@@ -45,8 +46,9 @@ def digest_folder(folder: Path) -> dict:
         frame = pd.read_parquet(path)
         out[path.name] = {name: _column_digest(frame[name]) for name in frame.columns}
     metrics = folder / "metrics.json"
-    if metrics.is_file():  # its file paths name the checkout: the same tree in another folder digests the same
-        out["metrics.json"] = hashlib.sha256(metrics.read_text().replace(str(ROOT), "<checkout>").encode()).hexdigest()
+    if metrics.is_file():  # its file paths and git revision name the checkout: the same results elsewhere digest the same
+        text = re.sub(r'"git_revision": "[^"]*"', '"git_revision": "<revision>"', metrics.read_text().replace(str(ROOT), "<checkout>"))
+        out["metrics.json"] = hashlib.sha256(text.encode()).hexdigest()
     return out
 
 
