@@ -21,6 +21,7 @@ from pathlib import Path
 from harness.case import ROOT_VARIABLE, CaseError, case_files, load_case, render_case
 from harness.interrupts import EXIT_INTERRUPTED
 from harness.vehicle.check import VehicleError, check_loads
+from harness.vehicle.xml import VehicleError as ReaderError
 
 EXIT_OK = 0
 EXIT_RUN_FAILED = 1
@@ -142,11 +143,11 @@ def _check(args) -> int:
             _error("check", f"{exc}")
             status = EXIT_BAD_INPUT
             continue
-        except VehicleError as exc:
+        except (VehicleError, ReaderError) as exc:  # JSBSim's refusal or the reader's, with the case: its [[inputs]] may be what is wrong
             _error("check", f"{path}: case.vehicle: {exc}")
             status = EXIT_BAD_INPUT
             continue
-        except ValueError as exc:  # a recorded file, or the harness's own reader refusing the vehicle
+        except ValueError as exc:  # a recorded file (its message names the case), or anything else the reader refuses
             _error("check", f"{exc}")
             status = EXIT_BAD_INPUT
             continue

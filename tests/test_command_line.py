@@ -233,3 +233,24 @@ def test_provenance_that_is_not_the_harness_s_reads_as_none(tmp_path):
         table = pa.table({"time": [0.0]}).replace_schema_metadata({PROVENANCE_KEY: raw})
         pq.write_table(table, tmp_path / "x.parquet")
         assert read_provenance(tmp_path / "x.parquet") == {}, raw[:10]
+
+
+@pytest.mark.parametrize("command", ["check", "run"])
+def test_a_vehicle_the_cases_inputs_no_longer_supply_is_refused_naming_the_case(command, tmp_path, capsys):
+    """hl10_boost with its elevator input renamed (found by the hostile
+    fuzz test): the aircraft file then reads a property no one supplies.
+    The refusal is one line that names the case, which is what was
+    edited, before the aircraft file and its line (in `check cases/` it
+    was the only way to tell which case)."""
+    root = Path(__file__).resolve().parent.parent
+    (tmp_path / "aircraft").symlink_to(root / "aircraft")
+    (tmp_path / "cases").mkdir()
+    case = tmp_path / "cases" / "hl10_boost.toml"
+    text = (root / "cases" / "hl10_boost.toml").read_text()
+    assert 'property = "fcs/elevator-pos-rad"' in text
+    case.write_text(text.replace('property = "fcs/elevator-pos-rad"', 'property = "afrc"'))
+    args = [command, str(case)] + (["--out", str(tmp_path / "out"), "--no-recording"] if command == "run" else [])
+    assert main(args) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"harness {command}: {case}: case.vehicle: "), lines
+    assert "hl10_rocket.xml:" in lines[0] and "reads 'fcs/elevator-pos-rad', which no one supplies" in lines[0]
