@@ -21,7 +21,6 @@ from pathlib import Path
 from harness.case import ROOT_VARIABLE, CaseError, case_files, load_case, render_case
 from harness.interrupts import EXIT_INTERRUPTED
 from harness.vehicle.check import VehicleError, check_loads
-from harness.vehicle.xml import VehicleError as ReaderError
 
 EXIT_OK = 0
 EXIT_RUN_FAILED = 1
@@ -143,11 +142,11 @@ def _check(args) -> int:
             _error("check", f"{exc}")
             status = EXIT_BAD_INPUT
             continue
-        except (VehicleError, ReaderError) as exc:  # JSBSim's refusal or the reader's, with the case: its [[inputs]] may be what is wrong
+        except VehicleError as exc:
             _error("check", f"{path}: case.vehicle: {exc}")
             status = EXIT_BAD_INPUT
             continue
-        except ValueError as exc:  # a recorded file (its message names the case), or anything else the reader refuses
+        except ValueError as exc:  # a recorded file (its error names the case)
             _error("check", f"{exc}")
             status = EXIT_BAD_INPUT
             continue

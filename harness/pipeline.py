@@ -145,10 +145,7 @@ def load(path, engines=None) -> tuple[Case, Vehicle, list[str]]:
     try:
         case = path if isinstance(path, Case) else load_case(Path(path))
         tolerances.check_quantities(case)
-        try:
-            vehicle = vehicle_for(case)
-        except VehicleError as exc:  # the file names itself; the case (its [[inputs]] supply properties) is named too
-            raise BadInput(f"{case.path}: case.vehicle: {exc}") from None
+        vehicle = vehicle_for(case)
         if case.trim is not None and not case.trim.solved:
             case = trimmed(case, vehicle)
         play_recorded(case)

@@ -491,8 +491,14 @@ def load_vehicle(root: Path, name: str, extra_properties: Iterable[str] = (), em
 def vehicle_for(case: Case) -> Vehicle:
     """The case's vehicle as the harness reads it, its inputs supplied;
     CaseError for an input the aircraft file reads nowhere (a schedule on
-    fcs/no-such flew nothing, silently)."""
-    vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs], case.vehicle_overrides.empty_mass_slug)
+    fcs/no-such flew nothing, silently), and for a file the reader refuses,
+    naming the case before the file: the case's [[inputs]] supply its
+    properties, so a renamed input is refused in the aircraft file (and in
+    `harness check cases/` that line alone did not say which case)."""
+    try:
+        vehicle = load_vehicle(case.root, case.vehicle, [s.property for s in case.inputs], case.vehicle_overrides.empty_mass_slug)
+    except VehicleError as exc:
+        raise CaseError(case.path, "case.vehicle", str(exc)) from None
     used = set(vehicle.input_properties) | set(vehicle.declared_properties)
     for i, schedule in enumerate(case.inputs):
         if schedule.property not in used:
